@@ -1,0 +1,128 @@
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/args.h"
+#include "app/commands.h"
+#include "app/pose_format.h"
+#include "core/robot/kinematics.h"
+#include "core/robot/robot_registry.h"
+
+namespace scs::app {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: scstudio urdf-info FILE|ROBOT_ID [--package-path NAME=DIR]... [--ee LINK] [--json]\n"
+    "\n"
+    "Prints a robot description's name, degrees of freedom, joints with limits, links and\n"
+    "the end-effector pose at the zero configuration. Exit code 2 on bad input.\n"
+    "  --package-path NAME=DIR  where package://NAME/ points (repeatable; ROS_PACKAGE_PATH\n"
+    "                           is searched too)\n"
+    "  --ee LINK                end-effector link (default: the robot's flange, or for a bare\n"
+    "                           URDF the deepest link common to all branches)\n"
+    "  --json                   machine-readable output\n";
+
+nlohmann::json limit_json(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::string pose_text(const Eigen::Isometry3d& X) {
+  const Eigen::Vector3d p = X.translation();
+  const Eigen::Vector3d rpy = rpy_of(X.linear());
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "xyz [%.6f, %.6f, %.6f] m  rpy [%.6f, %.6f, %.6f] rad", p.x(), p.y(), p.z(),
+                rpy.x(), rpy.y(), rpy.z());
+  return buf;
+}
+
+int cmd_urdf_info(const std::vector<std::string>& argv) {
+  Args args(argv, {"--package-path", "--ee"}, {"--json", "--help"});
+  if (args.has("--help")) {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  if (!args.ok() || args.positionals().size() != 1) {
+    std::cerr << "scstudio urdf-info: " << (args.ok() ? "expected exactly one FILE" : args.error()) << "\n"
+              << kUsage;
+    return kExitBadInput;
+  }
+  UrdfLoadOptions options;
+  options.packages = PackageMap::from_environment();
+  for (const std::string& spec : args.values("--package-path")) {
+    std::string error;
+    if (!options.packages.add_spec(spec, &error)) {
+      std::cerr << "scstudio urdf-info: " << error << "\n";
+      return kExitBadInput;
+    }
+  }
+  auto robot = resolve_robot(args.positionals()[0], options, args.value("--ee").value_or(""));
+  if (!robot) {
+    std::cerr << "error: " << robot.error().str() << "\n";
+    return kExitBadInput;
+  }
+  const RobotModel& m = robot->model;
+  int counts[4] = {0, 0, 0, 0};
+  for (const Joint& j : m.joints) ++counts[static_cast<int>(j.type)];
+  const Kinematics kin(m);
+  const Eigen::Isometry3d X_BE = kin.link_pose(Eigen::VectorXd::Zero(m.dof), robot->flange_link);
+  const std::string& ee = m.links[static_cast<std::size_t>(robot->flange_link)].name;
+
+  if (args.has("--json")) {
+    nlohmann::json j;
+    j["robot"] = m.name;
+    j["file"] = m.source_file;
+    j["dof"] = m.dof;
+    j["joint_counts"] = {{"revolute", counts[static_cast<int>(JointType::kRevolute)]},
+                         {"continuous", counts[static_cast<int>(JointType::kContinuous)]},
+                         {"prismatic", counts[static_cast<int>(JointType::kPrismatic)]},
+                         {"fixed", counts[static_cast<int>(JointType::kFixed)]}};
+    j["joints"] = nlohmann::json::array();
+    for (int ji : m.movable_joints()) {
+      const Joint& jt = m.joints[static_cast<std::size_t>(ji)];
+      j["joints"].push_back({{"name", jt.name},
+                             {"type", to_string(jt.type)},
+                             {"lower", limit_json(jt.lower)},
+                             {"upper", limit_json(jt.upper)},
+                             {"velocity", jt.velocity_limit},
+                             {"effort", jt.effort_limit}});
+    }
+    j["links"] = nlohmann::json::array();
+    for (const Link& l : m.links) j["links"].push_back(l.name);
+    j["end_effector"] = {{"link", ee}, {"pose_at_zero", pose_json(X_BE)}};
+    j["warnings"] = m.warnings;
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << "robot: " << m.name << "\n"
+            << "file: " << m.source_file << "\n"
+            << "dof: " << m.dof << " (" << counts[static_cast<int>(JointType::kRevolute)] << " revolute, "
+            << counts[static_cast<int>(JointType::kContinuous)] << " continuous, "
+            << counts[static_cast<int>(JointType::kPrismatic)] << " prismatic; "
+            << counts[static_cast<int>(JointType::kFixed)] << " fixed joints)\n"
+            << "joints:\n";
+  for (int ji : m.movable_joints()) {
+    const Joint& jt = m.joints[static_cast<std::size_t>(ji)];
+    const char* unit = jt.type == JointType::kPrismatic ? "m" : "rad";
+    char buf[256];
+    if (jt.type == JointType::kContinuous) {
+      std::snprintf(buf, sizeof buf, "  %-28s %-10s unlimited  velocity %.4g %s/s  effort %.4g\n", jt.name.c_str(),
+                    to_string(jt.type), jt.velocity_limit, unit, jt.effort_limit);
+    } else {
+      std::snprintf(buf, sizeof buf, "  %-28s %-10s [%.4f, %.4f] %s  velocity %.4g %s/s  effort %.4g\n",
+                    jt.name.c_str(), to_string(jt.type), jt.lower, jt.upper, unit, jt.velocity_limit, unit,
+                    jt.effort_limit);
+    }
+    std::cout << buf;
+  }
+  std::cout << "links (" << m.links.size() << "):";
+  for (std::size_t i = 0; i < m.links.size(); ++i) std::cout << (i ? ", " : " ") << m.links[i].name;
+  std::cout << "\nend-effector: " << ee << "\n"
+            << "end-effector pose at q = 0 (in " << m.links[0].name << "): " << pose_text(X_BE) << "\n";
+  for (const auto& w : m.warnings) std::cout << "warning: " << w << "\n";
+  return kExitOk;
+}
+
+}  // namespace scs::app

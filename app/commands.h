@@ -1,0 +1,16 @@
+#pragma once
+// Subcommands of the scstudio binary. Each returns the process exit code:
+// 0 success, 1 a failed check, 2 bad input.
+#include <string>
+#include <vector>
+
+namespace scs::app {
+
+constexpr int kExitOk = 0;
+constexpr int kExitCheckFailed = 1;
+constexpr int kExitBadInput = 2;
+
+int cmd_urdf_info(const std::vector<std::string>& args);
+int cmd_run(const std::vector<std::string>& args);
+
+}  // namespace scs::app

@@ -1,0 +1,56 @@
+// scstudio: no subcommand opens the GUI; subcommands run headless.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#ifdef SCS_WITH_GUI
+#include "ui/gui_main.h"
+#endif
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: scstudio [--robot ID|FILE] [--scene NAME|FILE] [--package-path NAME=DIR]...\n"
+    "       scstudio SUBCOMMAND [options]   (each subcommand has --help)\n"
+    "\n"
+    "Without a subcommand, opens the Shared Control Studio window on the default scene.\n"
+    "Subcommands:\n"
+    "  urdf-info   describe a robot (URDF file or shipped robot id)\n"
+    "  run         run the simulation headless and print a summary\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "help")) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (!args.empty() && args[0].rfind("-", 0) != 0) {
+    const std::string cmd = args[0];
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (cmd == "urdf-info") return scs::app::cmd_urdf_info(rest);
+    if (cmd == "run") return scs::app::cmd_run(rest);
+    std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
+    return scs::app::kExitBadInput;
+  }
+#ifdef SCS_WITH_GUI
+  scs::ui::GuiOptions options;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const bool has_value = i + 1 < args.size();
+    if (args[i] == "--robot" && has_value) {
+      options.robot = args[++i];
+    } else if (args[i] == "--scene" && has_value) {
+      options.scene = args[++i];
+    } else if (args[i] == "--package-path" && has_value) {
+      options.package_paths.push_back(args[++i]);
+    }
+    // Anything else is left to Qt (e.g. -platform, -style).
+  }
+  return scs::ui::run_gui(argc, argv, options);
+#else
+  std::cerr << "scstudio was built without the GUI (SCS_BUILD_GUI=OFF)\n" << kUsage;
+  return scs::app::kExitBadInput;
+#endif
+}

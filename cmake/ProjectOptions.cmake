@@ -1,0 +1,26 @@
+# Warnings, sanitizers and the source-tree location that tests and the app read.
+add_library(scs_options INTERFACE)
+target_compile_options(scs_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                             -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
+                                             -Wnull-dereference -Wimplicit-fallthrough)
+if(SCS_WERROR)
+  target_compile_options(scs_options INTERFACE -Werror)
+endif()
+
+set(_scs_san "")
+if(SCS_ASAN)
+  list(APPEND _scs_san address)
+endif()
+if(SCS_UBSAN)
+  list(APPEND _scs_san undefined)
+endif()
+if(_scs_san)
+  list(JOIN _scs_san "," _scs_san_list)
+  add_compile_options(-fsanitize=${_scs_san_list} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_scs_san_list})
+endif()
+
+# Where the shipped assets live when running from the build tree.
+set(SCS_SOURCE_ASSETS_DIR "${CMAKE_SOURCE_DIR}/assets")
+# ../shared beside the checkout (tests may read it; CI provides it).
+get_filename_component(SCS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)

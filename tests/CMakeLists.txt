@@ -1,0 +1,53 @@
+include(GoogleTest)
+
+# Test sources live next to their layer: tests/<layer>/*.cpp, one executable per layer.
+set(SCS_TEST_ENV "SCSTUDIO_ASSETS_DIR=${SCS_SOURCE_ASSETS_DIR};SCS_SHARED_DIR=${SCS_SHARED_DIR}")
+
+file(GLOB SCS_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
+add_executable(scstudio_core_tests ${SCS_CORE_TEST_SOURCES} support/test_paths.cpp)
+target_include_directories(scstudio_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(scstudio_core_tests PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
+                                                       SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
+target_link_libraries(scstudio_core_tests PRIVATE scstudio_core scs_options GTest::gtest_main
+                                                  GTest::gmock)
+gtest_discover_tests(scstudio_core_tests PROPERTIES LABELS core ENVIRONMENT "${SCS_TEST_ENV}"
+                     DISCOVERY_TIMEOUT 60)
+
+# Whole-pipeline tests that run the scstudio binary as a user would.
+file(GLOB SCS_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
+if(SCS_INTEGRATION_TEST_SOURCES)
+  add_executable(scstudio_integration_tests ${SCS_INTEGRATION_TEST_SOURCES} support/test_paths.cpp)
+  target_include_directories(scstudio_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(scstudio_integration_tests PRIVATE
+    SCS_SHARED_DIR="${SCS_SHARED_DIR}" SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}"
+    SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
+  target_link_libraries(scstudio_integration_tests PRIVATE scstudio_core scs_options GTest::gtest_main)
+  add_dependencies(scstudio_integration_tests scstudio)
+  gtest_discover_tests(scstudio_integration_tests PROPERTIES LABELS integration
+                       ENVIRONMENT "${SCS_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+endif()
+
+if(SCS_BUILD_GUI)
+  file(GLOB SCS_UI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/*.cpp)
+  if(SCS_UI_TEST_SOURCES)
+    add_executable(scstudio_ui_tests ${SCS_UI_TEST_SOURCES} support/test_paths.cpp)
+    target_include_directories(scstudio_ui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(scstudio_ui_tests PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
+                                                         SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
+    target_link_libraries(scstudio_ui_tests PRIVATE scstudio_ui scs_options GTest::gtest_main Qt6::Test)
+    gtest_discover_tests(scstudio_ui_tests PROPERTIES LABELS ui
+                         ENVIRONMENT "${SCS_TEST_ENV};QT_QPA_PLATFORM=offscreen" DISCOVERY_TIMEOUT 60
+                         DISCOVERY_MODE PRE_TEST)
+  endif()
+endif()
+
+if(SCS_BUILD_BENCHMARKS)
+  file(GLOB SCS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  if(SCS_BENCH_SOURCES)
+    add_executable(scstudio_bench ${SCS_BENCH_SOURCES} support/test_paths.cpp)
+    target_include_directories(scstudio_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(scstudio_bench PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
+                                                      SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
+    target_link_libraries(scstudio_bench PRIVATE scstudio_core scs_options benchmark::benchmark)
+  endif()
+endif()

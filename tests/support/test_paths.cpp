@@ -1,0 +1,33 @@
+#include "support/test_paths.h"
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace scs::test {
+
+std::string assets_dir() { return SCS_SOURCE_ASSETS_DIR; }
+std::string shared_dir() { return SCS_SHARED_DIR; }
+std::string example_robot_data_dir() { return shared_dir() + "/external/example-robot-data"; }
+std::string external_robots_dir() { return example_robot_data_dir() + "/robots"; }
+
+std::string make_temp_dir(const std::string& prefix) {
+  static std::atomic<int> counter{0};
+  const auto dir = std::filesystem::temp_directory_path() /
+                   (prefix + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+void write_file(const std::string& path, const std::string& contents) {
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << contents;
+}
+
+}  // namespace scs::test
