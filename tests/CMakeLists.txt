@@ -21,7 +21,8 @@ if(SCS_INTEGRATION_TEST_SOURCES)
   target_compile_definitions(scstudio_integration_tests PRIVATE
     SCS_SHARED_DIR="${SCS_SHARED_DIR}" SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}"
     SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
-  target_link_libraries(scstudio_integration_tests PRIVATE scstudio_core scs_options GTest::gtest_main)
+  target_link_libraries(scstudio_integration_tests PRIVATE scstudio_core scs_options GTest::gtest_main
+                                                           GTest::gmock nlohmann_json::nlohmann_json)
   add_dependencies(scstudio_integration_tests scstudio)
   gtest_discover_tests(scstudio_integration_tests PROPERTIES LABELS integration
                        ENVIRONMENT "${SCS_TEST_ENV}" DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,118 @@
+// `scstudio urdf-info` as a user runs it: real descriptions succeed, bad input
+// gets exit code 2 and a message naming the problem, never a crash.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "integration/cli_process.h"
+#include "support/test_paths.h"
+
+namespace scs {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::vector<std::string> with_package(std::vector<std::string> args) {
+  args.push_back("--package-path");
+  args.push_back("example-robot-data=" + test::example_robot_data_dir());
+  return args;
+}
+
+TEST(CliUrdfInfo, ExternalPandaReportsSevenRevoluteTwoPrismatic) {
+  const auto r = test::run_scstudio(
+      with_package({"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("robot: panda"));
+  EXPECT_THAT(r.out, HasSubstr("dof: 9 (7 revolute, 0 continuous, 2 prismatic"));
+  EXPECT_THAT(r.out, HasSubstr("panda_joint4"));
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(CliUrdfInfo, ExternalKinovaJsonListsJointsAndEndEffectorPose) {
+  const auto r = test::run_scstudio(
+      with_package({"urdf-info", test::external_robots_dir() + "/kinova_description/robots/kinova.urdf", "--json"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot"], "kinova");
+  EXPECT_EQ(j["dof"], 6);
+  EXPECT_EQ(j["joint_counts"]["revolute"], 3);
+  EXPECT_EQ(j["joint_counts"]["continuous"], 3);
+  EXPECT_EQ(j["joints"].size(), 6u);
+  EXPECT_TRUE(j["joints"][0]["lower"].is_null());  // continuous: unlimited
+  EXPECT_EQ(j["end_effector"]["pose_at_zero"]["xyz"].size(), 3u);
+}
+
+TEST(CliUrdfInfo, ShippedRobotByIdUsesItsFlange) {
+  const auto r = test::run_scstudio({"urdf-info", "panda", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["end_effector"]["link"], "panda_link8");
+  // Panda flange at q = 0: 0.088 m forward, 0.926 m up (Franka's DH).
+  EXPECT_NEAR(j["end_effector"]["pose_at_zero"]["xyz"][0].get<double>(), 0.088, 1e-9);
+  EXPECT_NEAR(j["end_effector"]["pose_at_zero"]["xyz"][2].get<double>(), 0.926, 1e-9);
+}
+
+TEST(CliUrdfInfo, MissingPackageIsBadInput) {
+  const auto r = test::run_scstudio({"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("package 'example-robot-data' not found"));
+  EXPECT_THAT(r.err, HasSubstr("panda.urdf:10:"));
+}
+
+struct BadCase {
+  const char* name;
+  std::string xml;
+  const char* expected;
+};
+
+std::string robot_with(const std::string& joint_type, const std::string& mass, const std::string& geometry) {
+  return "<?xml version=\"1.0\"?>\n<robot name=\"bad\">\n  <link name=\"base\"/>\n"
+         "  <link name=\"arm\">\n"
+         "    <inertial><mass value=\"" + mass + "\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n"
+         "    <visual><geometry>" + geometry + "</geometry></visual>\n  </link>\n"
+         "  <joint name=\"j\" type=\"" + joint_type + "\"><parent link=\"base\"/><child link=\"arm\"/>\n"
+         "    <axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>\n";
+}
+
+TEST(CliUrdfInfo, EachBadInputGetsASpecificMessageAndExitCode2) {
+  const std::string box = "<box size=\"1 1 1\"/>";
+  const std::vector<BadCase> cases = {
+      {"malformed", "<?xml version=\"1.0\"?>\n<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n", "malformed XML"},
+      {"joint_type", robot_with("hinge", "1", box), ":8: unknown joint type 'hinge' (joint 'j'@type)"},
+      {"mesh", robot_with("revolute", "1", "<mesh filename=\"gone.stl\"/>"), ":6: mesh file not found"},
+      {"number", robot_with("revolute", "one", box), ":5: bad number 'one' (link 'arm' > inertial > mass@value)"},
+      {"package", robot_with("revolute", "1", "<mesh filename=\"package://ghost/m.stl\"/>"),
+       ":6: package 'ghost' not found"},
+      {"zero_mass", robot_with("revolute", "0", box), "has mass 0"},
+  };
+  const auto dir = test::make_temp_dir("cli-bad");
+  for (const BadCase& c : cases) {
+    const std::string path = dir + "/" + c.name + ".urdf";
+    test::write_file(path, c.xml);
+    const auto r = test::run_scstudio({"urdf-info", path});
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.out << r.err;
+    EXPECT_THAT(r.err, HasSubstr(path)) << c.name;
+    EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.name;
+    EXPECT_EQ(r.out, "") << c.name;
+  }
+}
+
+TEST(CliUrdfInfo, UnknownEndEffectorLinkIsBadInput) {
+  const auto r = test::run_scstudio(with_package(
+      {"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf", "--ee", "panda_link99"}));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("end-effector link 'panda_link99' not found"));
+}
+
+TEST(CliUrdfInfo, UsageErrorsAreBadInput) {
+  EXPECT_EQ(test::run_scstudio({"urdf-info"}).exit_code, 2);
+  EXPECT_EQ(test::run_scstudio({"urdf-info", "a.urdf", "--bogus"}).exit_code, 2);
+  EXPECT_EQ(test::run_scstudio({"frobnicate"}).exit_code, 2);
+  const auto help = test::run_scstudio({"urdf-info", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, HasSubstr("usage: scstudio urdf-info"));
+}
+
+}  // namespace
+}  // namespace scs
