@@ -130,52 +130,105 @@ Eigen::VectorXd IkSolver::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::
 
 IkResult IkSolver::solve(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd& q_seed,
                          const Eigen::VectorXd& q_posture, const IkOptions& options) const {
+  const auto n = static_cast<Eigen::Index>(chain_.size());
   IkResult best;
   best.q = q_seed;
   double best_cost = std::numeric_limits<double>::infinity();
   std::mt19937_64 rng(options.seed);
   Eigen::VectorXd q = q_seed;
-  for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(chain_.size()); ++k) {
+  for (Eigen::Index k = 0; k < n; ++k) {
     const int qi = chain_[static_cast<std::size_t>(k)].q_index;
     q[qi] = std::clamp(q[qi], lower_[k], upper_[k]);
   }
-  int total_iterations = 0;
+  Eigen::VectorXd q_try = q;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n), J_try(6, n);
+  Eigen::Isometry3d X_WT, X_try;
+  int iterations = 0;
+
+  auto record = [&](const Vector6d& e, const Eigen::VectorXd& qq) {
+    const double cost = e.squaredNorm();
+    if (cost < best_cost) {
+      best_cost = cost;
+      best.q = qq;
+      best.position_error_m = e.head<3>().norm();
+      best.orientation_error_rad = e.tail<3>().norm();
+    }
+    return best.position_error_m < options.position_tolerance_m &&
+           best.orientation_error_rad < options.orientation_tolerance_rad;
+  };
+
   for (int attempt = 0; attempt <= options.random_restarts; ++attempt) {
-    if (attempt > 0) {
+    if (attempt == 1) {
+      q = q_posture;  // the preferred posture is the first fallback
+    } else if (attempt > 1) {
       // Restart from a seeded random configuration inside the limits.
-      for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(chain_.size()); ++k) {
+      for (Eigen::Index k = 0; k < n; ++k) {
         const double lo = std::isfinite(lower_[k]) ? lower_[k] : -M_PI;
         const double hi = std::isfinite(upper_[k]) ? upper_[k] : M_PI;
         q[chain_[static_cast<std::size_t>(k)].q_index] = std::uniform_real_distribution<double>(lo, hi)(rng);
       }
     }
-    double prev_cost = std::numeric_limits<double>::infinity();
-    int stall = 0;
-    for (int it = 0; it < options.max_iterations; ++it, ++total_iterations) {
-      const Vector6d e = pose_error(tip_pose(q), X_WT_goal);
-      const double ep = e.head<3>().norm();
-      const double er = e.tail<3>().norm();
-      const double cost = ep + er;
-      if (cost < best_cost) {
-        best_cost = cost;
-        best.q = q;
-        best.position_error_m = ep;
-        best.orientation_error_rad = er;
+    chain_fk_jacobian(q, &X_WT, &J);
+    Vector6d e = pose_error(X_WT, X_WT_goal);
+    if (record(e, q)) break;
+    // Levenberg-Marquardt with step acceptance: lambda shrinks while steps succeed
+    // (Gauss-Newton speed near the goal) and grows when they fail (gradient-like,
+    // robust at singularities).
+    double lambda = 1e-2;
+    int slow = 0;
+    for (int it = 0; it < options.max_iterations; ++it) {
+      ++iterations;
+      Vector6d e_step = e;
+      if (const double ep = e_step.head<3>().norm(); ep > kMaxLinearError_m) e_step.head<3>() *= kMaxLinearError_m / ep;
+      if (const double er = e_step.tail<3>().norm(); er > kMaxAngularError_rad) e_step.tail<3>() *= kMaxAngularError_rad / er;
+      ChainMatrix H = J.transpose() * J;
+      H.diagonal().array() += lambda + kDampingBias;
+      ChainVector g = J.transpose() * e_step;
+      // Joints resting on a limit and pushed against it are taken out of the
+      // problem, so the others do the work instead of the step being clipped away.
+      ChainVector dq = H.ldlt().solve(g);
+      bool clamped = false;
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const double qk = q[chain_[static_cast<std::size_t>(k)].q_index];
+        if ((qk <= lower_[k] && dq[k] < 0.0) || (qk >= upper_[k] && dq[k] > 0.0)) {
+          H.row(k).setZero();
+          H.col(k).setZero();
+          H(k, k) = 1.0;
+          g[k] = 0.0;
+          clamped = true;
+        }
       }
-      if (ep < options.position_tolerance_m && er < options.orientation_tolerance_rad) {
-        best.converged = true;
-        best.iterations = total_iterations + 1;
-        return best;
+      if (clamped) dq = H.ldlt().solve(g);
+      if (const double m = dq.cwiseAbs().maxCoeff(); m > options.max_step_rad) dq *= options.max_step_rad / m;
+      q_try = q;
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const int qi = chain_[static_cast<std::size_t>(k)].q_index;
+        q_try[qi] = std::clamp(q[qi] + dq[k], lower_[k], upper_[k]);
       }
-      // A stall (joint limit, local minimum) triggers a restart rather than
-      // burning the iteration budget.
-      stall = cost > 0.999 * prev_cost ? stall + 1 : 0;
-      if (stall > 10) break;
-      prev_cost = cost;
-      q += step(X_WT_goal, q, q_posture, options);
+      chain_fk_jacobian(q_try, &X_try, &J_try);
+      const Vector6d e_try = pose_error(X_try, X_WT_goal);
+      if (e_try.squaredNorm() < e.squaredNorm()) {
+        slow = e_try.squaredNorm() > 0.98 * e.squaredNorm() ? slow + 1 : 0;
+        q.swap(q_try);
+        J.swap(J_try);
+        e = e_try;
+        lambda = std::max(lambda * 0.3, 1e-9);
+        if (record(e, q)) break;
+      } else {
+        lambda *= 8.0;
+        ++slow;
+      }
+      // Stuck in a local minimum or against limits: restart elsewhere.
+      if (slow > 25 || lambda > 1e4) break;
+    }
+    if (best.position_error_m < options.position_tolerance_m &&
+        best.orientation_error_rad < options.orientation_tolerance_rad) {
+      break;
     }
   }
-  best.iterations = total_iterations;
+  best.converged = best.position_error_m < options.position_tolerance_m &&
+                   best.orientation_error_rad < options.orientation_tolerance_rad;
+  best.iterations = iterations;
   return best;
 }
 

@@ -15,7 +15,7 @@ struct IkOptions {
   double orientation_tolerance_rad = 1e-3;
   double max_step_rad = 0.3;    // per iteration, per joint (bounds the step at singularities)
   double posture_gain = 0.05;   // null-space pull towards the posture
-  int random_restarts = 4;      // seeded restarts when a solve stalls
+  int random_restarts = 12;     // seeded restarts when a solve stalls (first from the posture)
   std::uint64_t seed = 1;
 };
 
@@ -33,14 +33,16 @@ class IkSolver {
   IkSolver(const Kinematics& kinematics, int tip_link,
            const Eigen::Isometry3d& X_LT = Eigen::Isometry3d::Identity());
 
-  // Solves X_WT(q) = X_WT_goal starting at q_seed. `q_posture` (model.dof) is the
-  // null-space goal; pass q_seed if you have none.
+  // Solves X_WT(q) = X_WT_goal starting at q_seed (Levenberg-Marquardt with joint
+  // limits as an active set). If that stalls it restarts from `q_posture`, then from
+  // seeded random configurations. Joints outside the chain keep their q_seed values.
   [[nodiscard]] IkResult solve(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd& q_seed,
                                const Eigen::VectorXd& q_posture,
                                const IkOptions& options = {}) const;
 
-  // One DLS step towards X_WT_goal (for continuous tracking in the control loop):
-  // returns dq (model.dof) that respects limits and max_step_rad.
+  // One DLS step towards X_WT_goal for continuous tracking in the control loop, with
+  // a null-space pull towards `q_posture` (model.dof): returns dq (model.dof) that
+  // keeps q + dq inside the limits and |dq| within max_step_rad.
   [[nodiscard]] Eigen::VectorXd step(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd& q,
                                      const Eigen::VectorXd& q_posture,
                                      const IkOptions& options = {}) const;

@@ -56,16 +56,18 @@ void BM_IkSolvePandaFromHome(benchmark::State& state) {
   std::vector<Eigen::Isometry3d> goals;
   for (const auto& q : random_configurations(r, 256)) goals.push_back(ik.tip_pose(q));
   const Eigen::VectorXd home = r.home_q();
-  std::size_t i = 0;
+  // One solve per repetition, a new goal each time: the median aggregate is then the
+  // median solve time over the goals, not a mean dragged up by the slow tail.
+  static std::size_t next_goal = 0;
   int failures = 0;
   for (auto _ : state) {
-    const IkResult res = ik.solve(goals[i++ % goals.size()], home, home);
+    const IkResult res = ik.solve(goals[next_goal++ % goals.size()], home, home);
     failures += !res.converged;
     benchmark::DoNotOptimize(res.q.data());
   }
   state.counters["not_converged"] = failures;
 }
-BENCHMARK(BM_IkSolvePandaFromHome)->Iterations(256)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IkSolvePandaFromHome)->Iterations(1)->Repetitions(256)->ReportAggregatesOnly(true);
 
 void BM_IkTrackingStepPanda(benchmark::State& state) {
   // One DLS step as the control loop does every tick.
