@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# One entry point for the Quick start:
+#   tools/dev.sh app   [scstudio args...]  install what is missing, build, start the GUI
+#   tools/dev.sh test  [ctest args...]     install what is missing, build, run the whole test suite
+#   tools/dev.sh bench [benchmark args...] build in Release and run the benchmarks
+#   tools/dev.sh sanitize                  build with ASan+UBSan and run the test suite
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+mode=${1:-app}
+shift || true
+jobs=${SCS_JOBS:-$(nproc)}
+
+bash "$here/tools/setup-debian.sh"
+
+build() {  # build DIR [cmake args...]
+  local dir=$1
+  shift
+  cmake -S "$here" -B "$dir" -G Ninja "$@" >/dev/null
+  cmake --build "$dir" -j "$jobs"
+}
+
+case "$mode" in
+  app)
+    build "$here/build"
+    exec "$here/build/app/scstudio" "$@"
+    ;;
+  test)
+    build "$here/build"
+    cd "$here/build"
+    exec ctest --output-on-failure -j "$jobs" "$@"
+    ;;
+  bench)
+    build "$here/build-release" -DCMAKE_BUILD_TYPE=Release -DSCS_BUILD_GUI=OFF
+    exec "$here/build-release/tests/scstudio_bench" "$@"
+    ;;
+  sanitize)
+    build "$here/build-asan" -DCMAKE_BUILD_TYPE=Debug -DSCS_ASAN=ON -DSCS_UBSAN=ON
+    cd "$here/build-asan"
+    exec ctest --output-on-failure -j "$jobs" "$@"
+    ;;
+  *)
+    echo "usage: tools/dev.sh app|test|bench|sanitize [args...]" >&2
+    exit 2
+    ;;
+esac
