@@ -52,3 +52,8 @@ if(SCS_BUILD_BENCHMARKS)
     target_link_libraries(scstudio_bench PRIVATE scstudio_core scs_options benchmark::benchmark)
   endif()
 endif()
+
+# The desktop entry, AppStream metadata and icon are what launchers and software
+# centres show; a broken one is invisible to the developer and obvious to users.
+add_test(NAME packaging.validate COMMAND bash ${CMAKE_SOURCE_DIR}/packaging/validate.sh)
+set_tests_properties(packaging.validate PROPERTIES LABELS packaging)

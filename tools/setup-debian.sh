@@ -15,6 +15,8 @@ PACKAGES=(
   libglx-mesa0 fonts-dejavu-core
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
+  # packaging metadata validators
+  desktop-file-utils appstream librsvg2-bin
 )
 
 missing=()

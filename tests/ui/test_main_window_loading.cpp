@@ -6,6 +6,7 @@
 #include <QUrl>
 #include <filesystem>
 
+#include "core/robot/robot_registry.h"
 #include "support/test_paths.h"
 #include "ui/viewport_placeholder.h"
 #include "ui_test_support.h"
@@ -110,7 +111,7 @@ TEST_F(MainWindowLoading, MissingFileIsReported) {
 
 TEST_F(MainWindowLoading, ShippedPandaLoads) {
   const std::string panda = assets_dir() + "/robots/panda/panda.urdf";
-  if (!std::filesystem::exists(panda)) GTEST_SKIP() << "not shipped yet: " << panda;
+  ASSERT_TRUE(std::filesystem::exists(panda)) << panda;
   ui::MainWindow& w = make_window();
   ASSERT_TRUE(w.load_robot_file(q(panda)))
       << (errors_.empty() ? "" : errors_[0].text.toStdString());
@@ -118,6 +119,19 @@ TEST_F(MainWindowLoading, ShippedPandaLoads) {
   EXPECT_GE(w.robot()->dof, 7);
   EXPECT_TRUE(w.windowTitle().contains(q(w.robot()->name)));
   EXPECT_TRUE(w.log_text().contains(QStringLiteral("Loaded robot ") + q(w.robot()->name)));
+}
+
+TEST_F(MainWindowLoading, DefaultRobotIdLoadsThroughTheRegistry) {
+  const ui::GuiOptions defaults;
+  const RobotSpec* spec = RobotRegistry::builtin().find(defaults.robot);
+  if (spec == nullptr) {
+    GTEST_SKIP() << "no robots/" << defaults.robot << "/robot.yaml in " << scs::assets_dir();
+  }
+  ui::MainWindow& w = make_window(defaults);
+  ASSERT_TRUE(w.load_robot(q(defaults.robot)))
+      << (errors_.empty() ? "" : errors_[0].text.toStdString());
+  EXPECT_EQ(w.robot_file(), q(spec->urdf_path));
+  EXPECT_TRUE(w.log_text().contains(QStringLiteral("Loaded robot "))) << w.log_text().toStdString();
 }
 
 TEST_F(MainWindowLoading, RobotIdsResolveThroughTheRegistry) {
@@ -158,6 +172,35 @@ TEST_F(MainWindowLoading, BadPackagePathSpecIsLogged) {
   const QString log = w.log_text();
   EXPECT_TRUE(log.contains(QStringLiteral("warning"))) << log.toStdString();
   EXPECT_TRUE(log.contains(QStringLiteral("just_a_dir"))) << log.toStdString();
+  EXPECT_TRUE(errors_.empty());
+}
+
+TEST_F(MainWindowLoading, OpenRobotShortcutAsksForAFileAndRemembersItsFolder) {
+  ui::MainWindow& w = make_window();
+  w.show();
+  w.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&w));
+  const std::string path = write("chosen/arm.urdf", small_urdf("chosen_arm"));
+  QStringList asked_dirs;
+  QString answer = q(path);
+  w.set_file_chooser([&](const QString& caption, const QString& dir, const QString& filter) {
+    EXPECT_EQ(caption, QStringLiteral("Open Robot URDF"));
+    EXPECT_TRUE(filter.contains(QStringLiteral("*.urdf"))) << filter.toStdString();
+    asked_dirs << dir;
+    return answer;
+  });
+
+  QTest::keyClick(&w, Qt::Key_O, Qt::ControlModifier);
+  ASSERT_EQ(asked_dirs.size(), 1);
+  EXPECT_EQ(asked_dirs[0], q(scs::assets_dir() + "/robots")) << "first time: shipped robots";
+  ASSERT_NE(w.robot(), nullptr);
+  EXPECT_EQ(w.robot()->name, "chosen_arm");
+
+  answer.clear();  // cancelled: nothing changes, nothing is reported
+  QTest::keyClick(&w, Qt::Key_O, Qt::ControlModifier);
+  ASSERT_EQ(asked_dirs.size(), 2);
+  EXPECT_EQ(asked_dirs[1], q(dir_ + "/chosen")) << "then the folder of the last robot";
+  EXPECT_EQ(w.robot()->name, "chosen_arm");
   EXPECT_TRUE(errors_.empty());
 }
 

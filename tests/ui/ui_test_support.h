@@ -84,6 +84,11 @@ class UiTest : public ::testing::Test {
     w.set_error_reporter([this](const QString& title, const QString& text) {
       errors_.push_back({title, text});
     });
+    // A real file dialog would block the offscreen run; tests that want one install theirs.
+    w.set_file_chooser([](const QString& caption, const QString&, const QString&) {
+      ADD_FAILURE() << "unexpected file dialog: " << caption.toStdString();
+      return QString();
+    });
     return w;
   }
 
