@@ -1,7 +1,9 @@
 include(GoogleTest)
 
 # Test sources live next to their layer: tests/<layer>/*.cpp, one executable per layer.
-set(SCS_TEST_ENV "SCSTUDIO_ASSETS_DIR=${SCS_SOURCE_ASSETS_DIR};SCS_SHARED_DIR=${SCS_SHARED_DIR}")
+# Tests find assets/ and ../shared through compile definitions (SCS_SOURCE_ASSETS_DIR,
+# SCS_SHARED_DIR). CMake 3.25's gtest_discover_tests splits a multi-entry ENVIRONMENT
+# into separate properties, so each test gets at most one variable.
 
 file(GLOB SCS_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(scstudio_core_tests ${SCS_CORE_TEST_SOURCES} support/test_paths.cpp)
@@ -10,7 +12,7 @@ target_compile_definitions(scstudio_core_tests PRIVATE SCS_SHARED_DIR="${SCS_SHA
                                                        SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
 target_link_libraries(scstudio_core_tests PRIVATE scstudio_core scs_options GTest::gtest_main
                                                   GTest::gmock)
-gtest_discover_tests(scstudio_core_tests PROPERTIES LABELS core ENVIRONMENT "${SCS_TEST_ENV}"
+gtest_discover_tests(scstudio_core_tests PROPERTIES LABELS core
                      DISCOVERY_TIMEOUT 60)
 
 # Whole-pipeline tests that run the scstudio binary as a user would.
@@ -25,7 +27,7 @@ if(SCS_INTEGRATION_TEST_SOURCES)
                                                            GTest::gmock nlohmann_json::nlohmann_json)
   add_dependencies(scstudio_integration_tests scstudio)
   gtest_discover_tests(scstudio_integration_tests PROPERTIES LABELS integration
-                       ENVIRONMENT "${SCS_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+                       DISCOVERY_TIMEOUT 60)
 endif()
 
 if(SCS_BUILD_GUI)
@@ -37,7 +39,7 @@ if(SCS_BUILD_GUI)
                                                          SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
     target_link_libraries(scstudio_ui_tests PRIVATE scstudio_ui scs_options GTest::gtest_main Qt6::Test)
     gtest_discover_tests(scstudio_ui_tests PROPERTIES LABELS ui
-                         ENVIRONMENT "${SCS_TEST_ENV};QT_QPA_PLATFORM=offscreen" DISCOVERY_TIMEOUT 60
+                         ENVIRONMENT "QT_QPA_PLATFORM=offscreen" DISCOVERY_TIMEOUT 60
                          DISCOVERY_MODE PRE_TEST)
   endif()
 endif()
