@@ -2,6 +2,7 @@
 // and the Jacobian is the derivative of forward kinematics.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
 
 #include "core/robot/kinematics.h"
@@ -114,6 +115,61 @@ TEST(Kinematics, ManipulabilityVanishesAtStretchedSingularity) {
   const double w_straight = Kinematics::manipulability(kin.jacobian(q_straight, r.flange_link));
   EXPECT_GT(w_home, 1e-4);
   EXPECT_LT(w_straight, 1e-9);
+}
+
+}  // namespace
+}  // namespace scs
+
+namespace scs {
+namespace {
+
+// Kinova Gen2 7-DoF spherical wrist, classic DH from Kinova's user guide:
+// T_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i), a_i = 0.
+Eigen::Isometry3d kinova_dh_flange(const Eigen::VectorXd& q_arm) {
+  constexpr double D1 = 0.2755, D2 = 0.2050, D3 = 0.2050, D4 = 0.2073, D5 = 0.1038, D6 = 0.1038,
+                   D7 = 0.1600, e2 = 0.0098;
+  const double alpha[7] = {M_PI / 2, M_PI / 2, M_PI / 2, M_PI / 2, M_PI / 2, M_PI / 2, M_PI};
+  const double d[7] = {-D1, 0.0, -(D2 + D3), -e2, -(D4 + D5), 0.0, -(D6 + D7)};
+  // Actuator angles (the URDF's q, as in kinova-ros) to DH angles.
+  const double theta[7] = {q_arm[0], -q_arm[1], q_arm[2] + M_PI, q_arm[3], q_arm[4], q_arm[5], q_arm[6]};
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();  // DH base frame: z down
+  for (int i = 0; i < 7; ++i) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.rotate(Eigen::AngleAxisd(theta[i], Eigen::Vector3d::UnitZ()));
+    T.translate(Eigen::Vector3d(0.0, 0.0, d[i]));
+    T.rotate(Eigen::AngleAxisd(alpha[i], Eigen::Vector3d::UnitX()));
+    X = X * T;
+  }
+  return X;
+}
+
+TEST(Kinematics, ProjectJacoMatchesKinovaPublishedDhTable) {
+  const Robot r = load_builtin("jaco");
+  ASSERT_GE(r.flange_link, 0);
+  const Kinematics kin(r.model);
+  const auto arm = r.arm_q_indices();
+  std::mt19937_64 rng(99);
+  std::optional<Eigen::Matrix3d> R_offset;  // tool frame vs DH frame 7: must be constant
+  double worst_p = 0.0, worst_r = 0.0;
+  for (int n = 0; n < 1000; ++n) {
+    const Eigen::VectorXd q = random_q(r.model, rng);
+    Eigen::VectorXd q_arm(7);
+    for (int k = 0; k < 7; ++k) q_arm[k] = q[arm[static_cast<std::size_t>(k)]];
+    const Eigen::Isometry3d X_dh = kinova_dh_flange(q_arm);
+    const Eigen::Isometry3d X_urdf = kin.link_pose(q, r.flange_link);
+    worst_p = std::max(worst_p, (X_dh.translation() - X_urdf.translation()).norm());
+    const Eigen::Matrix3d R = X_dh.linear().transpose() * X_urdf.linear();
+    if (!R_offset) R_offset = R;
+    worst_r = std::max(worst_r, Eigen::AngleAxisd(R_offset->transpose() * R).angle());
+  }
+  EXPECT_LT(worst_p, 1e-9);
+  EXPECT_LT(worst_r, 1e-9);
+  // The constant offset is a quarter turn about the tool axis.
+  ASSERT_TRUE(R_offset.has_value());
+  const Eigen::AngleAxisd offset(*R_offset);
+  EXPECT_NEAR(offset.angle(), M_PI / 2, 1e-9);
+  EXPECT_NEAR(std::abs(offset.axis().z()), 1.0, 1e-9);
 }
 
 }  // namespace
