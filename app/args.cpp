@@ -5,7 +5,8 @@
 
 namespace scs::app {
 
-Args::Args(std::vector<std::string> argv, std::set<std::string> with_value, std::set<std::string> switches) {
+Args::Args(std::vector<std::string> argv, std::set<std::string> with_value,
+           std::set<std::string> switches) {
   for (std::size_t i = 0; i < argv.size(); ++i) {
     std::string a = argv[i];
     if (a.rfind("--", 0) != 0 || a == "--") {
@@ -39,7 +40,9 @@ Args::Args(std::vector<std::string> argv, std::set<std::string> with_value, std:
   }
 }
 
-bool Args::has(const std::string& flag) const { return switches_seen_.count(flag) || values_.count(flag); }
+bool Args::has(const std::string& flag) const {
+  return switches_seen_.count(flag) || values_.count(flag);
+}
 
 std::optional<std::string> Args::value(const std::string& flag) const {
   auto [b, e] = values_.equal_range(flag);

@@ -12,7 +12,8 @@ namespace scs::app {
 class Args {
  public:
   // `with_value` flags take the next argument (or --flag=value); `switches` take none.
-  Args(std::vector<std::string> argv, std::set<std::string> with_value, std::set<std::string> switches);
+  Args(std::vector<std::string> argv, std::set<std::string> with_value,
+       std::set<std::string> switches);
 
   [[nodiscard]] bool ok() const { return error_.empty(); }
   [[nodiscard]] const std::string& error() const { return error_; }

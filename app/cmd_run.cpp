@@ -33,7 +33,8 @@ Expected<Scene> resolve_scene(const std::string& name_or_path) {
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-  Args args(argv, {"--robot", "--scene", "--steps", "--seed", "--package-path", "--ee"}, {"--json", "--help"});
+  Args args(argv, {"--robot", "--scene", "--steps", "--seed", "--package-path", "--ee"},
+            {"--json", "--help"});
   if (args.has("--help")) {
     std::cout << kUsage;
     return kExitOk;
@@ -41,7 +42,8 @@ int cmd_run(const std::vector<std::string>& argv) {
   const long long steps = args.integer("--steps", 1000);
   const long long seed = args.integer("--seed", 1);
   if (!args.ok() || !args.positionals().empty()) {
-    std::cerr << "scstudio run: " << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
+    std::cerr << "scstudio run: "
+              << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
               << "\n"
               << kUsage;
     return kExitBadInput;
@@ -59,7 +61,8 @@ int cmd_run(const std::vector<std::string>& argv) {
       return kExitBadInput;
     }
   }
-  auto robot = resolve_robot(args.value("--robot").value_or("panda"), urdf_options, args.value("--ee").value_or(""));
+  auto robot = resolve_robot(args.value("--robot").value_or("panda"), urdf_options,
+                             args.value("--ee").value_or(""));
   if (!robot) {
     std::cerr << "error: " << robot.error().str() << "\n";
     return kExitBadInput;
@@ -89,9 +92,11 @@ int cmd_run(const std::vector<std::string>& argv) {
   for (long long i = 0; i < steps; ++i) {
     last = loop.tick(idle);
     for (const SimEvent& e : last.events) restored += e.kind == SimEvent::Kind::kStateRestored;
-    max_drift_m = std::max(max_drift_m, (last.X_WT.translation() - X_WT_start.translation()).norm());
+    max_drift_m =
+        std::max(max_drift_m, (last.X_WT.translation() - X_WT_start.translation()).norm());
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double sim_s = loop.sim().time_s();
   const double rtf = wall_s > 0.0 ? sim_s / wall_s : 0.0;
   const RobotModel& m = loop.model();
@@ -110,7 +115,8 @@ int cmd_run(const std::vector<std::string>& argv) {
     nlohmann::json joints = nlohmann::json::array();
     for (int ji : m.movable_joints()) {
       const Joint& jt = m.joints[static_cast<std::size_t>(ji)];
-      joints.push_back({{"name", jt.name}, {"q", q[jt.q_index]}, {"qd", loop.sim().qd()[jt.q_index]}});
+      joints.push_back(
+          {{"name", jt.name}, {"q", q[jt.q_index]}, {"qd", loop.sim().qd()[jt.q_index]}});
     }
     j["joints"] = joints;
     j["end_effector"] = {{"link", robot->spec.tcp_link}, {"pose", pose_json(X_WT)}};
@@ -120,8 +126,10 @@ int cmd_run(const std::vector<std::string>& argv) {
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::cout << "robot: " << robot->spec.id << "  scene: " << scene->name << "  seed: " << seed << "\n"
-            << "steps: " << steps << "  sim time: " << sim_s << " s  wall time: " << wall_s << " s\n"
+  std::cout << "robot: " << robot->spec.id << "  scene: " << scene->name << "  seed: " << seed
+            << "\n"
+            << "steps: " << steps << "  sim time: " << sim_s << " s  wall time: " << wall_s
+            << " s\n"
             << "real_time_factor: " << rtf << "\n"
             << "final joint state:\n";
   for (int ji : m.movable_joints()) {

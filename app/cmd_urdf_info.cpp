@@ -33,8 +33,8 @@ std::string pose_text(const Eigen::Isometry3d& X) {
   const Eigen::Vector3d p = X.translation();
   const Eigen::Vector3d rpy = rpy_of(X.linear());
   char buf[160];
-  std::snprintf(buf, sizeof buf, "xyz [%.6f, %.6f, %.6f] m  rpy [%.6f, %.6f, %.6f] rad", p.x(), p.y(), p.z(),
-                rpy.x(), rpy.y(), rpy.z());
+  std::snprintf(buf, sizeof buf, "xyz [%.6f, %.6f, %.6f] m  rpy [%.6f, %.6f, %.6f] rad", p.x(),
+                p.y(), p.z(), rpy.x(), rpy.y(), rpy.z());
   return buf;
 }
 
@@ -45,7 +45,8 @@ int cmd_urdf_info(const std::vector<std::string>& argv) {
     return kExitOk;
   }
   if (!args.ok() || args.positionals().size() != 1) {
-    std::cerr << "scstudio urdf-info: " << (args.ok() ? "expected exactly one FILE" : args.error()) << "\n"
+    std::cerr << "scstudio urdf-info: " << (args.ok() ? "expected exactly one FILE" : args.error())
+              << "\n"
               << kUsage;
     return kExitBadInput;
   }
@@ -98,8 +99,8 @@ int cmd_urdf_info(const std::vector<std::string>& argv) {
   }
   std::cout << "robot: " << m.name << "\n"
             << "file: " << m.source_file << "\n"
-            << "dof: " << m.dof << " (" << counts[static_cast<int>(JointType::kRevolute)] << " revolute, "
-            << counts[static_cast<int>(JointType::kContinuous)] << " continuous, "
+            << "dof: " << m.dof << " (" << counts[static_cast<int>(JointType::kRevolute)]
+            << " revolute, " << counts[static_cast<int>(JointType::kContinuous)] << " continuous, "
             << counts[static_cast<int>(JointType::kPrismatic)] << " prismatic; "
             << counts[static_cast<int>(JointType::kFixed)] << " fixed joints)\n"
             << "joints:\n";
@@ -108,19 +109,21 @@ int cmd_urdf_info(const std::vector<std::string>& argv) {
     const char* unit = jt.type == JointType::kPrismatic ? "m" : "rad";
     char buf[256];
     if (jt.type == JointType::kContinuous) {
-      std::snprintf(buf, sizeof buf, "  %-28s %-10s unlimited  velocity %.4g %s/s  effort %.4g\n", jt.name.c_str(),
-                    to_string(jt.type), jt.velocity_limit, unit, jt.effort_limit);
+      std::snprintf(buf, sizeof buf, "  %-28s %-10s unlimited  velocity %.4g %s/s  effort %.4g\n",
+                    jt.name.c_str(), to_string(jt.type), jt.velocity_limit, unit, jt.effort_limit);
     } else {
-      std::snprintf(buf, sizeof buf, "  %-28s %-10s [%.4f, %.4f] %s  velocity %.4g %s/s  effort %.4g\n",
-                    jt.name.c_str(), to_string(jt.type), jt.lower, jt.upper, unit, jt.velocity_limit, unit,
-                    jt.effort_limit);
+      std::snprintf(buf, sizeof buf,
+                    "  %-28s %-10s [%.4f, %.4f] %s  velocity %.4g %s/s  effort %.4g\n",
+                    jt.name.c_str(), to_string(jt.type), jt.lower, jt.upper, unit,
+                    jt.velocity_limit, unit, jt.effort_limit);
     }
     std::cout << buf;
   }
   std::cout << "links (" << m.links.size() << "):";
   for (std::size_t i = 0; i < m.links.size(); ++i) std::cout << (i ? ", " : " ") << m.links[i].name;
   std::cout << "\nend-effector: " << ee << "\n"
-            << "end-effector pose at q = 0 (in " << m.links[0].name << "): " << pose_text(X_BE) << "\n";
+            << "end-effector pose at q = 0 (in " << m.links[0].name << "): " << pose_text(X_BE)
+            << "\n";
   for (const auto& w : m.warnings) std::cout << "warning: " << w << "\n";
   return kExitOk;
 }

@@ -21,8 +21,8 @@ struct Diagnostic {
 template <typename T>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : v_(std::move(value)) {}                // NOLINT: implicit by design
-  Expected(Diagnostic error) : v_(std::move(error)) {}       // NOLINT
+  Expected(T value) : v_(std::move(value)) {}           // NOLINT: implicit by design
+  Expected(Diagnostic error) : v_(std::move(error)) {}  // NOLINT
   [[nodiscard]] bool ok() const { return v_.index() == 0; }
   explicit operator bool() const { return ok(); }
   T& value() & { return std::get<0>(v_); }

@@ -13,7 +13,8 @@ namespace {
 constexpr int kMaxChainDof = 16;
 using ChainJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxChainDof>;
 using ChainVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxChainDof, 1>;
-using ChainMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxChainDof, kMaxChainDof>;
+using ChainMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxChainDof, kMaxChainDof>;
 
 // Error clamp (Buss & Kim): far targets are approached in bounded steps, which keeps
 // the linearisation valid and the DLS step well-conditioned.
@@ -97,8 +98,10 @@ Eigen::VectorXd IkSolver::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
   chain_fk_jacobian(q, &X_WT, &J);
   Vector6d e = pose_error(X_WT, X_WT_goal);
-  if (const double ep = e.head<3>().norm(); ep > kMaxLinearError_m) e.head<3>() *= kMaxLinearError_m / ep;
-  if (const double er = e.tail<3>().norm(); er > kMaxAngularError_rad) e.tail<3>() *= kMaxAngularError_rad / er;
+  if (const double ep = e.head<3>().norm(); ep > kMaxLinearError_m)
+    e.head<3>() *= kMaxLinearError_m / ep;
+  if (const double er = e.tail<3>().norm(); er > kMaxAngularError_rad)
+    e.tail<3>() *= kMaxAngularError_rad / er;
 
   const double lambda = 0.5 * e.squaredNorm() + kDampingBias;
   ChainMatrix H = J.transpose() * J;
@@ -117,7 +120,8 @@ Eigen::VectorXd IkSolver::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::
     dq += dpost - ldlt.solve(J.transpose() * (J * dpost));
   }
   // Bounded step: scale the whole step (keeps its direction) if a joint moves too far.
-  if (const double m = dq.cwiseAbs().maxCoeff(); m > options.max_step_rad) dq *= options.max_step_rad / m;
+  if (const double m = dq.cwiseAbs().maxCoeff(); m > options.max_step_rad)
+    dq *= options.max_step_rad / m;
 
   Eigen::VectorXd out = Eigen::VectorXd::Zero(q.size());
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -165,7 +169,8 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& X_WT_goal, const Eigen::Vector
       for (Eigen::Index k = 0; k < n; ++k) {
         const double lo = std::isfinite(lower_[k]) ? lower_[k] : -M_PI;
         const double hi = std::isfinite(upper_[k]) ? upper_[k] : M_PI;
-        q[chain_[static_cast<std::size_t>(k)].q_index] = std::uniform_real_distribution<double>(lo, hi)(rng);
+        q[chain_[static_cast<std::size_t>(k)].q_index] =
+            std::uniform_real_distribution<double>(lo, hi)(rng);
       }
     }
     chain_fk_jacobian(q, &X_WT, &J);
@@ -179,8 +184,10 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& X_WT_goal, const Eigen::Vector
     for (int it = 0; it < options.max_iterations; ++it) {
       ++iterations;
       Vector6d e_step = e;
-      if (const double ep = e_step.head<3>().norm(); ep > kMaxLinearError_m) e_step.head<3>() *= kMaxLinearError_m / ep;
-      if (const double er = e_step.tail<3>().norm(); er > kMaxAngularError_rad) e_step.tail<3>() *= kMaxAngularError_rad / er;
+      if (const double ep = e_step.head<3>().norm(); ep > kMaxLinearError_m)
+        e_step.head<3>() *= kMaxLinearError_m / ep;
+      if (const double er = e_step.tail<3>().norm(); er > kMaxAngularError_rad)
+        e_step.tail<3>() *= kMaxAngularError_rad / er;
       ChainMatrix H = J.transpose() * J;
       H.diagonal().array() += lambda + kDampingBias;
       ChainVector g = J.transpose() * e_step;
@@ -199,7 +206,8 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& X_WT_goal, const Eigen::Vector
         }
       }
       if (clamped) dq = H.ldlt().solve(g);
-      if (const double m = dq.cwiseAbs().maxCoeff(); m > options.max_step_rad) dq *= options.max_step_rad / m;
+      if (const double m = dq.cwiseAbs().maxCoeff(); m > options.max_step_rad)
+        dq *= options.max_step_rad / m;
       q_try = q;
       for (Eigen::Index k = 0; k < n; ++k) {
         const int qi = chain_[static_cast<std::size_t>(k)].q_index;

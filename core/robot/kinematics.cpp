@@ -73,7 +73,8 @@ void Kinematics::jacobian(const std::vector<Eigen::Isometry3d>& X_WL, int link,
   }
 }
 
-Matrix6Xd Kinematics::jacobian(const Eigen::VectorXd& q, int link, const Eigen::Vector3d& p_LQ) const {
+Matrix6Xd Kinematics::jacobian(const Eigen::VectorXd& q, int link,
+                               const Eigen::Vector3d& p_LQ) const {
   std::vector<Eigen::Isometry3d> X_WL;
   forward(q, &X_WL);
   Matrix6Xd J;

@@ -28,8 +28,8 @@ class Kinematics {
 
   // 6 x dof geometric Jacobian of the point Q fixed in `link` (p_LQ in link frame),
   // given frames from forward(). Columns of joints not on the path are zero.
-  void jacobian(const std::vector<Eigen::Isometry3d>& X_WL, int link,
-                const Eigen::Vector3d& p_LQ, Matrix6Xd* J_WQ) const;
+  void jacobian(const std::vector<Eigen::Isometry3d>& X_WL, int link, const Eigen::Vector3d& p_LQ,
+                Matrix6Xd* J_WQ) const;
   [[nodiscard]] Matrix6Xd jacobian(const Eigen::VectorXd& q, int link,
                                    const Eigen::Vector3d& p_LQ = Eigen::Vector3d::Zero()) const;
 

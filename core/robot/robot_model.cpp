@@ -35,7 +35,8 @@ int RobotModel::joint_index(const std::string& joint_name) const {
 std::vector<int> RobotModel::movable_joints() const {
   std::vector<int> out(static_cast<std::size_t>(dof), -1);
   for (std::size_t i = 0; i < joints.size(); ++i) {
-    if (joints[i].q_index >= 0) out[static_cast<std::size_t>(joints[i].q_index)] = static_cast<int>(i);
+    if (joints[i].q_index >= 0)
+      out[static_cast<std::size_t>(joints[i].q_index)] = static_cast<int>(i);
   }
   return out;
 }

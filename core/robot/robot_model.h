@@ -24,10 +24,10 @@ struct Geometry {
   enum class Type { kBox, kCylinder, kSphere, kMesh };
   Type type = Type::kBox;
   Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();  // full extents
-  double radius_m = 0.0;                                  // cylinder, sphere
-  double length_m = 0.0;                                  // cylinder, along z
-  std::string mesh_uri;                                   // as written in the URDF
-  std::string mesh_path;                                  // resolved absolute path
+  double radius_m = 0.0;                                 // cylinder, sphere
+  double length_m = 0.0;                                 // cylinder, along z
+  std::string mesh_uri;                                  // as written in the URDF
+  std::string mesh_path;                                 // resolved absolute path
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
   Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  // geometry in link frame
   Material material;                                       // visuals only
@@ -36,7 +36,7 @@ struct Geometry {
 struct Inertial {
   double mass_kg = 0.0;
   Eigen::Isometry3d X_LC = Eigen::Isometry3d::Identity();  // COM frame in link frame
-  Eigen::Matrix3d I_C = Eigen::Matrix3d::Zero();            // about COM, in frame C
+  Eigen::Matrix3d I_C = Eigen::Matrix3d::Zero();           // about COM, in frame C
 };
 
 struct Link {
@@ -54,7 +54,7 @@ struct Joint {
   int child_link = -1;
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  // joint frame in parent link
   Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();       // unit, in joint frame
-  double lower = 0.0;  // rad or m; +-inf for continuous
+  double lower = 0.0;                                      // rad or m; +-inf for continuous
   double upper = 0.0;
   double velocity_limit = 0.0;  // rad/s or m/s; 0 = unspecified
   double effort_limit = 0.0;    // Nm or N
@@ -64,9 +64,9 @@ struct Joint {
 struct RobotModel {
   std::string name;
   std::string source_file;
-  std::vector<Link> links;    // parents before children; links[0] is the root
-  std::vector<Joint> joints;  // joints[links[i].parent_joint].child_link == i
-  int dof = 0;                // number of movable joints = size of q
+  std::vector<Link> links;            // parents before children; links[0] is the root
+  std::vector<Joint> joints;          // joints[links[i].parent_joint].child_link == i
+  int dof = 0;                        // number of movable joints = size of q
   std::vector<std::string> warnings;  // non-fatal findings of the loader (urdfdom's included)
 
   [[nodiscard]] int link_index(const std::string& link_name) const;    // -1 if absent

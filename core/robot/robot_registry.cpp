@@ -14,14 +14,15 @@ namespace {
 Diagnostic at(const std::string& file, const YAML::Mark& mark, const std::string& message,
               const std::string& key) {
   // yaml-cpp marks are 0-based; -1 when unknown.
-  return Diagnostic{file, mark.line >= 0 ? mark.line + 1 : 0, mark.column >= 0 ? mark.column + 1 : 0,
-                    message, key};
+  return Diagnostic{file, mark.line >= 0 ? mark.line + 1 : 0,
+                    mark.column >= 0 ? mark.column + 1 : 0, message, key};
 }
 
 struct SpecReader {
   const std::string& file;
 
-  Expected<std::string> str(const YAML::Node& map, const std::string& key, bool required = true) const {
+  Expected<std::string> str(const YAML::Node& map, const std::string& key,
+                            bool required = true) const {
     const YAML::Node n = map[key];
     if (!n) {
       if (!required) return std::string();
@@ -35,14 +36,17 @@ struct SpecReader {
                                         std::size_t expected) const {
     if (!n.IsSequence()) return at(file, n.Mark(), "expected a list of numbers", key);
     if (expected != 0 && n.size() != expected) {
-      return at(file, n.Mark(), "expected " + std::to_string(expected) + " numbers, got " + std::to_string(n.size()),
-                key);
+      return at(
+          file, n.Mark(),
+          "expected " + std::to_string(expected) + " numbers, got " + std::to_string(n.size()),
+          key);
     }
     std::vector<double> out;
     for (std::size_t i = 0; i < n.size(); ++i) {
       double v = 0.0;
       if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v) || !std::isfinite(v)) {
-        return at(file, n[i].Mark(), "bad number '" + (n[i].IsScalar() ? n[i].Scalar() : std::string("?")) + "'",
+        return at(file, n[i].Mark(),
+                  "bad number '" + (n[i].IsScalar() ? n[i].Scalar() : std::string("?")) + "'",
                   key + "[" + std::to_string(i) + "]");
       }
       out.push_back(v);
@@ -55,7 +59,8 @@ struct SpecReader {
     if (!n) return at(file, map.Mark(), "missing key '" + key + "'", key);
     double v = 0.0;
     if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
-      return at(file, n.Mark(), "bad number '" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "'", key);
+      return at(file, n.Mark(),
+                "bad number '" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "'", key);
     }
     return v;
   }
@@ -82,8 +87,8 @@ struct SpecReader {
   }
 };
 
-#define SCS_TRY(var, expr)            \
-  auto var##_r = (expr);              \
+#define SCS_TRY(var, expr)              \
+  auto var##_r = (expr);                \
   if (!var##_r) return var##_r.error(); \
   auto var = std::move(var##_r.value())
 
@@ -123,13 +128,15 @@ Expected<RobotSpec> load_robot_spec(const std::string& yaml_path) {
   spec.arm_joints = arm;
   if (const YAML::Node home = root["home"]) {
     SCS_TRY(h, r.numbers(home, "home", arm.size()));
-    spec.home_arm = Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
+    spec.home_arm =
+        Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
   } else {
     spec.home_arm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm.size()));
   }
   if (const YAML::Node g = root["gripper"]) {
     if (!g.IsMap()) return at(yaml_path, g.Mark(), "expected a mapping", "gripper");
-    if (auto d = r.unknown_keys(g, {"joints", "open", "closed", "finger_links"}, "gripper.")) return *d;
+    if (auto d = r.unknown_keys(g, {"joints", "open", "closed", "finger_links"}, "gripper."))
+      return *d;
     SCS_TRY(joints, r.strings(g, "joints"));
     SCS_TRY(open, r.number(g, "open"));
     SCS_TRY(closed, r.number(g, "closed"));
@@ -137,7 +144,8 @@ Expected<RobotSpec> load_robot_spec(const std::string& yaml_path) {
     spec.gripper = GripperSpec{joints, open, closed, fingers};
   }
   if (const YAML::Node bp = root["base_pose"]) {
-    if (!bp.IsMap()) return at(yaml_path, bp.Mark(), "expected a mapping with xyz and rpy", "base_pose");
+    if (!bp.IsMap())
+      return at(yaml_path, bp.Mark(), "expected a mapping with xyz and rpy", "base_pose");
     if (auto d = r.unknown_keys(bp, {"xyz", "rpy"}, "base_pose.")) return *d;
     Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
     if (bp["xyz"]) {
@@ -209,7 +217,8 @@ namespace {
 
 std::string link_list(const RobotModel& model) {
   std::string out;
-  for (std::size_t i = 0; i < model.links.size() && i < 12; ++i) out += (i ? ", " : "") + model.links[i].name;
+  for (std::size_t i = 0; i < model.links.size() && i < 12; ++i)
+    out += (i ? ", " : "") + model.links[i].name;
   if (model.links.size() > 12) out += ", ...";
   return out;
 }
@@ -222,7 +231,8 @@ int common_branch_link(const RobotModel& model) {
   for (std::size_t i = 0; i < model.links.size(); ++i) {
     if (children[i] != 0) continue;
     std::vector<int> links{0};
-    for (int ji : model.path_to_link(static_cast<int>(i))) links.push_back(model.joints[static_cast<std::size_t>(ji)].child_link);
+    for (int ji : model.path_to_link(static_cast<int>(i)))
+      links.push_back(model.joints[static_cast<std::size_t>(ji)].child_link);
     leaf_paths.push_back(std::move(links));
   }
   int common = 0;
@@ -243,7 +253,8 @@ int common_branch_link(const RobotModel& model) {
 Eigen::VectorXd Robot::home_q() const {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.dof);
   const auto arm = arm_q_indices();
-  for (std::size_t k = 0; k < arm.size() && static_cast<Eigen::Index>(k) < spec.home_arm.size(); ++k) {
+  for (std::size_t k = 0; k < arm.size() && static_cast<Eigen::Index>(k) < spec.home_arm.size();
+       ++k) {
     q[arm[k]] = spec.home_arm[static_cast<Eigen::Index>(k)];
   }
   for (int qi : gripper_q_indices()) q[qi] = spec.gripper.open_position;
@@ -252,13 +263,15 @@ Eigen::VectorXd Robot::home_q() const {
 
 std::vector<int> Robot::arm_q_indices() const {
   std::vector<int> out;
-  for (const auto& name : spec.arm_joints) out.push_back(model.joints[static_cast<std::size_t>(model.joint_index(name))].q_index);
+  for (const auto& name : spec.arm_joints)
+    out.push_back(model.joints[static_cast<std::size_t>(model.joint_index(name))].q_index);
   return out;
 }
 
 std::vector<int> Robot::gripper_q_indices() const {
   std::vector<int> out;
-  for (const auto& name : spec.gripper.joints) out.push_back(model.joints[static_cast<std::size_t>(model.joint_index(name))].q_index);
+  for (const auto& name : spec.gripper.joints)
+    out.push_back(model.joints[static_cast<std::size_t>(model.joint_index(name))].q_index);
   return out;
 }
 
@@ -268,10 +281,12 @@ Expected<Robot> load_robot(const RobotSpec& spec, const UrdfLoadOptions& options
   Robot robot{spec, std::move(model.value()), -1, -1};
   const RobotModel& m = robot.model;
   const std::string& file = spec.urdf_path;
-  auto need_link = [&](const std::string& name, const std::string& key) -> std::optional<Diagnostic> {
+  auto need_link = [&](const std::string& name,
+                       const std::string& key) -> std::optional<Diagnostic> {
     if (m.link_index(name) >= 0) return std::nullopt;
     return Diagnostic{file, 0, 0,
-                      key + " link '" + name + "' not found in robot '" + m.name + "' (links: " + link_list(m) + ")",
+                      key + " link '" + name + "' not found in robot '" + m.name +
+                          "' (links: " + link_list(m) + ")",
                       key};
   };
   if (auto d = need_link(spec.base_link, "base_link")) return *d;
@@ -288,17 +303,24 @@ Expected<Robot> load_robot(const RobotSpec& spec, const UrdfLoadOptions& options
     if (m.links[static_cast<std::size_t>(j.child_link)].name == spec.base_link) below_base = true;
   }
   if (!below_base) {
-    return Diagnostic{file, 0, 0, "no kinematic chain from base_link '" + spec.base_link + "' to flange_link '" + spec.flange_link + "'", "flange_link"};
+    return Diagnostic{file, 0, 0,
+                      "no kinematic chain from base_link '" + spec.base_link +
+                          "' to flange_link '" + spec.flange_link + "'",
+                      "flange_link"};
   }
   if (chain != spec.arm_joints) {
     std::string got;
     for (const auto& c : chain) got += (got.empty() ? "" : ", ") + c;
-    return Diagnostic{file, 0, 0, "arm_joints do not match the chain to '" + spec.flange_link + "' in the URDF: [" + got + "]", "arm_joints"};
+    return Diagnostic{file, 0, 0,
+                      "arm_joints do not match the chain to '" + spec.flange_link +
+                          "' in the URDF: [" + got + "]",
+                      "arm_joints"};
   }
   for (const auto& g : spec.gripper.joints) {
     const int ji = m.joint_index(g);
     if (ji < 0 || !is_movable(m.joints[static_cast<std::size_t>(ji)].type)) {
-      return Diagnostic{file, 0, 0, "gripper joint '" + g + "' is not a movable joint of the robot", "gripper.joints"};
+      return Diagnostic{file, 0, 0, "gripper joint '" + g + "' is not a movable joint of the robot",
+                        "gripper.joints"};
     }
   }
   for (const auto& f : spec.gripper.finger_links) {
@@ -317,7 +339,8 @@ Expected<Robot> load_robot_from_urdf(const std::string& urdf_path, const UrdfLoa
     ee = m.link_index(ee_link);
     if (ee < 0) {
       return Diagnostic{urdf_path, 0, 0,
-                        "end-effector link '" + ee_link + "' not found in robot '" + m.name + "' (links: " + link_list(m) + ")",
+                        "end-effector link '" + ee_link + "' not found in robot '" + m.name +
+                            "' (links: " + link_list(m) + ")",
                         "--ee"};
     }
   }
@@ -346,7 +369,8 @@ Expected<Robot> load_robot_from_urdf(const std::string& urdf_path, const UrdfLoa
   spec.home_arm.resize(static_cast<Eigen::Index>(spec.arm_joints.size()));
   for (std::size_t k = 0; k < spec.arm_joints.size(); ++k) {
     const Joint& j = m.joints[static_cast<std::size_t>(m.joint_index(spec.arm_joints[k]))];
-    spec.home_arm[static_cast<Eigen::Index>(k)] = (j.lower <= 0.0 && 0.0 <= j.upper) ? 0.0 : 0.5 * (j.lower + j.upper);
+    spec.home_arm[static_cast<Eigen::Index>(k)] =
+        (j.lower <= 0.0 && 0.0 <= j.upper) ? 0.0 : 0.5 * (j.lower + j.upper);
   }
   Robot robot{spec, std::move(model.value()), ee, ee};
   return robot;
@@ -356,10 +380,12 @@ Expected<Robot> resolve_robot(const std::string& id_or_path, const UrdfLoadOptio
                               const std::string& ee_link) {
   std::error_code ec;
   if (!fs::exists(id_or_path, ec)) {
-    if (const RobotSpec* spec = RobotRegistry::builtin().find(id_or_path)) return load_robot(*spec, options);
+    if (const RobotSpec* spec = RobotRegistry::builtin().find(id_or_path))
+      return load_robot(*spec, options);
     std::string ids;
     for (const auto& r : RobotRegistry::builtin().robots()) ids += (ids.empty() ? "" : ", ") + r.id;
-    return Diagnostic{id_or_path, 0, 0, "neither a URDF file nor a known robot (known: " + ids + ")", "--robot"};
+    return Diagnostic{id_or_path, 0, 0,
+                      "neither a URDF file nor a known robot (known: " + ids + ")", "--robot"};
   }
   return load_robot_from_urdf(id_or_path, options, ee_link);
 }

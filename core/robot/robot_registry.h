@@ -23,8 +23,8 @@ struct RobotSpec {
   std::string display_name;  // "Franka Emika Panda"
   std::string urdf_path;     // absolute
   std::string base_link;
-  std::string flange_link;  // end of the arm chain (IK target frame)
-  std::string tcp_link;     // tool centre point, may equal flange_link
+  std::string flange_link;              // end of the arm chain (IK target frame)
+  std::string tcp_link;                 // tool centre point, may equal flange_link
   std::vector<std::string> arm_joints;  // base -> flange, movable only
   GripperSpec gripper;
   Eigen::VectorXd home_arm;  // posture for arm_joints, also the IK null-space goal
@@ -47,7 +47,8 @@ struct Robot {
 
 // Loads the spec's URDF and checks that its links and joints exist and that the
 // arm joints form the chain base -> flange.
-[[nodiscard]] Expected<Robot> load_robot(const RobotSpec& spec, const UrdfLoadOptions& options = {});
+[[nodiscard]] Expected<Robot> load_robot(const RobotSpec& spec,
+                                         const UrdfLoadOptions& options = {});
 // A URDF without robot.yaml: the flange is `ee_link`, or if empty the deepest link
 // common to all branches (e.g. panda_hand); the arm is the movable joints up to it
 // and any other movable joints form the gripper.

@@ -114,7 +114,8 @@ bool parse_number_list(const char* text, std::size_t expected, std::string* bad_
 
 std::string element_path(const tinyxml2::XMLElement* e) {
   std::vector<std::string> parts;
-  for (const tinyxml2::XMLElement* p = e; p != nullptr; p = p->Parent() ? p->Parent()->ToElement() : nullptr) {
+  for (const tinyxml2::XMLElement* p = e; p != nullptr;
+       p = p->Parent() ? p->Parent()->ToElement() : nullptr) {
     std::string part = p->Name();
     if (part == "robot") break;
     if (const char* name = p->Attribute("name"); name && (part == "link" || part == "joint")) {
@@ -131,24 +132,28 @@ std::string element_path(const tinyxml2::XMLElement* e) {
 }
 
 // Attribute -> number of values expected (0 = any count >= 1).
-const std::unordered_map<std::string, std::unordered_map<std::string, std::size_t>>& numeric_attributes() {
-  static const std::unordered_map<std::string, std::unordered_map<std::string, std::size_t>> table = {
-      {"origin", {{"xyz", 3}, {"rpy", 3}}},
-      {"axis", {{"xyz", 3}}},
-      {"limit", {{"lower", 1}, {"upper", 1}, {"effort", 1}, {"velocity", 1}}},
-      {"mass", {{"value", 1}}},
-      {"inertia",
-       {{"ixx", 1}, {"ixy", 1}, {"ixz", 1}, {"iyy", 1}, {"iyz", 1}, {"izz", 1}}},
-      {"box", {{"size", 3}}},
-      {"cylinder", {{"radius", 1}, {"length", 1}}},
-      {"sphere", {{"radius", 1}}},
-      {"mesh", {{"scale", 3}}},
-      {"color", {{"rgba", 4}}},
-      {"dynamics", {{"damping", 1}, {"friction", 1}}},
-      {"mimic", {{"multiplier", 1}, {"offset", 1}}},
-      {"safety_controller",
-       {{"soft_lower_limit", 1}, {"soft_upper_limit", 1}, {"k_position", 1}, {"k_velocity", 1}}},
-  };
+const std::unordered_map<std::string, std::unordered_map<std::string, std::size_t>>&
+numeric_attributes() {
+  static const std::unordered_map<std::string, std::unordered_map<std::string, std::size_t>> table =
+      {
+          {"origin", {{"xyz", 3}, {"rpy", 3}}},
+          {"axis", {{"xyz", 3}}},
+          {"limit", {{"lower", 1}, {"upper", 1}, {"effort", 1}, {"velocity", 1}}},
+          {"mass", {{"value", 1}}},
+          {"inertia", {{"ixx", 1}, {"ixy", 1}, {"ixz", 1}, {"iyy", 1}, {"iyz", 1}, {"izz", 1}}},
+          {"box", {{"size", 3}}},
+          {"cylinder", {{"radius", 1}, {"length", 1}}},
+          {"sphere", {{"radius", 1}}},
+          {"mesh", {{"scale", 3}}},
+          {"color", {{"rgba", 4}}},
+          {"dynamics", {{"damping", 1}, {"friction", 1}}},
+          {"mimic", {{"multiplier", 1}, {"offset", 1}}},
+          {"safety_controller",
+           {{"soft_lower_limit", 1},
+            {"soft_upper_limit", 1},
+            {"k_position", 1},
+            {"k_velocity", 1}}},
+      };
   return table;
 }
 
@@ -185,8 +190,10 @@ std::optional<Diagnostic> check_xml(const tinyxml2::XMLElement* e, const std::st
     static const std::set<std::string> kUnsupported = {"floating", "planar"};
     const std::string t = type ? type : "";
     if (kUnsupported.count(t)) {
-      return Diagnostic{file, e->GetLineNum(), 0, "joint type '" + t + "' is not supported (use revolute, continuous, prismatic or fixed)",
-                        element_path(e) + "@type"};
+      return Diagnostic{
+          file, e->GetLineNum(), 0,
+          "joint type '" + t + "' is not supported (use revolute, continuous, prismatic or fixed)",
+          element_path(e) + "@type"};
     }
     if (!kKnown.count(t)) {
       return Diagnostic{file, e->GetLineNum(), 0,
@@ -209,9 +216,10 @@ std::optional<Diagnostic> check_xml(const tinyxml2::XMLElement* e, const std::st
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
   return X;
 }
 
@@ -254,8 +262,8 @@ struct Converter {
     const fs::path p = fs::weakly_canonical(fs::path(path), ec);
     if (!ec) path = p.string();
     if (options.require_meshes && !fs::is_regular_file(path, ec)) {
-      return Diagnostic{file, mesh_line(uri), 0, "mesh file not found: " + path + " (from '" + uri + "')",
-                        where};
+      return Diagnostic{file, mesh_line(uri), 0,
+                        "mesh file not found: " + path + " (from '" + uri + "')", where};
     }
     return path;
   }
@@ -323,7 +331,8 @@ Expected<RobotModel> convert(const urdf::ModelInterface& urdf_model, const std::
   if (!root) return Diagnostic{file, 0, 0, "robot has no root link", "robot"};
 
   std::unordered_map<std::string, int> joint_file_order;
-  for (std::size_t i = 0; i < index.joint_order.size(); ++i) joint_file_order[index.joint_order[i]] = static_cast<int>(i);
+  for (std::size_t i = 0; i < index.joint_order.size(); ++i)
+    joint_file_order[index.joint_order[i]] = static_cast<int>(i);
   auto line_of_link = [&](const std::string& n) {
     auto it = index.link_line.find(n);
     return it == index.link_line.end() ? 0 : it->second;
@@ -343,7 +352,8 @@ Expected<RobotModel> convert(const urdf::ModelInterface& urdf_model, const std::
     link.name = ulink->name;
     link.parent_joint = parent_joint;
     const std::string where = "link '" + link.name + "'";
-    if (parent_joint >= 0) model.joints[static_cast<std::size_t>(parent_joint)].child_link = link_idx;
+    if (parent_joint >= 0)
+      model.joints[static_cast<std::size_t>(parent_joint)].child_link = link_idx;
     if (ulink->inertial) {
       Inertial in;
       in.mass_kg = ulink->inertial->mass;
@@ -352,7 +362,8 @@ Expected<RobotModel> convert(const urdf::ModelInterface& urdf_model, const std::
       in.I_C << u.ixx, u.ixy, u.ixz, u.ixy, u.iyy, u.iyz, u.ixz, u.iyz, u.izz;
       if (in.mass_kg < 0.0) {
         return Diagnostic{file, line_of_link(link.name), 0,
-                          "negative mass " + std::to_string(in.mass_kg) + " kg", where + " > inertial > mass@value"};
+                          "negative mass " + std::to_string(in.mass_kg) + " kg",
+                          where + " > inertial > mass@value"};
       }
       link.inertial = in;
     }
@@ -377,7 +388,8 @@ Expected<RobotModel> convert(const urdf::ModelInterface& urdf_model, const std::
     }
     model.links.push_back(std::move(link));
 
-    std::vector<urdf::JointSharedPtr> children(ulink->child_joints.begin(), ulink->child_joints.end());
+    std::vector<urdf::JointSharedPtr> children(ulink->child_joints.begin(),
+                                               ulink->child_joints.end());
     std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
       return joint_file_order[a->name] < joint_file_order[b->name];
     });
@@ -393,7 +405,8 @@ Expected<RobotModel> convert(const urdf::ModelInterface& urdf_model, const std::
       if (is_movable(j.type)) {
         const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
         if (axis.norm() < 1e-9) {
-          return Diagnostic{file, line_of_joint(j.name), 0, "joint axis is zero", jwhere + " > axis@xyz"};
+          return Diagnostic{file, line_of_joint(j.name), 0, "joint axis is zero",
+                            jwhere + " > axis@xyz"};
         }
         j.axis_J = axis.normalized();
       }
@@ -415,7 +428,8 @@ Expected<RobotModel> convert(const urdf::ModelInterface& urdf_model, const std::
                           jwhere + " > limit"};
       }
       model.joints.push_back(j);
-      stack.emplace_back(urdf_model.getLink(uj.child_link_name), static_cast<int>(model.joints.size()) - 1);
+      stack.emplace_back(urdf_model.getLink(uj.child_link_name),
+                         static_cast<int>(model.joints.size()) - 1);
     }
   }
   // Links were appended as visited; child_link fields are set. Number q by link order
@@ -434,7 +448,9 @@ Expected<RobotModel> convert(const urdf::ModelInterface& urdf_model, const std::
     body_mass[static_cast<std::size_t>(i)] += l.inertial ? l.inertial->mass_kg : 0.0;
     if (l.parent_joint >= 0) {
       const Joint& j = model.joints[static_cast<std::size_t>(l.parent_joint)];
-      if (!is_movable(j.type)) body_mass[static_cast<std::size_t>(j.parent_link)] += body_mass[static_cast<std::size_t>(i)];
+      if (!is_movable(j.type))
+        body_mass[static_cast<std::size_t>(j.parent_link)] +=
+            body_mass[static_cast<std::size_t>(i)];
     }
   }
   for (std::size_t i = 0; i < model.links.size(); ++i) {
@@ -444,33 +460,37 @@ Expected<RobotModel> convert(const urdf::ModelInterface& urdf_model, const std::
     if (!is_movable(j.type)) continue;
     if (l.inertial && l.inertial->mass_kg <= 0.0 && body_mass[i] <= 0.0) {
       return Diagnostic{file, line_of_link(l.name), 0,
-                        "moving link (joint '" + j.name + "') has mass " + std::to_string(l.inertial->mass_kg) +
-                            " kg; it must be positive",
+                        "moving link (joint '" + j.name + "') has mass " +
+                            std::to_string(l.inertial->mass_kg) + " kg; it must be positive",
                         "link '" + l.name + "' > inertial > mass@value"};
     }
     if (body_mass[i] <= 0.0) {
       return Diagnostic{file, line_of_link(l.name), 0,
-                        "moving link (joint '" + j.name + "') has no mass: add an <inertial> with a positive mass",
+                        "moving link (joint '" + j.name +
+                            "') has no mass: add an <inertial> with a positive mass",
                         "link '" + l.name + "'"};
     }
   }
   return model;
 }
 
-Diagnostic urdfdom_failure(const std::string& file, const CapturingOutputHandler& out, const XmlIndex& index) {
+Diagnostic urdfdom_failure(const std::string& file, const CapturingOutputHandler& out,
+                           const XmlIndex& index) {
   std::string msg = out.errors.empty() ? "urdfdom could not parse the robot" : out.errors.front();
   int line = 0;
   std::string element;
   // Point at the joint or link urdfdom names, when it does.
   for (const auto& [name, l] : index.joint_line) {
-    if (msg.find("[" + name + "]") != std::string::npos || msg.find("'" + name + "'") != std::string::npos) {
+    if (msg.find("[" + name + "]") != std::string::npos ||
+        msg.find("'" + name + "'") != std::string::npos) {
       line = l;
       element = "joint '" + name + "'";
     }
   }
   if (line == 0) {
     for (const auto& [name, l] : index.link_line) {
-      if (msg.find("[" + name + "]") != std::string::npos || msg.find("'" + name + "'") != std::string::npos) {
+      if (msg.find("[" + name + "]") != std::string::npos ||
+          msg.find("'" + name + "'") != std::string::npos) {
         line = l;
         element = "link '" + name + "'";
       }
@@ -519,7 +539,8 @@ Expected<RobotModel> load_urdf_string(const std::string& xml, const std::string&
 Expected<RobotModel> load_urdf_file(const std::string& path, const UrdfLoadOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return Diagnostic{path, 0, 0, "file not found", ""};
-  if (fs::is_directory(path, ec)) return Diagnostic{path, 0, 0, "is a directory, not a URDF file", ""};
+  if (fs::is_directory(path, ec))
+    return Diagnostic{path, 0, 0, "is a directory, not a URDF file", ""};
   std::ifstream in(path, std::ios::binary);
   if (!in) return Diagnostic{path, 0, 0, "cannot read file", ""};
   std::stringstream ss;

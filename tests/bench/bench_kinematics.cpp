@@ -27,7 +27,8 @@ std::vector<Eigen::VectorXd> random_configurations(const Robot& r, int count) {
   std::vector<Eigen::VectorXd> out;
   for (int n = 0; n < count; ++n) {
     Eigen::VectorXd q = r.home_q();
-    for (int i : r.arm_q_indices()) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    for (int i : r.arm_q_indices())
+      q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
     out.push_back(q);
   }
   return out;

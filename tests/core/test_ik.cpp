@@ -61,7 +61,8 @@ TEST_P(IkReach, Reaches1000RandomReachablePosesWithinLimits) {
     if (e.head<3>().norm() >= 1e-3 || e.tail<3>().norm() >= 0.5 * M_PI / 180.0) ++failures;
     ASSERT_TRUE(within_limits(r, res.q)) << "solve " << n;
   }
-  EXPECT_EQ(failures, 0) << "worst position error " << worst_p << " m, orientation " << worst_r << " rad";
+  EXPECT_EQ(failures, 0) << "worst position error " << worst_p << " m, orientation " << worst_r
+                         << " rad";
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedArms, IkReach, ::testing::Values("panda", "jaco"));
@@ -78,7 +79,8 @@ TEST(Ik, StepStaysFiniteAndBoundedAtSingularConfiguration) {
   // Goal: pull the flange straight down along the singular direction, plus a twist.
   Eigen::Isometry3d goal = ik.tip_pose(q);
   goal.translation().z() -= 0.3;
-  goal.linear() = goal.linear() * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  goal.linear() =
+      goal.linear() * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()).toRotationMatrix();
   IkOptions opt;
   const double start_error = pose_error(ik.tip_pose(q), goal).norm();
   for (int it = 0; it < 300; ++it) {

@@ -57,8 +57,10 @@ TEST(Kinematics, ProjectPandaFlangeMatchesExternalPandaOver1000Configurations) {
       ASSERT_GE(ji, 0) << j.name;
       q_ours[ours.model.joints[static_cast<std::size_t>(ji)].q_index] = q_ext[j.q_index];
     }
-    for (auto [l_ours, l_ext] : {std::pair{ours.flange_link, flange_ext}, std::pair{hand_ours, hand_ext}}) {
-      const Vector6d e = pose_error(k_ours.link_pose(q_ours, l_ours), k_ext.link_pose(q_ext, l_ext));
+    for (auto [l_ours, l_ext] :
+         {std::pair{ours.flange_link, flange_ext}, std::pair{hand_ours, hand_ext}}) {
+      const Vector6d e =
+          pose_error(k_ours.link_pose(q_ours, l_ours), k_ext.link_pose(q_ext, l_ext));
       worst_p = std::max(worst_p, e.head<3>().norm());
       worst_r = std::max(worst_r, e.tail<3>().norm());
     }
@@ -99,7 +101,8 @@ TEST(Kinematics, ForwardAllLinksAgreesWithSingleLinkPose) {
   const Eigen::VectorXd q = random_q(r.model, rng);
   const auto X_WL = kin.forward(q);
   for (std::size_t i = 0; i < r.model.links.size(); ++i) {
-    EXPECT_TRUE(X_WL[i].isApprox(kin.link_pose(q, static_cast<int>(i)), 1e-12)) << r.model.links[i].name;
+    EXPECT_TRUE(X_WL[i].isApprox(kin.link_pose(q, static_cast<int>(i)), 1e-12))
+        << r.model.links[i].name;
   }
 }
 
@@ -131,7 +134,8 @@ Eigen::Isometry3d kinova_dh_flange(const Eigen::VectorXd& q_arm) {
   const double alpha[7] = {M_PI / 2, M_PI / 2, M_PI / 2, M_PI / 2, M_PI / 2, M_PI / 2, M_PI};
   const double d[7] = {-D1, 0.0, -(D2 + D3), -e2, -(D4 + D5), 0.0, -(D6 + D7)};
   // Actuator angles (the URDF's q, as in kinova-ros) to DH angles.
-  const double theta[7] = {q_arm[0], -q_arm[1], q_arm[2] + M_PI, q_arm[3], q_arm[4], q_arm[5], q_arm[6]};
+  const double theta[7] = {q_arm[0], -q_arm[1], q_arm[2] + M_PI, q_arm[3],
+                           q_arm[4], q_arm[5],  q_arm[6]};
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();  // DH base frame: z down
   for (int i = 0; i < 7; ++i) {

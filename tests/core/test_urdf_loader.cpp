@@ -27,7 +27,8 @@ int count_type(const RobotModel& m, JointType t) {
 }
 
 TEST(UrdfLoader, ExternalPandaHasSevenRevoluteAndTwoPrismaticJoints) {
-  auto m = load_urdf_file(test::external_robots_dir() + "/panda_description/urdf/panda.urdf", external_packages());
+  auto m = load_urdf_file(test::external_robots_dir() + "/panda_description/urdf/panda.urdf",
+                          external_packages());
   ASSERT_TRUE(m.ok()) << m.error().str();
   EXPECT_EQ(m->name, "panda");
   EXPECT_EQ(m->dof, 9);
@@ -47,7 +48,8 @@ TEST(UrdfLoader, ExternalPandaHasSevenRevoluteAndTwoPrismaticJoints) {
 }
 
 TEST(UrdfLoader, ExternalKinovaLoadsWithContinuousJointsUnlimited) {
-  auto m = load_urdf_file(test::external_robots_dir() + "/kinova_description/robots/kinova.urdf", external_packages());
+  auto m = load_urdf_file(test::external_robots_dir() + "/kinova_description/robots/kinova.urdf",
+                          external_packages());
   ASSERT_TRUE(m.ok()) << m.error().str();
   EXPECT_EQ(m->dof, 6);
   EXPECT_EQ(count_type(*m, JointType::kContinuous), 3);
@@ -56,7 +58,8 @@ TEST(UrdfLoader, ExternalKinovaLoadsWithContinuousJointsUnlimited) {
 }
 
 TEST(UrdfLoader, ParentsComeBeforeChildren) {
-  auto m = load_urdf_file(test::external_robots_dir() + "/panda_description/urdf/panda.urdf", external_packages());
+  auto m = load_urdf_file(test::external_robots_dir() + "/panda_description/urdf/panda.urdf",
+                          external_packages());
   ASSERT_TRUE(m.ok());
   for (std::size_t i = 1; i < m->links.size(); ++i) {
     const Joint& j = m->joints[static_cast<std::size_t>(m->links[i].parent_joint)];
@@ -68,7 +71,8 @@ TEST(UrdfLoader, ParentsComeBeforeChildren) {
 TEST(UrdfLoader, RosPackagePathResolvesPackages) {
   // ROS_PACKAGE_PATH lists directories that hold packages, or are packages.
   const auto root = test::make_temp_dir("rospp");
-  std::filesystem::create_directory_symlink(test::example_robot_data_dir(), root + "/example-robot-data");
+  std::filesystem::create_directory_symlink(test::example_robot_data_dir(),
+                                            root + "/example-robot-data");
   UrdfLoadOptions o;
   o.packages.add_search_path_list("/nonexistent:" + root);
   auto m = load_urdf_file(test::external_robots_dir() + "/panda_description/urdf/panda.urdf", o);
@@ -86,13 +90,22 @@ std::string tiny_robot(const std::string& joint_type = "revolute", const std::st
                        const std::string& lower = "-1") {
   return std::string(kTwoLinkHeader) +
          "  <link name=\"arm\">\n"
-         "    <inertial><mass value=\"" + mass + "\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial>\n"
-         "    <visual><geometry>" + geometry + "</geometry></visual>\n"
+         "    <inertial><mass value=\"" +
+         mass +
+         "\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" "
+         "izz=\"0.01\"/></inertial>\n"
+         "    <visual><geometry>" +
+         geometry +
+         "</geometry></visual>\n"
          "  </link>\n"
-         "  <joint name=\"j1\" type=\"" + joint_type + "\">\n"
+         "  <joint name=\"j1\" type=\"" +
+         joint_type +
+         "\">\n"
          "    <parent link=\"base\"/><child link=\"arm\"/>\n"
          "    <origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/><axis xyz=\"0 0 1\"/>\n"
-         "    <limit lower=\"" + lower + "\" upper=\"1\" effort=\"10\" velocity=\"1\"/>\n"
+         "    <limit lower=\"" +
+         lower +
+         "\" upper=\"1\" effort=\"10\" velocity=\"1\"/>\n"
          "  </joint>\n"
          "</robot>\n";
 }
@@ -147,7 +160,8 @@ TEST(UrdfLoader, BadNumberNamesAttributeAndLine) {
 }
 
 TEST(UrdfLoader, BadNumberInLimitIsCaught) {
-  const Diagnostic d = load_error(tiny_robot("revolute", "1.0", "<box size=\"0.1 0.1 0.1\"/>", "-1..5"));
+  const Diagnostic d =
+      load_error(tiny_robot("revolute", "1.0", "<box size=\"0.1 0.1 0.1\"/>", "-1..5"));
   EXPECT_THAT(d.message, HasSubstr("bad number '-1..5'"));
   EXPECT_THAT(d.element, HasSubstr("joint 'j1' > limit@lower"));
 }
@@ -171,14 +185,16 @@ TEST(UrdfLoader, NegativeMassIsRejected) {
 }
 
 TEST(UrdfLoader, MissingMeshNamesThePath) {
-  const Diagnostic d = load_error(tiny_robot("revolute", "1", "<mesh filename=\"meshes/nothere.stl\"/>"));
+  const Diagnostic d =
+      load_error(tiny_robot("revolute", "1", "<mesh filename=\"meshes/nothere.stl\"/>"));
   EXPECT_THAT(d.message, HasSubstr("mesh file not found"));
   EXPECT_THAT(d.message, HasSubstr("meshes/nothere.stl"));
   EXPECT_EQ(d.line, 6);
 }
 
 TEST(UrdfLoader, MissingPackageSaysHowToFixIt) {
-  const Diagnostic d = load_error(tiny_robot("revolute", "1", "<mesh filename=\"package://nopkg/m.stl\"/>"));
+  const Diagnostic d =
+      load_error(tiny_robot("revolute", "1", "<mesh filename=\"package://nopkg/m.stl\"/>"));
   EXPECT_THAT(d.message, HasSubstr("package 'nopkg' not found"));
   EXPECT_THAT(d.message, HasSubstr("--package-path nopkg=DIR"));
   EXPECT_EQ(d.line, 6);
@@ -187,13 +203,16 @@ TEST(UrdfLoader, MissingPackageSaysHowToFixIt) {
 TEST(UrdfLoader, FileUriAndRelativeMeshPathsResolve) {
   const auto dir = test::make_temp_dir("urdfmesh");
   test::write_file(dir + "/meshes/part.stl", "solid x\nendsolid x\n");
-  test::write_file(dir + "/rel.urdf", tiny_robot("revolute", "1", "<mesh filename=\"meshes/part.stl\"/>"));
-  test::write_file(dir + "/abs.urdf",
-                   tiny_robot("revolute", "1", "<mesh filename=\"file://" + dir + "/meshes/part.stl\"/>"));
+  test::write_file(dir + "/rel.urdf",
+                   tiny_robot("revolute", "1", "<mesh filename=\"meshes/part.stl\"/>"));
+  test::write_file(
+      dir + "/abs.urdf",
+      tiny_robot("revolute", "1", "<mesh filename=\"file://" + dir + "/meshes/part.stl\"/>"));
   for (const char* f : {"/rel.urdf", "/abs.urdf"}) {
     auto m = load_urdf_file(dir + f);
     ASSERT_TRUE(m.ok()) << m.error().str();
-    EXPECT_EQ(m->links[1].visuals[0].mesh_path, std::filesystem::canonical(dir + "/meshes/part.stl").string());
+    EXPECT_EQ(m->links[1].visuals[0].mesh_path,
+              std::filesystem::canonical(dir + "/meshes/part.stl").string());
   }
 }
 

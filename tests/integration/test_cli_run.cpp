@@ -46,9 +46,9 @@ TEST(CliRun, JacoRuns) {
 }
 
 TEST(CliRun, ExternalUrdfRunsAsAUserGivesIt) {
-  const auto j = run_json({"--robot", test::external_robots_dir() + "/panda_description/urdf/panda.urdf",
-                           "--package-path", "example-robot-data=" + test::example_robot_data_dir(), "--steps",
-                           "500"});
+  const auto j = run_json(
+      {"--robot", test::external_robots_dir() + "/panda_description/urdf/panda.urdf",
+       "--package-path", "example-robot-data=" + test::example_robot_data_dir(), "--steps", "500"});
   ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j["joints"].size(), 9u);
 }

@@ -20,8 +20,8 @@ std::vector<std::string> with_package(std::vector<std::string> args) {
 }
 
 TEST(CliUrdfInfo, ExternalPandaReportsSevenRevoluteTwoPrismatic) {
-  const auto r = test::run_scstudio(
-      with_package({"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf"}));
+  const auto r = test::run_scstudio(with_package(
+      {"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("robot: panda"));
   EXPECT_THAT(r.out, HasSubstr("dof: 9 (7 revolute, 0 continuous, 2 prismatic"));
@@ -30,8 +30,9 @@ TEST(CliUrdfInfo, ExternalPandaReportsSevenRevoluteTwoPrismatic) {
 }
 
 TEST(CliUrdfInfo, ExternalKinovaJsonListsJointsAndEndEffectorPose) {
-  const auto r = test::run_scstudio(
-      with_package({"urdf-info", test::external_robots_dir() + "/kinova_description/robots/kinova.urdf", "--json"}));
+  const auto r = test::run_scstudio(with_package(
+      {"urdf-info", test::external_robots_dir() + "/kinova_description/robots/kinova.urdf",
+       "--json"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["robot"], "kinova");
@@ -54,7 +55,8 @@ TEST(CliUrdfInfo, ShippedRobotByIdUsesItsFlange) {
 }
 
 TEST(CliUrdfInfo, MissingPackageIsBadInput) {
-  const auto r = test::run_scstudio({"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf"});
+  const auto r = test::run_scstudio(
+      {"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("package 'example-robot-data' not found"));
   EXPECT_THAT(r.err, HasSubstr("panda.urdf:10:"));
@@ -66,22 +68,34 @@ struct BadCase {
   const char* expected;
 };
 
-std::string robot_with(const std::string& joint_type, const std::string& mass, const std::string& geometry) {
+std::string robot_with(const std::string& joint_type, const std::string& mass,
+                       const std::string& geometry) {
   return "<?xml version=\"1.0\"?>\n<robot name=\"bad\">\n  <link name=\"base\"/>\n"
          "  <link name=\"arm\">\n"
-         "    <inertial><mass value=\"" + mass + "\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n"
-         "    <visual><geometry>" + geometry + "</geometry></visual>\n  </link>\n"
-         "  <joint name=\"j\" type=\"" + joint_type + "\"><parent link=\"base\"/><child link=\"arm\"/>\n"
-         "    <axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>\n";
+         "    <inertial><mass value=\"" +
+         mass +
+         "\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n"
+         "    <visual><geometry>" +
+         geometry +
+         "</geometry></visual>\n  </link>\n"
+         "  <joint name=\"j\" type=\"" +
+         joint_type +
+         "\"><parent link=\"base\"/><child link=\"arm\"/>\n"
+         "    <axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+         "velocity=\"1\"/></joint>\n</robot>\n";
 }
 
 TEST(CliUrdfInfo, EachBadInputGetsASpecificMessageAndExitCode2) {
   const std::string box = "<box size=\"1 1 1\"/>";
   const std::vector<BadCase> cases = {
-      {"malformed", "<?xml version=\"1.0\"?>\n<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n", "malformed XML"},
-      {"joint_type", robot_with("hinge", "1", box), ":8: unknown joint type 'hinge' (joint 'j'@type)"},
-      {"mesh", robot_with("revolute", "1", "<mesh filename=\"gone.stl\"/>"), ":6: mesh file not found"},
-      {"number", robot_with("revolute", "one", box), ":5: bad number 'one' (link 'arm' > inertial > mass@value)"},
+      {"malformed", "<?xml version=\"1.0\"?>\n<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n",
+       "malformed XML"},
+      {"joint_type", robot_with("hinge", "1", box),
+       ":8: unknown joint type 'hinge' (joint 'j'@type)"},
+      {"mesh", robot_with("revolute", "1", "<mesh filename=\"gone.stl\"/>"),
+       ":6: mesh file not found"},
+      {"number", robot_with("revolute", "one", box),
+       ":5: bad number 'one' (link 'arm' > inertial > mass@value)"},
       {"package", robot_with("revolute", "1", "<mesh filename=\"package://ghost/m.stl\"/>"),
        ":6: package 'ghost' not found"},
       {"zero_mass", robot_with("revolute", "0", box), "has mass 0"},
@@ -99,8 +113,9 @@ TEST(CliUrdfInfo, EachBadInputGetsASpecificMessageAndExitCode2) {
 }
 
 TEST(CliUrdfInfo, UnknownEndEffectorLinkIsBadInput) {
-  const auto r = test::run_scstudio(with_package(
-      {"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf", "--ee", "panda_link99"}));
+  const auto r = test::run_scstudio(
+      with_package({"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf",
+                    "--ee", "panda_link99"}));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("end-effector link 'panda_link99' not found"));
 }

@@ -4,9 +4,9 @@
 
 namespace scs::test {
 
-[[nodiscard]] std::string assets_dir();   // <repo>/assets
-[[nodiscard]] std::string shared_dir();   // <repo>/../shared
-[[nodiscard]] std::string external_robots_dir();  // shared/external/example-robot-data/robots
+[[nodiscard]] std::string assets_dir();              // <repo>/assets
+[[nodiscard]] std::string shared_dir();              // <repo>/../shared
+[[nodiscard]] std::string external_robots_dir();     // shared/external/example-robot-data/robots
 [[nodiscard]] std::string example_robot_data_dir();  // shared/external/example-robot-data
 // A fresh empty directory under the system temp dir, unique per call.
 [[nodiscard]] std::string make_temp_dir(const std::string& prefix);
