@@ -3,6 +3,11 @@ add_library(scs_options INTERFACE)
 target_compile_options(scs_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                              -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
                                              -Wnull-dereference -Wimplicit-fallthrough)
+# GCC 12 at -O3 reports std::string appends as stringop-overflow (GCC bug 105329,
+# a false positive inside libstdc++); keep it a warning so Release builds work.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(scs_options INTERFACE -Wno-error=stringop-overflow -Wno-error=restrict)
+endif()
 if(SCS_WERROR)
   target_compile_options(scs_options INTERFACE -Werror)
 endif()

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/robot/urdf_loader.h"
-
 namespace scs {
 
 namespace {
@@ -27,9 +25,10 @@ ControlLoop::~ControlLoop() = default;
 Expected<std::unique_ptr<ControlLoop>> ControlLoop::create(const RobotSpec& spec,
                                                            const Scene& scene,
                                                            const ControlLoopOptions& options) {
-  Expected<RobotModel> model = load_urdf_file(spec.urdf_path);
-  if (!model.ok()) return model.error();
-  return create(model.value(), spec, scene, options);
+  // load_robot also checks the spec against the model (links, arm chain).
+  Expected<Robot> robot = load_robot(spec);
+  if (!robot.ok()) return robot.error();
+  return create(robot->model, robot->spec, scene, options);
 }
 
 Expected<std::unique_ptr<ControlLoop>> ControlLoop::create(const RobotModel& model,
@@ -44,7 +43,8 @@ Expected<std::unique_ptr<ControlLoop>> ControlLoop::create(const RobotModel& mod
   const std::string& file = spec.urdf_path.empty() ? m.source_file : spec.urdf_path;
 
   loop->flange_link_ = m.link_index(spec.flange_link);
-  if (loop->flange_link_ < 0) return error(file, "flange link '" + spec.flange_link + "' not found");
+  if (loop->flange_link_ < 0)
+    return error(file, "flange link '" + spec.flange_link + "' not found");
   loop->tcp_link_ = spec.tcp_link.empty() ? loop->flange_link_ : m.link_index(spec.tcp_link);
   if (loop->tcp_link_ < 0) return error(file, "tcp link '" + spec.tcp_link + "' not found");
   // The TCP must be rigidly attached to the flange (only fixed joints in between).
@@ -148,7 +148,8 @@ SampleRecord ControlLoop::tick(const Command& command) {
       const Eigen::Isometry3d X_WT_actual = tcp_pose();
       const Eigen::Vector3d lead = X_WT_target_.translation() - X_WT_actual.translation();
       if (const double d = lead.norm(); d > options_.max_target_lead_m) {
-        X_WT_target_.translation() = X_WT_actual.translation() + lead * (options_.max_target_lead_m / d);
+        X_WT_target_.translation() =
+            X_WT_actual.translation() + lead * (options_.max_target_lead_m / d);
       }
       const Eigen::AngleAxisd turn(X_WT_target_.linear() * X_WT_actual.linear().transpose());
       if (turn.angle() > options_.max_target_lead_rad) {

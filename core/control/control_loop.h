@@ -37,12 +37,12 @@ struct SampleRecord {
   std::int64_t step = 0;  // physics steps done after this tick (1 after the first tick)
   double t_s = 0.0;       // simulated time after this tick
   Command command;
-  Eigen::VectorXd q, qd;  // model.dof
+  Eigen::VectorXd q, qd;     // model.dof
   Eigen::VectorXd q_target;  // joint targets sent to the servos this tick
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();         // actual TCP
   Eigen::Isometry3d X_WT_target = Eigen::Isometry3d::Identity();  // commanded TCP
   GripperState gripper;
-  std::string grasped_object;  // empty if none
+  std::string grasped_object;            // empty if none
   Vector6d wrench_F = Vector6d::Zero();  // flange wrench [N; Nm] in the flange frame
   std::vector<SimEvent> events;
 };
@@ -101,10 +101,10 @@ class ControlLoop {
   std::unique_ptr<Simulation> sim_;
   int flange_link_ = 0;
   int tcp_link_ = 0;
-  std::vector<int> chain_q_;      // q indices the IK moves
-  Eigen::VectorXd v_limit_;       // per q index, 0 = none
-  Eigen::VectorXd q_home_;        // full configuration at start (also the IK posture)
-  Eigen::VectorXd q_cmd_;         // joint command (integrated IK reference)
+  std::vector<int> chain_q_;  // q indices the IK moves
+  Eigen::VectorXd v_limit_;   // per q index, 0 = none
+  Eigen::VectorXd q_home_;    // full configuration at start (also the IK posture)
+  Eigen::VectorXd q_cmd_;     // joint command (integrated IK reference)
   Eigen::VectorXd qd_cmd_;
   Eigen::Isometry3d X_WT_target_ = Eigen::Isometry3d::Identity();
   std::vector<SimEvent> pending_events_;

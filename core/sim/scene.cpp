@@ -96,8 +96,8 @@ class SceneParser {
       : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   Scene parse(const YAML::Node& root) {
-    if (!root.IsMap()) fail(root, std::string("expected a map at the top level, got ") +
-                                      kind_name(root), "");
+    if (!root.IsMap())
+      fail(root, std::string("expected a map at the top level, got ") + kind_name(root), "");
     check_keys(root, "", {"name", "description", "robot", "gravity", "objects"});
     Scene scene;
     scene.source_file = file_;
@@ -166,8 +166,8 @@ class SceneParser {
       if (!it->first.IsScalar()) fail(it->first, "keys must be plain names", path);
       const std::string key = it->first.Scalar();
       if (!seen.insert(key).second) fail(it->first, "duplicate key '" + key + "'", join(path, key));
-      const bool known = std::any_of(allowed.begin(), allowed.end(),
-                                     [&](const char* a) { return key == a; });
+      const bool known =
+          std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
       if (known || any_name) continue;
       std::string message = "unknown key '" + key + "'";
       std::string best;
@@ -191,12 +191,14 @@ class SceneParser {
   }
 
   std::string string(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) fail(node, std::string("expected a string, got ") + kind_name(node), path);
+    if (!node.IsScalar())
+      fail(node, std::string("expected a string, got ") + kind_name(node), path);
     return node.Scalar();
   }
 
   double number(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) fail(node, std::string("expected a number, got ") + kind_name(node), path);
+    if (!node.IsScalar())
+      fail(node, std::string("expected a number, got ") + kind_name(node), path);
     const std::string& text = node.Scalar();
     // Quoted scalars carry the "!" tag: "0.5" is a string, not a number.
     if (node.Tag() == "!") fail(node, "expected a number, got the string \"" + text + "\"", path);
@@ -216,9 +218,10 @@ class SceneParser {
       if (t == "true" || t == "True" || t == "TRUE") return true;
       if (t == "false" || t == "False" || t == "FALSE") return false;
     }
-    fail(node, "expected true or false, got '" + (node.IsScalar() ? node.Scalar() : kind_name(node)) +
-                   "'",
-         path);
+    fail(
+        node,
+        "expected true or false, got '" + (node.IsScalar() ? node.Scalar() : kind_name(node)) + "'",
+        path);
   }
 
   Eigen::VectorXd vector(const YAML::Node& node, const std::string& path, int n) const {
@@ -229,7 +232,8 @@ class SceneParser {
     }
     Eigen::VectorXd v(n);
     for (int i = 0; i < n; ++i) {
-      v[i] = number(node[static_cast<std::size_t>(i)], index_path(path, static_cast<std::size_t>(i)));
+      v[i] =
+          number(node[static_cast<std::size_t>(i)], index_path(path, static_cast<std::size_t>(i)));
     }
     return v;
   }
@@ -370,7 +374,8 @@ class SceneParser {
         o.parts.push_back(part(parts[i], index_path(parts_path, i), o.rgba));
       }
     } else {
-      if (!node["shape"]) fail(node, "missing required key 'shape' (or 'parts')", join(path, "shape"));
+      if (!node["shape"])
+        fail(node, "missing required key 'shape' (or 'parts')", join(path, "shape"));
       Geometry g = shape(node, path);
       g.material.rgba = o.rgba;
       g.material.has_color = true;
@@ -396,8 +401,8 @@ class SceneParser {
   Geometry part(const YAML::Node& node, const std::string& path,
                 const Eigen::Vector4d& object_rgba) const {
     expect_map(node, path);
-    check_keys(node, path, {"name", "shape", "size", "radius", "length", "mesh", "scale", "pose",
-                            "rgba"});
+    check_keys(node, path,
+               {"name", "shape", "size", "radius", "length", "mesh", "scale", "pose", "rgba"});
     Geometry g = shape(node, path);
     if (node["name"]) g.material.name = string(node["name"], join(path, "name"));
     if (node["pose"]) g.X_LG = pose(node["pose"], join(path, "pose"));
@@ -505,8 +510,8 @@ Expected<Scene> load_scene_file(const std::string& path) {
 }
 
 Expected<Scene> load_scene_by_name(const std::string& name) {
-  const bool plain = !name.empty() && name.find('/') == std::string::npos &&
-                     name.find("..") == std::string::npos;
+  const bool plain =
+      !name.empty() && name.find('/') == std::string::npos && name.find("..") == std::string::npos;
   if (!plain) {
     Diagnostic d;
     d.message = "bad scene name '" + name + "' (expected a name like 'table')";
@@ -518,7 +523,8 @@ Expected<Scene> load_scene_by_name(const std::string& name) {
     d.file = path;
     std::string known;
     for (const std::string& n : available_scene_names()) known += (known.empty() ? "" : ", ") + n;
-    d.message = "no scene named '" + name + "' (available: " + (known.empty() ? "none" : known) + ")";
+    d.message =
+        "no scene named '" + name + "' (available: " + (known.empty() ? "none" : known) + ")";
     return d;
   }
   return load_scene_file(path);

@@ -17,8 +17,8 @@ namespace scs {
 // A prismatic joint tying a dynamic object (a drawer) to a static parent object.
 // Joint position 0 is the pose written in the scene.
 struct SceneJoint {
-  std::string parent;                                  // name of a static object
-  Eigen::Vector3d axis_O = Eigen::Vector3d::UnitX();   // unit, in this object's frame O
+  std::string parent;                                 // name of a static object
+  Eigen::Vector3d axis_O = Eigen::Vector3d::UnitX();  // unit, in this object's frame O
   double lower_m = 0.0;
   double upper_m = 0.0;
   double damping_N_s_per_m = 0.0;  // viscous damping along the axis

@@ -7,16 +7,13 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
-#include <new>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <sstream>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/sim/mesh_hull.h"
 
@@ -54,10 +51,11 @@ namespace {
 constexpr int kRobotBody = 1;   // user index 2 = robot body index
 constexpr int kObjectBody = 2;  // user index 2 = scene object index
 
-constexpr double kMinBodyMass_kg = 1e-3;    // massless movable links would make ABA singular
-constexpr double kMinInertia_kg_m2 = 1e-7;  // same for rotational inertia
-constexpr double kHullMargin_m = 0.001;     // hulls grow by their margin: keep it thin
+constexpr double kMinBodyMass_kg = 1e-3;           // massless movable links would make ABA singular
+constexpr double kMinInertia_kg_m2 = 1e-7;         // same for rotational inertia
+constexpr double kHullMargin_m = 0.001;            // hulls grow by their margin: keep it thin
 constexpr double kMaxObjectAngularSpeed = 1000.0;  // rad/s, beyond = exploded
+constexpr double kEndStopBandwidth = 300.0;        // rad/s; times dt stays well below 1
 
 btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
@@ -201,7 +199,7 @@ struct Simulation::Impl {
     int parent_body = -1;  // -1 for the base
     int joint = -1;        // model joint into this body (movable); -1 for the base
     int q_index = -1;
-    std::vector<std::pair<int, Eigen::Isometry3d>> links;  // (model link, X_BL)
+    std::vector<std::pair<int, Eigen::Isometry3d>> links;    // (model link, X_BL)
     Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();  // principal inertia frame C
     double mass_kg = 0.0;
     Eigen::Vector3d inertia_C = Eigen::Vector3d::Zero();
@@ -251,9 +249,10 @@ struct Simulation::Impl {
   // Robot.
   std::unique_ptr<btMultiBody> mb;
   std::vector<RobotBody> bodies;
-  std::vector<int> link_body;                   // model link -> body
-  std::vector<Eigen::Isometry3d> X_CL;          // model link frame in its body's C frame
-  std::vector<int> q_body;                      // q index -> body
+  std::vector<int> link_body;           // model link -> body
+  std::vector<Eigen::Isometry3d> X_BL;  // model link frame in its body's frame B
+  std::vector<Eigen::Isometry3d> X_CL;  // model link frame in its body's C frame
+  std::vector<int> q_body;              // q index -> body
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   // Joint servo data per q index: goals after clamping, effort limit, bandwidth.
   std::vector<double> q_goal, qd_goal, effort, bandwidth;
@@ -268,9 +267,9 @@ struct Simulation::Impl {
   Eigen::MatrixXd M;
   Eigen::VectorXd accel, tau_gravity, tau_command;
   std::vector<std::vector<char>> robot_pairs;
-  std::vector<int> gripper_q;  // q indices of gripper joints
-  std::vector<char> is_gripper_q;            // per q index
-  std::vector<double> q_lo, q_hi, v_limit;   // per q index; v_limit 0 = none
+  std::vector<int> gripper_q;               // q indices of gripper joints
+  std::vector<char> is_gripper_q;           // per q index
+  std::vector<double> q_lo, q_hi, v_limit;  // per q index; v_limit 0 = none
   int hand_body = 0;
   int flange_link = 0;
   int finger_count = 0;
@@ -293,23 +292,11 @@ struct Simulation::Impl {
   std::vector<Eigen::Isometry3d> X_WL;
   Vector6d wrench = Vector6d::Zero();
   std::vector<SimEvent> events, pending_events;
+  bool stepping = false;
   Snapshot snapshot;
 
   ~Impl() {
     if (!world) return;
-    if (std::getenv("SCS_DEBUG_PAIRS")) {
-      auto* pc = world->getPairCache();
-      for (int i = 0; i < pc->getNumOverlappingPairs(); ++i) {
-        const btBroadphasePair& p = pc->getOverlappingPairArray()[i];
-        auto* a = static_cast<const btCollisionObject*>(p.m_pProxy0->m_clientObject);
-        auto* b = static_cast<const btCollisionObject*>(p.m_pProxy1->m_clientObject);
-        std::fprintf(stderr, "pair %d/%d - %d/%d active %d %d\n", a->getUserIndex(), a->getUserIndex2(), b->getUserIndex(), b->getUserIndex2(), a->isActive(), b->isActive());
-      }
-      for (int i = 0; i < world->getNumCollisionObjects(); ++i) {
-        const btCollisionObject* o = world->getCollisionObjectArray()[i];
-        std::fprintf(stderr, "obj %d/%d island %d state %d\n", o->getUserIndex(), o->getUserIndex2(), o->getIslandTag(), o->getActivationState());
-      }
-    }
     release_grasp(false);
     for (auto& o : objects) {
       if (o.joint) world->removeConstraint(o.joint.get());
@@ -349,8 +336,8 @@ struct Simulation::Impl {
         if (!(g.radius_m > 0.0 && g.length_m > 0.0)) {
           return error(owner, "cylinder with a non-positive radius or length");
         }
-        auto cyl = std::make_unique<btCylinderShapeZ>(
-            btVector3(g.radius_m, g.radius_m, 0.5 * g.length_m));
+        auto cyl =
+            std::make_unique<btCylinderShapeZ>(btVector3(g.radius_m, g.radius_m, 0.5 * g.length_m));
         cyl->setMargin(std::min(0.002, 0.25 * std::min(g.radius_m, 0.5 * g.length_m)));
         shape = std::move(cyl);
         break;
@@ -415,17 +402,28 @@ struct Simulation::Impl {
   }
 
   Expected<bool> build_robot() {
-    const std::string& file = model.source_file;
-    if (model.links.empty()) return error(file, "robot model has no links");
-    const int n_links = static_cast<int>(model.links.size());
+    if (model.links.empty()) return error(model.source_file, "robot model has no links");
+    if (Expected<bool> r = group_links_into_bodies(); !r.ok()) return r;
+    compute_body_inertias();
+    if (Expected<bool> r = create_multibody(); !r.ok()) return r;
+    if (Expected<bool> r = assign_robot_roles(); !r.ok()) return r;
+    choose_self_collision_pairs();
+    set_initial_configuration();
+    if (Expected<bool> r = create_robot_colliders(); !r.ok()) return r;
+    set_up_servos();
+    return true;
+  }
 
-    // 1. Group links into bodies: a fixed joint merges the child into its parent's body.
+  // Bodies: a fixed joint merges the child link into its parent's body.
+  Expected<bool> group_links_into_bodies() {
+    const std::string& file = model.source_file;
+    const int n_links = static_cast<int>(model.links.size());
     link_body.assign(static_cast<std::size_t>(n_links), -1);
-    std::vector<Eigen::Isometry3d> X_BL(static_cast<std::size_t>(n_links),
-                                        Eigen::Isometry3d::Identity());
+    X_BL.assign(static_cast<std::size_t>(n_links), Eigen::Isometry3d::Identity());
     bodies.clear();
     bodies.push_back(RobotBody{});
     bodies[0].first_link = 0;
+    bodies[0].links.emplace_back(0, Eigen::Isometry3d::Identity());
     link_body[0] = 0;
     for (int l = 1; l < n_links; ++l) {
       const Link& link = model.links[static_cast<std::size_t>(l)];
@@ -450,9 +448,11 @@ struct Simulation::Impl {
       bodies[static_cast<std::size_t>(link_body[static_cast<std::size_t>(l)])].links.emplace_back(
           l, X_BL[static_cast<std::size_t>(l)]);
     }
-    bodies[0].links.insert(bodies[0].links.begin(), {0, Eigen::Isometry3d::Identity()});
+    return true;
+  }
 
-    // 2. Mass, centre of mass and principal inertia of each body (parallel-axis theorem).
+  // Mass, centre of mass and principal inertia of each body (parallel-axis theorem).
+  void compute_body_inertias() {
     for (std::size_t b = 0; b < bodies.size(); ++b) {
       RobotBody& body = bodies[b];
       double m = 0.0;
@@ -471,8 +471,9 @@ struct Simulation::Impl {
         const Eigen::Isometry3d X_BCl = X_BLl * inertial->X_LC;
         const Eigen::Matrix3d R = X_BCl.linear();
         const Eigen::Vector3d d = X_BCl.translation() - c;
-        I += R * inertial->I_C * R.transpose() +
-             inertial->mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+        I +=
+            R * inertial->I_C * R.transpose() +
+            inertial->mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
       }
       body.mass_kg = std::max(m, kMinBodyMass_kg);
       if (b == 0) {
@@ -488,14 +489,17 @@ struct Simulation::Impl {
       body.X_BC.translation() = c;
       body.inertia_C = eig.eigenvalues().cwiseMax(kMinInertia_kg_m2);
     }
-    X_CL.assign(static_cast<std::size_t>(n_links), Eigen::Isometry3d::Identity());
+    X_CL.assign(model.links.size(), Eigen::Isometry3d::Identity());
     for (const RobotBody& body : bodies) {
       for (const auto& [l, X_BLl] : body.links) {
         X_CL[static_cast<std::size_t>(l)] = body.X_BC.inverse() * X_BLl;
       }
     }
+  }
 
-    // 3. The multibody: Bullet's link frames are the principal frames C.
+  // The multibody: Bullet's link frames are the bodies' principal frames C.
+  Expected<bool> create_multibody() {
+    const std::string& file = model.source_file;
     const int n_mb_links = static_cast<int>(bodies.size()) - 1;
     mb = std::make_unique<btMultiBody>(n_mb_links, bodies[0].mass_kg, to_bt(bodies[0].inertia_C),
                                        /*fixedBase=*/true, /*canSleep=*/false);
@@ -552,8 +556,12 @@ struct Simulation::Impl {
         return error(file, "configuration index " + std::to_string(i) + " has no movable joint");
       }
     }
+    return true;
+  }
 
-    // 4. Robot roles: flange (wrench frame), hand (grasp attachment), fingers.
+  // Roles: the flange (wrench frame), the hand (grasp attachment), the fingers.
+  Expected<bool> assign_robot_roles() {
+    const std::string& file = model.source_file;
     flange_link = 0;
     if (!robot.flange_link.empty()) {
       flange_link = model.link_index(robot.flange_link);
@@ -561,7 +569,8 @@ struct Simulation::Impl {
     }
     const int flange_body = link_body[static_cast<std::size_t>(flange_link)];
     for (std::size_t b = 0; b < bodies.size(); ++b) {
-      for (int a = static_cast<int>(b); a >= 0; a = bodies[static_cast<std::size_t>(a)].parent_body) {
+      for (int a = static_cast<int>(b); a >= 0;
+           a = bodies[static_cast<std::size_t>(a)].parent_body) {
         if (a == flange_body) bodies[b].in_hand = true;
       }
     }
@@ -581,11 +590,14 @@ struct Simulation::Impl {
       if (!body.finger) ++finger_count;
       body.finger = true;
     }
+    return true;
+  }
 
-    // 5. Self-collision pairs. Bodies one joint apart (adjacent) never collide; nor do
-    //    bodies two joints apart: convex hulls of a link and its grandparent overlap
-    //    around the link between them in many postures, and testing them would cost
-    //    more than the physics of the arm. Fingers do not collide with each other.
+  // Self-collision pairs. Bodies one joint apart (adjacent) never collide; nor do
+  // bodies two joints apart: convex hulls of a link and its grandparent overlap
+  // around the link between them in many postures, and testing them would cost
+  // more than the physics of the arm. Fingers do not collide with each other.
+  void choose_self_collision_pairs() {
     std::vector<int> depth(bodies.size(), 0);
     for (std::size_t b = 1; b < bodies.size(); ++b) {
       depth[b] = depth[static_cast<std::size_t>(bodies[b].parent_body)] + 1;
@@ -611,8 +623,10 @@ struct Simulation::Impl {
         robot_pairs[a][b] = options.self_collision && !near && !fingers ? 1 : 0;
       }
     }
+  }
 
-    // 6. Initial configuration.
+  // The initial configuration, inside the joint limits.
+  void set_initial_configuration() {
     q = Eigen::VectorXd::Zero(model.dof);
     if (robot.q_initial.size() == model.dof) q = robot.q_initial;
     const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
@@ -624,8 +638,11 @@ struct Simulation::Impl {
                       q[i]);
     }
     mb->forwardKinematics(scratch_rot, scratch_pos);
+  }
 
-    // 7. Colliders, in each body's C frame.
+  // Colliders, in each body's C frame.
+  Expected<bool> create_robot_colliders() {
+    const std::string& file = model.source_file;
     for (std::size_t b = 0; b < bodies.size(); ++b) {
       RobotBody& body = bodies[b];
       std::vector<std::pair<const Geometry*, Eigen::Isometry3d>> parts;
@@ -635,8 +652,9 @@ struct Simulation::Impl {
         }
       }
       if (parts.empty()) continue;
-      Expected<btCollisionShape*> shape =
-          make_compound(parts, file + " (link '" + model.links[static_cast<std::size_t>(body.first_link)].name + "')");
+      Expected<btCollisionShape*> shape = make_compound(
+          parts,
+          file + " (link '" + model.links[static_cast<std::size_t>(body.first_link)].name + "')");
       if (!shape.ok()) return shape.error();
       auto collider = std::make_unique<btMultiBodyLinkCollider>(mb.get(), body.mb_link);
       collider->setCollisionShape(shape.value());
@@ -662,8 +680,12 @@ struct Simulation::Impl {
       colliders.push_back(std::move(collider));
     }
     mb->updateCollisionObjectWorldTransforms(scratch_rot, scratch_pos);
+    return true;
+  }
 
-    // 8. Joint servos: PD + gravity compensation, gains scaled by the joint's inertia.
+  // Joint servo data: limits, efforts, bandwidths, the tree structure the
+  // computed-torque servo walks.
+  void set_up_servos() {
     const auto n_q = static_cast<std::size_t>(model.dof);
     is_gripper_q.assign(n_q, 0);
     for (int i : gripper_q) is_gripper_q[static_cast<std::size_t>(i)] = 1;
@@ -711,12 +733,7 @@ struct Simulation::Impl {
     qd_target = Eigen::VectorXd::Zero(model.dof);
     qd = Eigen::VectorXd::Zero(model.dof);
     tau_external = Eigen::VectorXd::Zero(model.dof);
-    if (!gripper_q.empty()) {
-      // Start with the gripper where q_initial put it.
-      gripper_command = GripperCommand::kNone;
-    }
     update_goals();
-    return true;
   }
 
   Expected<bool> build_objects() {
@@ -760,7 +777,8 @@ struct Simulation::Impl {
         const Eigen::Isometry3d X_OC = to_eigen(X_OC_bt);
         ob.X_CO = X_OC.inverse();
         const bool single_centered =
-            so.parts.size() == 1 && (ob.X_CO * so.parts[0].X_LG).isApprox(Eigen::Isometry3d::Identity(), 1e-12);
+            so.parts.size() == 1 &&
+            (ob.X_CO * so.parts[0].X_LG).isApprox(Eigen::Isometry3d::Identity(), 1e-12);
         if (single_centered) {
           shape = part_shapes[0];
           ob.X_CO = so.parts[0].X_LG.inverse();
@@ -781,7 +799,7 @@ struct Simulation::Impl {
       info.m_restitution = 0.0;
       info.m_linearDamping = 0.02;  // a little damping lets resting objects settle and sleep
       info.m_angularDamping = 0.05;
-      info.m_linearSleepingThreshold = 0.02;  // m/s; Bullet's 0.8 would freeze slow slides
+      info.m_linearSleepingThreshold = 0.02;   // m/s; Bullet's 0.8 would freeze slow slides
       info.m_angularSleepingThreshold = 0.05;  // rad/s
       ob.body = std::make_unique<btRigidBody>(info);
       ob.body->setUserIndex(kObjectBody);
@@ -800,7 +818,8 @@ struct Simulation::Impl {
       const SceneObject& so = scene.objects[i];
       if (!so.joint) continue;
       const int parent = scene.object_index(so.joint->parent);
-      if (parent < 0) return error(scene.source_file, "joint parent '" + so.joint->parent + "' not found");
+      if (parent < 0)
+        return error(scene.source_file, "joint parent '" + so.joint->parent + "' not found");
       ObjectBody& ob = objects[i];
       btRigidBody& parent_body = *objects[static_cast<std::size_t>(parent)].body;
       const Eigen::Isometry3d X_WC = to_eigen(ob.body->getWorldTransform());
@@ -834,7 +853,7 @@ struct Simulation::Impl {
       double velocity = qd_target[i];
       if (is_gripper_q[k] && gripper_command != GripperCommand::kNone) {
         target = gripper_command == GripperCommand::kOpen ? robot.gripper.open_position
-                                                           : robot.gripper.closed_position;
+                                                          : robot.gripper.closed_position;
         velocity = 0.0;
       }
       q_goal[k] = std::clamp(target, q_lo[k], q_hi[k]);
@@ -860,9 +879,9 @@ struct Simulation::Impl {
       const double m = bodies[b].mass_kg;
       comp_m[b] = m;
       comp_mc[b] = m * c_W[b];
-      comp_IO[b] = R_WC[b] * bodies[b].inertia_C.asDiagonal() * R_WC[b].transpose() +
-                   m * (c_W[b].squaredNorm() * Eigen::Matrix3d::Identity() -
-                        c_W[b] * c_W[b].transpose());
+      comp_IO[b] =
+          R_WC[b] * bodies[b].inertia_C.asDiagonal() * R_WC[b].transpose() +
+          m * (c_W[b].squaredNorm() * Eigen::Matrix3d::Identity() - c_W[b] * c_W[b].transpose());
     }
     if (grasped >= 0) {
       const btRigidBody& held = *objects[static_cast<std::size_t>(grasped)].body;
@@ -892,7 +911,8 @@ struct Simulation::Impl {
       joint_p_W[static_cast<std::size_t>(i)] = c_W[b] + R_WC[b] * p_CJ[b];
     }
     // Velocity of a composite's COM (v) and its angular velocity (w) per unit rate of joint j.
-    auto unit_motion = [&](int j, const Eigen::Vector3d& c, Eigen::Vector3d* v, Eigen::Vector3d* w) {
+    auto unit_motion = [&](int j, const Eigen::Vector3d& c, Eigen::Vector3d* v,
+                           Eigen::Vector3d* w) {
       const auto k = static_cast<std::size_t>(j);
       if (joint_prismatic[k]) {
         *v = joint_a_W[k];
@@ -928,25 +948,40 @@ struct Simulation::Impl {
     tau_command.noalias() = M * accel;
     for (int i = 0; i < n; ++i) {
       const auto ki = static_cast<std::size_t>(i);
-      const double tau = std::clamp(tau_command[i] - tau_gravity[i], -effort[ki], effort[ki]);
-      mb->addJointTorque(bodies[static_cast<std::size_t>(q_body[ki])].mb_link, tau);
+      const int link = bodies[static_cast<std::size_t>(q_body[ki])].mb_link;
+      double tau = std::clamp(tau_command[i] - tau_gravity[i], -effort[ki], effort[ki]);
+      // End stops: a stiff spring-damper beyond a joint limit, not bounded by the motor's
+      // effort (it is the mechanism). Cheaper than Bullet's limit constraints.
+      const double qi = mb->getJointPos(link);
+      const double qdi = mb->getJointVel(link);
+      const double ws = kEndStopBandwidth;
+      if (qi < q_lo[ki]) {
+        tau += M(i, i) * (ws * ws * (q_lo[ki] - qi) - 2.0 * ws * std::min(qdi, 0.0));
+      } else if (qi > q_hi[ki]) {
+        tau += M(i, i) * (ws * ws * (q_hi[ki] - qi) - 2.0 * ws * std::max(qdi, 0.0));
+      }
+      mb->addJointTorque(link, tau);
     }
   }
 
-  void add_event(SimEvent::Kind kind, std::string what, std::string message, bool pending) {
+  // Events raised between steps (rejected inputs, a release by teleport) are reported
+  // with the next step's events.
+  void add_event(SimEvent::Kind kind, std::string what, std::string message) {
     SimEvent e;
     e.step = step_count;
     e.kind = kind;
     e.what = std::move(what);
     e.message = std::move(message);
-    (pending ? pending_events : events).push_back(std::move(e));
+    (stepping ? events : pending_events).push_back(std::move(e));
   }
 
   void step() {
     events.clear();
     events.swap(pending_events);
+    stepping = true;
     if (!check_and_restore("before the step")) {
       finish_step(/*physics_ran=*/false);
+      stepping = false;
       return;
     }
     if (gripper_command == GripperCommand::kOpen && grasped >= 0) release_grasp(true);
@@ -981,6 +1016,7 @@ struct Simulation::Impl {
     // Exactly one fixed step: maxSubSteps = 0 means "advance by timeStep", no accumulator.
     world->stepSimulation(options.dt_s, 0, options.dt_s);
     finish_step(/*physics_ran=*/true);
+    stepping = false;
   }
 
   void finish_step(bool physics_ran) {
@@ -998,7 +1034,8 @@ struct Simulation::Impl {
 
   void read_robot_state() {
     for (int i = 0; i < model.dof; ++i) {
-      const int link = bodies[static_cast<std::size_t>(q_body[static_cast<std::size_t>(i)])].mb_link;
+      const int link =
+          bodies[static_cast<std::size_t>(q_body[static_cast<std::size_t>(i)])].mb_link;
       q[i] = mb->getJointPos(link);
       qd[i] = mb->getJointVel(link);
     }
@@ -1016,8 +1053,8 @@ struct Simulation::Impl {
 
   // Contact bookkeeping after a step: finger touches (grasp) and the hand wrench.
   void scan_contacts() {
-    const bool want_grasp = gripper_command == GripperCommand::kClose && grasped < 0 &&
-                            finger_count >= 2;
+    const bool want_grasp =
+        gripper_command == GripperCommand::kClose && grasped < 0 && finger_count >= 2;
     if (want_grasp) std::fill(finger_touch.begin(), finger_touch.end(), 0u);
     const Eigen::Isometry3d& X_WF = X_WL[static_cast<std::size_t>(flange_link)];
     const Eigen::Vector3d p_WF = X_WF.translation();
@@ -1032,8 +1069,10 @@ struct Simulation::Impl {
       const bool a_robot = a->getUserIndex() == kRobotBody;
       const bool b_robot = b->getUserIndex() == kRobotBody;
       if (!a_robot && !b_robot) continue;
-      const RobotBody* ra = a_robot ? &bodies[static_cast<std::size_t>(a->getUserIndex2())] : nullptr;
-      const RobotBody* rb = b_robot ? &bodies[static_cast<std::size_t>(b->getUserIndex2())] : nullptr;
+      const RobotBody* ra =
+          a_robot ? &bodies[static_cast<std::size_t>(a->getUserIndex2())] : nullptr;
+      const RobotBody* rb =
+          b_robot ? &bodies[static_cast<std::size_t>(b->getUserIndex2())] : nullptr;
       const bool a_hand = ra != nullptr && ra->in_hand;
       const bool b_hand = rb != nullptr && rb->in_hand;
       const int contacts = manifold->getNumContacts();
@@ -1075,13 +1114,14 @@ struct Simulation::Impl {
     if (grasp) {
       // The attachment's impulses act on the hand at the pivot (rows: world x, y, z,
       // then the three axes of the hand-side frame).
-      const btVector3 pivot_W = mb->localPosToWorld(bodies[static_cast<std::size_t>(hand_body)].mb_link,
-                                                    grasp_pivot_A);
+      const btVector3 pivot_W =
+          mb->localPosToWorld(bodies[static_cast<std::size_t>(hand_body)].mb_link, grasp_pivot_A);
       const btMatrix3x3 frame_W =
           mb->localFrameToWorld(bodies[static_cast<std::size_t>(hand_body)].mb_link, grasp_frame_A);
       Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
       for (int r = 0; r < 3; ++r) f[r] = grasp->getAppliedImpulse(r) * inv_dt;
-      for (int r = 0; r < 3; ++r) t += to_eigen(frame_W.getColumn(r)) * grasp->getAppliedImpulse(3 + r) * inv_dt;
+      for (int r = 0; r < 3; ++r)
+        t += to_eigen(frame_W.getColumn(r)) * grasp->getAppliedImpulse(3 + r) * inv_dt;
       f_W += f;
       tau_W += (to_eigen(pivot_W) - p_WF).cross(f) + t;
     }
@@ -1099,25 +1139,26 @@ struct Simulation::Impl {
     }
   }
 
-  void attach(int object, const btVector3* pivot_A = nullptr, const btMatrix3x3* frame_A = nullptr) {
+  void attach(int object, const btVector3* pivot_A = nullptr,
+              const btMatrix3x3* frame_A = nullptr) {
     ObjectBody& ob = objects[static_cast<std::size_t>(object)];
     const int hand_link = bodies[static_cast<std::size_t>(hand_body)].mb_link;
-    const btTransform X_WH = hand_link < 0 ? mb->getBaseWorldTransform()
-                                           : mb->getLink(hand_link).m_cachedWorldTransform;
+    const btTransform X_WH =
+        hand_link < 0 ? mb->getBaseWorldTransform() : mb->getLink(hand_link).m_cachedWorldTransform;
     const btTransform& X_WC = ob.body->getWorldTransform();
     // Hold the object where it is now, relative to the hand (no snapping).
     grasp_pivot_A = pivot_A ? *pivot_A : X_WH.inverse() * X_WC.getOrigin();
     grasp_frame_A = frame_A ? *frame_A : X_WH.getBasis().transpose() * X_WC.getBasis();
-    grasp = std::make_unique<btMultiBodyFixedConstraint>(
-        mb.get(), hand_link, ob.body.get(), grasp_pivot_A, btVector3(0, 0, 0), grasp_frame_A,
-        btMatrix3x3::getIdentity());
+    grasp = std::make_unique<btMultiBodyFixedConstraint>(mb.get(), hand_link, ob.body.get(),
+                                                         grasp_pivot_A, btVector3(0, 0, 0),
+                                                         grasp_frame_A, btMatrix3x3::getIdentity());
     grasp->setMaxAppliedImpulse(options.grasp_max_force_N * options.dt_s);
     world->addMultiBodyConstraint(grasp.get());
     ob.body->forceActivationState(DISABLE_DEACTIVATION);
     grasped = object;
     if (pivot_A == nullptr) {
       const std::string& name = scene.objects[static_cast<std::size_t>(object)].name;
-      add_event(SimEvent::Kind::kGrasped, name, "grasped '" + name + "'", false);
+      add_event(SimEvent::Kind::kGrasped, name, "grasped '" + name + "'");
     }
   }
 
@@ -1130,7 +1171,7 @@ struct Simulation::Impl {
     ob.body->activate(true);
     if (report) {
       const std::string& name = scene.objects[static_cast<std::size_t>(grasped)].name;
-      add_event(SimEvent::Kind::kReleased, name, "released '" + name + "'", false);
+      add_event(SimEvent::Kind::kReleased, name, "released '" + name + "'");
     }
     grasped = -1;
   }
@@ -1187,10 +1228,9 @@ struct Simulation::Impl {
     find_bad_state(&what, &message);
     if (what.empty()) return true;
     restore_snapshot();
-    add_event(SimEvent::Kind::kStateRestored, what,
-              message + " (" + when + "); restored the state of step " +
-                  std::to_string(snapshot.step),
-              false);
+    add_event(
+        SimEvent::Kind::kStateRestored, what,
+        message + " (" + when + "); restored the state of step " + std::to_string(snapshot.step));
     return false;
   }
 
@@ -1312,7 +1352,9 @@ Expected<std::unique_ptr<Simulation>> Simulation::create(const RobotModel& model
 
 void Simulation::step() { impl_->step(); }
 std::int64_t Simulation::step_count() const { return impl_->step_count; }
-double Simulation::time_s() const { return static_cast<double>(impl_->step_count) * impl_->options.dt_s; }
+double Simulation::time_s() const {
+  return static_cast<double>(impl_->step_count) * impl_->options.dt_s;
+}
 double Simulation::dt_s() const { return impl_->options.dt_s; }
 
 const RobotModel& Simulation::model() const { return impl_->model; }
@@ -1327,13 +1369,12 @@ void Simulation::set_joint_targets(const Eigen::VectorXd& q_target,
     s.add_event(SimEvent::Kind::kInputRejected, "joint targets",
                 "joint targets have " + std::to_string(q_target.size()) + "/" +
                     std::to_string(qd_target.size()) + " entries, expected " +
-                    std::to_string(s.model.dof),
-                true);
+                    std::to_string(s.model.dof));
     return;
   }
   if (!q_target.allFinite() || !qd_target.allFinite()) {
     s.add_event(SimEvent::Kind::kInputRejected, "joint targets",
-                "non-finite joint target ignored; keeping the previous targets", true);
+                "non-finite joint target ignored; keeping the previous targets");
     return;
   }
   s.q_target = q_target;
@@ -1345,12 +1386,14 @@ void Simulation::set_joint_positions(const Eigen::VectorXd& q) {
   Impl& s = *impl_;
   if (q.size() != s.model.dof || !q.allFinite()) {
     s.add_event(SimEvent::Kind::kInputRejected, "joint positions",
-                "joint positions must have " + std::to_string(s.model.dof) + " finite entries",
-                true);
+                "joint positions must have " + std::to_string(s.model.dof) + " finite entries");
     return;
   }
+  // A teleported hand would yank a held object through its attachment: let go first.
+  s.release_grasp(true);
   for (int i = 0; i < s.model.dof; ++i) {
-    const int link = s.bodies[static_cast<std::size_t>(s.q_body[static_cast<std::size_t>(i)])].mb_link;
+    const int link =
+        s.bodies[static_cast<std::size_t>(s.q_body[static_cast<std::size_t>(i)])].mb_link;
     s.mb->setJointPos(link, q[i]);
     s.mb->setJointVel(link, 0.0);
   }
@@ -1361,13 +1404,14 @@ void Simulation::set_joint_positions(const Eigen::VectorXd& q) {
   s.qd_target.setZero();
   s.update_goals();
   s.read_robot_state();
+  s.take_snapshot();
 }
 
 void Simulation::add_joint_torque(int q_index, double tau) {
   Impl& s = *impl_;
   if (q_index < 0 || q_index >= s.model.dof || !std::isfinite(tau)) {
     s.add_event(SimEvent::Kind::kInputRejected, "joint torque",
-                "joint torque for index " + std::to_string(q_index) + " ignored", true);
+                "joint torque for index " + std::to_string(q_index) + " ignored");
     return;
   }
   s.tau_external[q_index] += tau;
@@ -1445,18 +1489,19 @@ void Simulation::set_object_pose(int object, const Eigen::Isometry3d& X_WO) {
   Impl& s = *impl_;
   if (object < 0 || object >= object_count() || !X_WO.matrix().allFinite()) {
     s.add_event(SimEvent::Kind::kInputRejected, "object pose",
-                "object pose for index " + std::to_string(object) + " ignored", true);
+                "object pose for index " + std::to_string(object) + " ignored");
     return;
   }
   if (s.grasped == object) s.release_grasp(true);
   s.place_object(static_cast<std::size_t>(object), X_WO);
+  s.take_snapshot();
 }
 
 void Simulation::apply_object_force(int object, const Eigen::Vector3d& f_W) {
   Impl& s = *impl_;
   if (object < 0 || object >= object_count() || !f_W.allFinite()) {
     s.add_event(SimEvent::Kind::kInputRejected, "object force",
-                "object force for index " + std::to_string(object) + " ignored", true);
+                "object force for index " + std::to_string(object) + " ignored");
     return;
   }
   auto& ob = s.objects[static_cast<std::size_t>(object)];

@@ -24,15 +24,16 @@ enum class GripperCommand { kNone, kOpen, kClose };  // kNone keeps the last com
 
 struct SimOptions {
   double dt_s = 0.001;
-  int solver_iterations = 10;
-  // Joint servos: PD + gravity compensation with this closed-loop bandwidth (critically
-  // damped by default), torques bounded by the URDF effort limits.
+  int solver_iterations = 10;  // contact solver (the servos need none)
+  // Joint servos, computed-torque style: tau = M(q) (w^2 e + 2 zeta w de) - tau_gravity(q),
+  // so every joint motion settles with bandwidth w (critically damped by default); torques
+  // are bounded by the URDF effort limits; beyond a joint limit a stiff end stop pushes back.
   double joint_bandwidth_rad_s = 80.0;
   double gripper_bandwidth_rad_s = 200.0;
   double damping_ratio = 1.0;
-  double default_effort_limit = 100.0;  // Nm or N, for joints whose URDF gives none
-  double gripper_force_N = 40.0;        // per finger joint, also bounded by its effort limit
-  double grasp_max_force_N = 500.0;     // strength of the attachment of a grasped object
+  double default_effort_limit = 100.0;      // Nm or N, for joints whose URDF gives none
+  double gripper_force_N = 40.0;            // per finger joint, also bounded by its effort limit
+  double grasp_max_force_N = 500.0;         // strength of the attachment of a grasped object
   double grasp_contact_distance_m = 0.002;  // a finger "touches" within this distance
   // Self-collision between robot bodies at least this many joints apart (fixed joints
   // merge links into one body; 3 = not with the parent, nor the grandparent).
@@ -47,8 +48,8 @@ struct SimOptions {
 
 struct SimRobotConfig {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // base placement
-  GripperSpec gripper;      // no joints = no gripper
-  std::string flange_link;  // frame of the wrist force/torque sensor; empty = root link
+  GripperSpec gripper;                                     // no joints = no gripper
+  std::string flange_link;    // frame of the wrist force/torque sensor; empty = root link
   Eigen::VectorXd q_initial;  // model.dof entries; empty = zero (clamped into the limits)
 };
 
@@ -58,8 +59,8 @@ struct ContactPoint {
   std::string name_a, name_b;
   int link_a = -1, object_a = -1;
   int link_b = -1, object_b = -1;
-  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();  // point on A
-  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  // point on B
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();     // point on A
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();     // point on B
   Eigen::Vector3d n_BA_W = Eigen::Vector3d::UnitZ();  // normal from B towards A
   double distance_m = 0.0;                            // < 0 when penetrating
   double normal_force_N = 0.0;                        // last step
@@ -88,9 +89,10 @@ class Simulation {
  public:
   // Builds the world: the robot as a fixed-base multibody at X_WB (links joined by
   // fixed joints merged into one body), the scene's objects as rigid bodies.
-  [[nodiscard]] static Expected<std::unique_ptr<Simulation>> create(
-      const RobotModel& model, const SimRobotConfig& robot, const Scene& scene,
-      const SimOptions& options = {});
+  [[nodiscard]] static Expected<std::unique_ptr<Simulation>> create(const RobotModel& model,
+                                                                    const SimRobotConfig& robot,
+                                                                    const Scene& scene,
+                                                                    const SimOptions& options = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -111,13 +113,14 @@ class Simulation {
   // joints are ignored (set_gripper_command drives them). Non-finite input is rejected.
   void set_joint_targets(const Eigen::VectorXd& q_target, const Eigen::VectorXd& qd_target);
   [[nodiscard]] const Eigen::VectorXd& joint_targets() const;
-  // Teleports the robot (zero velocity) and makes q the servo target.
+  // Teleports the robot (zero velocity) and makes q the servo target; a grasped object
+  // is released. The new state becomes the guard's last good snapshot.
   void set_joint_positions(const Eigen::VectorXd& q);
   // A joint torque (or force) applied during the next step only, on top of the servos.
   void add_joint_torque(int q_index, double tau);
   void set_gripper_command(GripperCommand command);
   [[nodiscard]] GripperState gripper_state() const;
-  [[nodiscard]] int grasped_object() const;  // -1 if none
+  [[nodiscard]] int grasped_object() const;               // -1 if none
   [[nodiscard]] std::string grasped_object_name() const;  // empty if none
   // X_WL of every model link (indexed like model().links), as of the last step.
   [[nodiscard]] const std::vector<Eigen::Isometry3d>& link_poses() const;
@@ -131,13 +134,14 @@ class Simulation {
   [[nodiscard]] const Scene& scene() const;
   [[nodiscard]] int object_count() const;
   [[nodiscard]] int object_index(const std::string& name) const;  // -1 if absent
-  [[nodiscard]] Eigen::Isometry3d object_pose(int object) const;   // X_WO
+  [[nodiscard]] Eigen::Isometry3d object_pose(int object) const;  // X_WO
   // [v; w] of the object's centre of mass, in W.
   [[nodiscard]] Vector6d object_velocity(int object) const;
   // Position along a prismatic scene joint (m, 0 = pose in the scene file); 0 without one.
   [[nodiscard]] double object_joint_position(int object) const;
   [[nodiscard]] bool object_sleeping(int object) const;
-  // Teleports an object (zero velocity); releases it if it was grasped.
+  // Teleports an object (zero velocity); releases it if it was grasped. The new state
+  // becomes the guard's last good snapshot.
   void set_object_pose(int object, const Eigen::Isometry3d& X_WO);
   // A force at the object's frame origin during the next step only.
   void apply_object_force(int object, const Eigen::Vector3d& f_W);
