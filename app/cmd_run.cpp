@@ -6,6 +6,7 @@
 #include "app/args.h"
 #include "app/commands.h"
 #include "app/pose_format.h"
+#include "app/robot_options.h"
 #include "core/control/control_loop.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
@@ -52,16 +53,9 @@ int cmd_run(const std::vector<std::string>& argv) {
     std::cerr << "scstudio run: --steps must be >= 0\n";
     return kExitBadInput;
   }
-  UrdfLoadOptions urdf_options;
-  urdf_options.packages = PackageMap::from_environment();
-  for (const std::string& spec : args.values("--package-path")) {
-    std::string error;
-    if (!urdf_options.packages.add_spec(spec, &error)) {
-      std::cerr << "scstudio run: " << error << "\n";
-      return kExitBadInput;
-    }
-  }
-  auto robot = resolve_robot(args.value("--robot").value_or("panda"), urdf_options,
+  const auto urdf_options = urdf_options_from(args, "run");
+  if (!urdf_options) return kExitBadInput;
+  auto robot = resolve_robot(args.value("--robot").value_or("panda"), *urdf_options,
                              args.value("--ee").value_or(""));
   if (!robot) {
     std::cerr << "error: " << robot.error().str() << "\n";

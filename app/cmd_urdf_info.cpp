@@ -6,6 +6,7 @@
 #include "app/args.h"
 #include "app/commands.h"
 #include "app/pose_format.h"
+#include "app/robot_options.h"
 #include "core/robot/kinematics.h"
 #include "core/robot/robot_registry.h"
 
@@ -50,16 +51,9 @@ int cmd_urdf_info(const std::vector<std::string>& argv) {
               << kUsage;
     return kExitBadInput;
   }
-  UrdfLoadOptions options;
-  options.packages = PackageMap::from_environment();
-  for (const std::string& spec : args.values("--package-path")) {
-    std::string error;
-    if (!options.packages.add_spec(spec, &error)) {
-      std::cerr << "scstudio urdf-info: " << error << "\n";
-      return kExitBadInput;
-    }
-  }
-  auto robot = resolve_robot(args.positionals()[0], options, args.value("--ee").value_or(""));
+  const auto options = urdf_options_from(args, "urdf-info");
+  if (!options) return kExitBadInput;
+  auto robot = resolve_robot(args.positionals()[0], *options, args.value("--ee").value_or(""));
   if (!robot) {
     std::cerr << "error: " << robot.error().str() << "\n";
     return kExitBadInput;

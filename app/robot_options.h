@@ -1,0 +1,16 @@
+#pragma once
+// Options every robot-loading subcommand shares.
+#include <optional>
+#include <string>
+
+#include "app/args.h"
+#include "core/robot/urdf_loader.h"
+
+namespace scs::app {
+
+// ROS_PACKAGE_PATH plus each --package-path NAME=DIR. On a malformed entry prints
+// "scstudio CMD: ..." to stderr and returns nullopt (the caller exits with 2).
+[[nodiscard]] std::optional<UrdfLoadOptions> urdf_options_from(const Args& args,
+                                                               const std::string& cmd);
+
+}  // namespace scs::app
