@@ -1,0 +1,29 @@
+#pragma once
+// What one rendered frame shows: a snapshot the simulation thread hands over. Plain
+// data (no Qt, no GL), so the sim never waits for a frame and tests can build one.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+namespace scs::render {
+
+struct FrameState {
+  std::vector<Eigen::Isometry3d> X_WL;  // per model link (RobotModel::links order)
+  std::vector<Eigen::Isometry3d> X_WO;  // per scene object (Scene::objects order)
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  // actual TCP (camera follow)
+  std::optional<Eigen::Isometry3d> X_WT_target;             // commanded TCP (ghost)
+  std::vector<Eigen::Vector3d> contact_points_W;
+  double sim_time_s = 0.0;
+};
+
+// Toggles of the View menu.
+struct VisualAids {
+  bool link_frames = false;
+  bool target_ghost = true;
+  bool collision_geometry = false;
+  bool contact_points = false;
+  bool workspace_bounds = false;
+};
+
+}  // namespace scs::render
