@@ -38,7 +38,7 @@ struct SampleRecord {
   double t_s = 0.0;       // simulated time after this tick
   Command command;
   Eigen::VectorXd q, qd;     // model.dof
-  Eigen::VectorXd q_target;  // joint targets sent to the servos this tick
+  Eigen::VectorXd q_target;  // joint targets sent this tick (gripper joints follow `gripper`)
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();         // actual TCP
   Eigen::Isometry3d X_WT_target = Eigen::Isometry3d::Identity();  // commanded TCP
   GripperState gripper;
