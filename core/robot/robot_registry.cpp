@@ -1,169 +1,58 @@
 #include "core/robot/robot_registry.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
 
+#include "core/common/yaml_reader.h"
+
 namespace scs {
 namespace fs = std::filesystem;
 namespace {
 
-Diagnostic at(const std::string& file, const YAML::Mark& mark, const std::string& message,
-              const std::string& key) {
-  // yaml-cpp marks are 0-based; -1 when unknown.
-  return Diagnostic{file, mark.line >= 0 ? mark.line + 1 : 0,
-                    mark.column >= 0 ? mark.column + 1 : 0, message, key};
-}
+class SpecParser : private YamlReader {
+ public:
+  explicit SpecParser(const std::string& file) : YamlReader(file) {}
 
-struct SpecReader {
-  const std::string& file;
-
-  Expected<std::string> str(const YAML::Node& map, const std::string& key,
-                            bool required = true) const {
-    const YAML::Node n = map[key];
-    if (!n) {
-      if (!required) return std::string();
-      return at(file, map.Mark(), "missing key '" + key + "'", key);
+  RobotSpec parse(const YAML::Node& root) const {
+    if (!root.IsMap()) fail(root, "expected a map at the top level", "");
+    check_keys(root, "",
+               {"id", "display_name", "urdf", "base_link", "flange_link", "tcp_link", "arm_joints",
+                "home", "gripper", "base_pose"});
+    RobotSpec spec;
+    spec.id = string(require(root, "id", ""), "id");
+    spec.display_name =
+        root["display_name"] ? string(root["display_name"], "display_name") : spec.id;
+    const std::string urdf = string(require(root, "urdf", ""), "urdf");
+    spec.urdf_path = fs::weakly_canonical(fs::path(file()).parent_path() / urdf).string();
+    spec.base_link = string(require(root, "base_link", ""), "base_link");
+    spec.flange_link = string(require(root, "flange_link", ""), "flange_link");
+    spec.tcp_link = root["tcp_link"] ? string(root["tcp_link"], "tcp_link") : spec.flange_link;
+    spec.arm_joints = strings(require(root, "arm_joints", ""), "arm_joints");
+    const int n_arm = static_cast<int>(spec.arm_joints.size());
+    spec.home_arm =
+        root["home"] ? vector(root["home"], "home", n_arm) : Eigen::VectorXd::Zero(n_arm);
+    if (const YAML::Node g = root["gripper"]) {
+      expect_map(g, "gripper");
+      check_keys(g, "gripper", {"joints", "open", "closed", "finger_links"});
+      spec.gripper.joints = strings(require(g, "joints", "gripper"), "gripper.joints");
+      spec.gripper.open_position = number(require(g, "open", "gripper"), "gripper.open");
+      spec.gripper.closed_position = number(require(g, "closed", "gripper"), "gripper.closed");
+      spec.gripper.finger_links =
+          strings(require(g, "finger_links", "gripper"), "gripper.finger_links");
     }
-    if (!n.IsScalar()) return at(file, n.Mark(), "expected a string", key);
-    return n.as<std::string>();
-  }
-
-  Expected<std::vector<double>> numbers(const YAML::Node& n, const std::string& key,
-                                        std::size_t expected) const {
-    if (!n.IsSequence()) return at(file, n.Mark(), "expected a list of numbers", key);
-    if (expected != 0 && n.size() != expected) {
-      return at(
-          file, n.Mark(),
-          "expected " + std::to_string(expected) + " numbers, got " + std::to_string(n.size()),
-          key);
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      double v = 0.0;
-      if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v) || !std::isfinite(v)) {
-        return at(file, n[i].Mark(),
-                  "bad number '" + (n[i].IsScalar() ? n[i].Scalar() : std::string("?")) + "'",
-                  key + "[" + std::to_string(i) + "]");
-      }
-      out.push_back(v);
-    }
-    return out;
-  }
-
-  Expected<double> number(const YAML::Node& map, const std::string& key) const {
-    const YAML::Node n = map[key];
-    if (!n) return at(file, map.Mark(), "missing key '" + key + "'", key);
-    double v = 0.0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
-      return at(file, n.Mark(),
-                "bad number '" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "'", key);
-    }
-    return v;
-  }
-
-  Expected<std::vector<std::string>> strings(const YAML::Node& map, const std::string& key) const {
-    const YAML::Node n = map[key];
-    if (!n) return at(file, map.Mark(), "missing key '" + key + "'", key);
-    if (!n.IsSequence()) return at(file, n.Mark(), "expected a list of names", key);
-    std::vector<std::string> out;
-    for (const auto& e : n) {
-      if (!e.IsScalar()) return at(file, e.Mark(), "expected a name", key);
-      out.push_back(e.as<std::string>());
-    }
-    return out;
-  }
-
-  std::optional<Diagnostic> unknown_keys(const YAML::Node& map, const std::set<std::string>& known,
-                                         const std::string& prefix) const {
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      if (!known.count(k)) return at(file, kv.first.Mark(), "unknown key '" + k + "'", prefix + k);
-    }
-    return std::nullopt;
+    if (const YAML::Node bp = root["base_pose"]) spec.X_WB = pose(bp, "base_pose");
+    return spec;
   }
 };
-
-#define SCS_TRY(var, expr)              \
-  auto var##_r = (expr);                \
-  if (!var##_r) return var##_r.error(); \
-  auto var = std::move(var##_r.value())
 
 }  // namespace
 
 Expected<RobotSpec> load_robot_spec(const std::string& yaml_path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    return Diagnostic{yaml_path, 0, 0, "cannot read file", ""};
-  } catch (const YAML::Exception& e) {
-    return at(yaml_path, e.mark, "malformed YAML: " + e.msg, "");
-  }
-  if (!root.IsMap()) return at(yaml_path, root.Mark(), "expected a mapping at the top level", "");
-  const SpecReader r{yaml_path};
-  if (auto d = r.unknown_keys(root,
-                              {"id", "display_name", "urdf", "base_link", "flange_link", "tcp_link",
-                               "arm_joints", "home", "gripper", "base_pose"},
-                              "")) {
-    return *d;
-  }
-  RobotSpec spec;
-  SCS_TRY(id, r.str(root, "id"));
-  SCS_TRY(display, r.str(root, "display_name", false));
-  SCS_TRY(urdf, r.str(root, "urdf"));
-  SCS_TRY(base, r.str(root, "base_link"));
-  SCS_TRY(flange, r.str(root, "flange_link"));
-  SCS_TRY(tcp, r.str(root, "tcp_link", false));
-  SCS_TRY(arm, r.strings(root, "arm_joints"));
-  spec.id = id;
-  spec.display_name = display.empty() ? id : display;
-  spec.urdf_path = fs::weakly_canonical(fs::path(yaml_path).parent_path() / urdf).string();
-  spec.base_link = base;
-  spec.flange_link = flange;
-  spec.tcp_link = tcp.empty() ? flange : tcp;
-  spec.arm_joints = arm;
-  if (const YAML::Node home = root["home"]) {
-    SCS_TRY(h, r.numbers(home, "home", arm.size()));
-    spec.home_arm =
-        Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
-  } else {
-    spec.home_arm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm.size()));
-  }
-  if (const YAML::Node g = root["gripper"]) {
-    if (!g.IsMap()) return at(yaml_path, g.Mark(), "expected a mapping", "gripper");
-    if (auto d = r.unknown_keys(g, {"joints", "open", "closed", "finger_links"}, "gripper."))
-      return *d;
-    SCS_TRY(joints, r.strings(g, "joints"));
-    SCS_TRY(open, r.number(g, "open"));
-    SCS_TRY(closed, r.number(g, "closed"));
-    SCS_TRY(fingers, r.strings(g, "finger_links"));
-    spec.gripper = GripperSpec{joints, open, closed, fingers};
-  }
-  if (const YAML::Node bp = root["base_pose"]) {
-    if (!bp.IsMap())
-      return at(yaml_path, bp.Mark(), "expected a mapping with xyz and rpy", "base_pose");
-    if (auto d = r.unknown_keys(bp, {"xyz", "rpy"}, "base_pose.")) return *d;
-    Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
-    if (bp["xyz"]) {
-      SCS_TRY(v, r.numbers(bp["xyz"], "base_pose.xyz", 3));
-      xyz = Eigen::Vector3d(v[0], v[1], v[2]);
-    }
-    if (bp["rpy"]) {
-      SCS_TRY(v, r.numbers(bp["rpy"], "base_pose.rpy", 3));
-      rpy = Eigen::Vector3d(v[0], v[1], v[2]);
-    }
-    spec.X_WB.translation() = xyz;
-    // URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll).
-    spec.X_WB.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                             .toRotationMatrix();
-  }
-  return spec;
+  auto root = load_yaml_file(yaml_path);
+  if (!root) return root.error();
+  return parse_yaml(yaml_path, [&] { return SpecParser(yaml_path).parse(root.value()); });
 }
 
 RobotRegistry RobotRegistry::scan(const std::string& robots_dir) {

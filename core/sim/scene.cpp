@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/yaml_reader.h"
 #include "core/robot/robot_registry.h"
 
 namespace scs {
@@ -38,69 +39,18 @@ std::optional<Eigen::Isometry3d> frame_in_world(const SceneObject& object,
 
 namespace {
 
-// Thrown inside the parser only; load_* turn it into an Expected.
-struct SceneError {
-  Diagnostic diagnostic;
-};
-
-std::string join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-std::string index_path(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
-
-const char* kind_name(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Map:
-      return "a map";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Scalar:
-      return "a scalar";
-    case YAML::NodeType::Null:
-      return "nothing";
-    case YAML::NodeType::Undefined:
-      break;
-  }
-  return "nothing";
-}
-
-// Levenshtein distance for "did you mean" hints on misspelt keys.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
-Eigen::Matrix3d rpy_to_rotation(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
-class SceneParser {
+// Scene-specific structure on top of the shared strict YAML reading.
+class SceneParser : private YamlReader {
  public:
   SceneParser(std::string file, std::string base_dir)
-      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+      : YamlReader(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   Scene parse(const YAML::Node& root) {
     if (!root.IsMap())
       fail(root, std::string("expected a map at the top level, got ") + kind_name(root), "");
     check_keys(root, "", {"name", "description", "robot", "gravity", "objects"});
     Scene scene;
-    scene.source_file = file_;
+    scene.source_file = file();
     scene.name = string(require(root, "name", ""), "name");
     if (root["description"]) scene.description = string(root["description"], "description");
     if (const YAML::Node robot = root["robot"]) {
@@ -117,7 +67,7 @@ class SceneParser {
     }
     std::map<std::string, std::pair<std::size_t, int>> first_seen;  // name -> (index, line)
     for (std::size_t i = 0; i < objects.size(); ++i) {
-      const std::string path = index_path("objects", i);
+      const std::string path = index("objects", i);
       scene.objects.push_back(object(objects[i], path));
       const SceneObject& added = scene.objects.back();
       const auto [it, inserted] = first_seen.emplace(added.name, std::pair{i, added.source_line});
@@ -133,143 +83,6 @@ class SceneParser {
   }
 
  private:
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& message,
-                         const std::string& path) const {
-    YAML::Mark mark = YAML::Mark::null_mark();
-    if (at.IsDefined()) mark = at.Mark();
-    fail_at(mark, message, path);
-  }
-
-  [[noreturn]] void fail_at(const YAML::Mark& mark, const std::string& message,
-                            const std::string& path) const {
-    Diagnostic d;
-    d.file = file_;
-    if (!mark.is_null()) {
-      d.line = mark.line + 1;  // yaml-cpp counts from 0
-      d.column = mark.column + 1;
-    }
-    d.message = message;
-    d.element = path;
-    throw SceneError{std::move(d)};
-  }
-
-  void expect_map(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsMap()) fail(node, std::string("expected a map, got ") + kind_name(node), path);
-  }
-
-  // Unknown and duplicate keys are errors: a typo must not silently fall back to a default.
-  // With `any_name` every key is accepted (maps of user-chosen names), duplicates are not.
-  void check_keys(const YAML::Node& map, const std::string& path,
-                  std::initializer_list<const char*> allowed, bool any_name = false) const {
-    std::set<std::string> seen;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      if (!it->first.IsScalar()) fail(it->first, "keys must be plain names", path);
-      const std::string key = it->first.Scalar();
-      if (!seen.insert(key).second) fail(it->first, "duplicate key '" + key + "'", join(path, key));
-      const bool known =
-          std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
-      if (known || any_name) continue;
-      std::string message = "unknown key '" + key + "'";
-      std::string best;
-      std::size_t best_distance = 3;  // only suggest close matches
-      for (const char* a : allowed) {
-        const std::size_t d = edit_distance(key, a);
-        if (d < best_distance) {
-          best_distance = d;
-          best = a;
-        }
-      }
-      if (!best.empty()) message += "; did you mean '" + best + "'?";
-      fail(it->first, message, join(path, key));
-    }
-  }
-
-  YAML::Node require(const YAML::Node& map, const char* key, const std::string& path) const {
-    const YAML::Node node = map[key];
-    if (!node) fail(map, std::string("missing required key '") + key + "'", join(path, key));
-    return node;
-  }
-
-  std::string string(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar())
-      fail(node, std::string("expected a string, got ") + kind_name(node), path);
-    return node.Scalar();
-  }
-
-  double number(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar())
-      fail(node, std::string("expected a number, got ") + kind_name(node), path);
-    const std::string& text = node.Scalar();
-    // Quoted scalars carry the "!" tag: "0.5" is a string, not a number.
-    if (node.Tag() == "!") fail(node, "expected a number, got the string \"" + text + "\"", path);
-    const char* begin = text.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double value = std::strtod(begin, &end);
-    if (text.empty() || end != begin + text.size() || errno == ERANGE || !std::isfinite(value)) {
-      fail(node, "bad number '" + text + "'", path);
-    }
-    return value;
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& path) const {
-    if (node.IsScalar() && node.Tag() != "!") {
-      const std::string& t = node.Scalar();
-      if (t == "true" || t == "True" || t == "TRUE") return true;
-      if (t == "false" || t == "False" || t == "FALSE") return false;
-    }
-    fail(
-        node,
-        "expected true or false, got '" + (node.IsScalar() ? node.Scalar() : kind_name(node)) + "'",
-        path);
-  }
-
-  Eigen::VectorXd vector(const YAML::Node& node, const std::string& path, int n) const {
-    if (!node.IsSequence() || static_cast<int>(node.size()) != n) {
-      std::string got = node.IsSequence() ? std::to_string(node.size()) + " entries"
-                                          : std::string(kind_name(node));
-      fail(node, "expected a list of " + std::to_string(n) + " numbers, got " + got, path);
-    }
-    Eigen::VectorXd v(n);
-    for (int i = 0; i < n; ++i) {
-      v[i] =
-          number(node[static_cast<std::size_t>(i)], index_path(path, static_cast<std::size_t>(i)));
-    }
-    return v;
-  }
-
-  Eigen::Vector3d vector3(const YAML::Node& node, const std::string& path) const {
-    return vector(node, path, 3);
-  }
-
-  double positive(const YAML::Node& node, const std::string& path, const char* what) const {
-    const double v = number(node, path);
-    if (!(v > 0.0)) {
-      fail(node, std::string(what) + " must be > 0, got " + node.Scalar(), path);
-    }
-    return v;
-  }
-
-  Eigen::Isometry3d pose(const YAML::Node& node, const std::string& path) const {
-    expect_map(node, path);
-    check_keys(node, path, {"xyz", "rpy"});
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = vector3(require(node, "xyz", path), join(path, "xyz"));
-    if (node["rpy"]) X.linear() = rpy_to_rotation(vector3(node["rpy"], join(path, "rpy")));
-    return X;
-  }
-
-  Eigen::Vector4d rgba(const YAML::Node& node, const std::string& path) const {
-    const Eigen::Vector4d c = vector(node, path, 4);
-    for (int i = 0; i < 4; ++i) {
-      if (c[i] < 0.0 || c[i] > 1.0) {
-        fail(node[static_cast<std::size_t>(i)], "colour components must lie in [0, 1]",
-             index_path(path, static_cast<std::size_t>(i)));
-      }
-    }
-    return c;
-  }
-
   // Reads `shape` and its size keys from `map` (an object or a part).
   Geometry shape(const YAML::Node& map, const std::string& path) const {
     const YAML::Node shape_node = require(map, "shape", path);
@@ -283,7 +96,7 @@ class SceneParser {
       g.box_size_m = vector3(size, size_path);
       for (std::size_t i = 0; i < 3; ++i) {
         if (!(g.box_size_m[static_cast<int>(i)] > 0.0)) {
-          fail(size[i], "box size must be > 0, got " + size[i].Scalar(), index_path(size_path, i));
+          fail(size[i], "box size must be > 0, got " + size[i].Scalar(), index(size_path, i));
         }
       }
       used = {"size"};
@@ -311,7 +124,7 @@ class SceneParser {
         g.mesh_scale = vector3(scale, join(path, "scale"));
         for (std::size_t i = 0; i < 3; ++i) {
           if (!(g.mesh_scale[static_cast<int>(i)] > 0.0)) {
-            fail(scale[i], "mesh scale must be > 0", index_path(join(path, "scale"), i));
+            fail(scale[i], "mesh scale must be > 0", index(join(path, "scale"), i));
           }
         }
       }
@@ -371,7 +184,7 @@ class SceneParser {
         fail(parts, "expected a non-empty list of parts", parts_path);
       }
       for (std::size_t i = 0; i < parts.size(); ++i) {
-        o.parts.push_back(part(parts[i], index_path(parts_path, i), o.rgba));
+        o.parts.push_back(part(parts[i], index(parts_path, i), o.rgba));
       }
     } else {
       if (!node["shape"])
@@ -447,7 +260,7 @@ class SceneParser {
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
       const SceneObject& o = scene.objects[i];
       if (!o.joint) continue;
-      const std::string path = join(index_path("objects", i), "joint.parent");
+      const std::string path = join(index("objects", i), "joint.parent");
       const YAML::Node at = objects[i]["joint"]["parent"];
       const SceneObject* parent = scene.find(o.joint->parent);
       if (parent == nullptr) {
@@ -460,7 +273,6 @@ class SceneParser {
     }
   }
 
-  std::string file_;
   std::string base_dir_;
 };
 
@@ -468,31 +280,10 @@ class SceneParser {
 
 Expected<Scene> load_scene_string(const std::string& yaml, const std::string& source_name,
                                   const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    Diagnostic d;
-    d.file = source_name;
-    if (!e.mark.is_null()) {
-      d.line = e.mark.line + 1;
-      d.column = e.mark.column + 1;
-    }
-    d.message = "YAML syntax error: " + e.msg;
-    return d;
-  }
-  try {
-    SceneParser parser(source_name, base_dir);
-    return parser.parse(root);
-  } catch (const SceneError& e) {
-    return e.diagnostic;
-  } catch (const YAML::Exception& e) {
-    // Should not happen (every access is checked), but a loader must not throw.
-    Diagnostic d;
-    d.file = source_name;
-    d.message = std::string("cannot read scene: ") + e.what();
-    return d;
-  }
+  auto root = load_yaml_string(yaml, source_name);
+  if (!root) return root.error();
+  return parse_yaml(source_name,
+                    [&] { return SceneParser(source_name, base_dir).parse(root.value()); });
 }
 
 Expected<Scene> load_scene_file(const std::string& path) {
