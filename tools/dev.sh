@@ -36,6 +36,8 @@ case "$mode" in
   sanitize)
     build "$here/build-asan" -DCMAKE_BUILD_TYPE=Debug -DSCS_ASAN=ON -DSCS_UBSAN=ON
     cd "$here/build-asan"
+    export LSAN_OPTIONS="suppressions=$here/tools/lsan.supp:print_suppressions=0"
+    export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
     exec ctest --output-on-failure -j "$jobs" "$@"
     ;;
   *)
