@@ -17,7 +17,9 @@ constexpr const char* kUsage =
     "Without a subcommand, opens the Shared Control Studio window on the default scene.\n"
     "Subcommands:\n"
     "  urdf-info   describe a robot (URDF file or shipped robot id)\n"
-    "  run         run the simulation headless and print a summary\n";
+    "  run         run the simulation headless and print a summary\n"
+    "  screenshot  render one frame offscreen to an image (needs X: xvfb-run -a)\n"
+    "  bench       benchmarks: `bench render` measures the renderer's frame rate\n";
 
 }  // namespace
 
@@ -32,6 +34,8 @@ int main(int argc, char** argv) {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (cmd == "urdf-info") return scs::app::cmd_urdf_info(rest);
     if (cmd == "run") return scs::app::cmd_run(rest);
+    if (cmd == "screenshot") return scs::app::cmd_screenshot(rest);
+    if (cmd == "bench") return scs::app::cmd_bench(rest);
     std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
     return scs::app::kExitBadInput;
   }

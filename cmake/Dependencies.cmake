@@ -6,6 +6,8 @@ find_package(console_bridge REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
+# Level of detail for large visual meshes (core/geometry).
+find_package(meshoptimizer REQUIRED)
 find_package(Threads REQUIRED)
 # Double precision Bullet: joint positions are compared with Eigen's doubles.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)

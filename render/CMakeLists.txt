@@ -1,5 +1,8 @@
 # scstudio_render: the OpenGL 3.3 renderer (meshes, overlays; Qt Gui/OpenGL, no widgets).
-# It arrives in a later issue. Until then this is an INTERFACE target with no sources, so that
-# ui/ can already depend on it and the layering (ui -> render -> core) is fixed in the build.
-add_library(scstudio_render INTERFACE)
-target_link_libraries(scstudio_render INTERFACE scstudio_core Qt6::Gui Qt6::OpenGL)
+# Qt6::Widgets is deliberately not linked: a widget include here does not build.
+file(GLOB SCS_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+add_library(scstudio_render STATIC ${SCS_RENDER_SOURCES})
+target_include_directories(scstudio_render PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(scstudio_render PRIVATE QT_NO_KEYWORDS)
+target_link_libraries(scstudio_render PUBLIC scstudio_core Qt6::Gui Qt6::OpenGL PRIVATE scs_options)

@@ -12,7 +12,7 @@ struct FrameState {
   std::vector<Eigen::Isometry3d> X_WL;  // per model link (RobotModel::links order)
   std::vector<Eigen::Isometry3d> X_WO;  // per scene object (Scene::objects order)
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  // actual TCP (camera follow)
-  std::optional<Eigen::Isometry3d> X_WT_target;             // commanded TCP (ghost)
+  std::optional<Eigen::Isometry3d> X_WT_target;            // commanded TCP (ghost)
   std::vector<Eigen::Vector3d> contact_points_W;
   double sim_time_s = 0.0;
 };

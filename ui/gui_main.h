@@ -7,12 +7,20 @@ namespace scs::ui {
 
 struct GuiOptions {
   std::string robot = "panda";  // id in RobotRegistry::builtin(), or a path to a .urdf file
-  std::string scene = "table";  // scene id; shown only until the simulation issue loads scenes
+  std::string scene = "table";  // shipped scene name, or a path to a scene .yaml file
   std::vector<std::string> package_paths;  // "NAME=DIR", as given to --package-path
+  // The central view. kAuto: OpenGL, except on platforms without it ("offscreen",
+  // "minimal"), where QOpenGLWidget would crash; there the placeholder stands in.
+  enum class ViewportKind { kAuto, kOpenGl, kPlaceholder };
+  ViewportKind viewport = ViewportKind::kAuto;
 };
 
-// Creates the QApplication and the MainWindow, loads options.robot, runs the event loop.
+// Creates the QApplication and the MainWindow, shows it, then loads options.scene and
+// options.robot from the event loop (the window appears before anything heavy runs).
 // Returns the exit code of QApplication::exec().
 int run_gui(int argc, char** argv, const GuiOptions& options);
+
+// Seconds since this process started (from /proc on Linux; else since the first call).
+[[nodiscard]] double seconds_since_process_start();
 
 }  // namespace scs::ui

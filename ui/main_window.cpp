@@ -1,12 +1,14 @@
 #include "ui/main_window.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGuiApplication>
 #include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
@@ -14,11 +16,17 @@
 #include <QMimeData>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTimer>
 #include <QUrl>
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
-#include "core/robot/robot_registry.h"
+#include "ui/camera_input.h"
+#include "ui/sim_frame.h"
+#include "ui/viewport.h"
 #include "ui/viewport_placeholder.h"
+#include "ui/viewport_widget.h"
 
 namespace scs::ui {
 
@@ -31,6 +39,7 @@ const QString kPlaceholder = QStringLiteral("—");
 const QString kGeometryKey = QStringLiteral("main_window/geometry");
 const QString kStateKey = QStringLiteral("main_window/state");
 const QString kLastRobotDirKey = QStringLiteral("paths/last_robot_dir");
+const QString kLastSceneDirKey = QStringLiteral("paths/last_scene_dir");
 
 QSettings app_settings() {
   return QSettings(QStringLiteral("scstudio"), QStringLiteral("scstudio"));
@@ -48,10 +57,39 @@ QWidget* make_pending_panel(const QString& text) {
   return label;
 }
 
+// Platforms without OpenGL windows, where QOpenGLWidget would crash.
+bool platform_lacks_opengl() {
+  const QString platform = QGuiApplication::platformName();
+  return platform == QLatin1String("offscreen") || platform == QLatin1String("minimal");
+}
+
+QString speed_text(double speed) { return QStringLiteral("×") + QString::number(speed, 'g', 3); }
+
+// "action.speed.x0_25" for 0.25.
+QString speed_action_name(double speed) {
+  return QStringLiteral("action.speed.x") +
+         QString::number(speed, 'g', 3).replace(QLatin1Char('.'), QLatin1Char('_'));
+}
+
+struct PresetEntry {
+  render::CameraPreset preset;
+  const char* name;  // object name suffix
+  const char* text;
+  Qt::Key key;  // with Ctrl
+};
+const PresetEntry kPresets[] = {
+    {render::CameraPreset::kFront, "front", QT_TRANSLATE_NOOP("MainWindow", "&Front"), Qt::Key_1},
+    {render::CameraPreset::kSide, "side", QT_TRANSLATE_NOOP("MainWindow", "&Side"), Qt::Key_2},
+    {render::CameraPreset::kTop, "top", QT_TRANSLATE_NOOP("MainWindow", "&Top"), Qt::Key_3},
+    {render::CameraPreset::kOverShoulder, "over_shoulder",
+     QT_TRANSLATE_NOOP("MainWindow", "&Over the Shoulder (Wheelchair User)"), Qt::Key_4},
+    {render::CameraPreset::kIso, "iso", QT_TRANSLATE_NOOP("MainWindow", "&Isometric"), Qt::Key_5},
+};
+
 }  // namespace
 
 MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
-    : QMainWindow(parent), scene_(qstr(options.scene)) {
+    : QMainWindow(parent), options_(options) {
   setObjectName(QStringLiteral("main_window"));
   setWindowTitle(kAppTitle);
   setAcceptDrops(true);
@@ -67,10 +105,7 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
     return QFileDialog::getOpenFileName(this, caption, dir, filter);
   };
 
-  viewport_ = new ViewportPlaceholder(this);
-  viewport_->set_scene(scene_);
-  setCentralWidget(viewport_);
-
+  create_viewport(options);
   create_docks();
   create_actions_and_menus();
   create_status_bar();
@@ -85,9 +120,39 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
       log(LogLevel::kWarning, tr("Ignoring package path '%1': %2").arg(qstr(spec), qstr(error)));
     }
   }
+
+  // The display loop reads the sim's latest snapshot at screen rate; the status bar at 4 Hz.
+  display_timer_ = new QTimer(this);
+  display_timer_->setTimerType(Qt::PreciseTimer);
+  display_timer_->setInterval(kDisplayIntervalMs);
+  connect(display_timer_, &QTimer::timeout, this, &MainWindow::display_tick);
+  display_timer_->start();
+  status_timer_ = new QTimer(this);
+  status_timer_->setInterval(kStatusIntervalMs);
+  connect(status_timer_, &QTimer::timeout, this, &MainWindow::refresh_status);
+  status_timer_->start();
 }
 
-MainWindow::~MainWindow() = default;
+// The runner's thread stops (and joins) before anything it could touch goes away.
+MainWindow::~MainWindow() { runner_.reset(); }
+
+void MainWindow::create_viewport(const GuiOptions& options) {
+  const bool use_gl =
+      options.viewport == GuiOptions::ViewportKind::kOpenGl ||
+      (options.viewport == GuiOptions::ViewportKind::kAuto && !platform_lacks_opengl());
+  if (use_gl) {
+    auto* gl = new ViewportWidget(this);
+    viewport_ = gl;
+  } else {
+    viewport_ = new ViewportPlaceholder(this);
+  }
+  setCentralWidget(viewport_->widget());
+  new CameraInput(&camera_, viewport_->widget());  // owned by the widget
+  viewport_->set_frame_callback([this] { on_frame_drawn(); });
+  viewport_->set_message_callback(
+      [this](LogLevel level, const QString& text) { log(level, text); });
+  viewport_->set_content(nullptr, -1, nullptr);
+}
 
 void MainWindow::create_docks() {
   log_view_ = new LogView;
@@ -159,9 +224,19 @@ void MainWindow::create_actions_and_menus() {
 
   QAction* open_scene = file_menu->addAction(tr("Open &Scene…"));
   open_scene->setObjectName(QStringLiteral("action.open_scene"));
-  // Scene files load with the simulation (next issue); a dialog that loads nothing would lie.
-  open_scene->setEnabled(false);
-  open_scene->setStatusTip(tr("Scene files can be opened once the simulation is available"));
+  open_scene->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
+  open_scene->setStatusTip(tr("Load a scene file (YAML)"));
+  connect(open_scene, &QAction::triggered, this, &MainWindow::open_scene_dialog);
+
+  QMenu* shipped = file_menu->addMenu(tr("Shipped Scenes"));
+  shipped->setObjectName(QStringLiteral("menu.file.scenes"));
+  for (const std::string& name : available_scene_names()) {
+    QAction* a = shipped->addAction(qstr(name));
+    a->setObjectName(QStringLiteral("action.scene.") + qstr(name));
+    a->setStatusTip(tr("Load the shipped scene '%1'").arg(qstr(name)));
+    connect(a, &QAction::triggered, this, [this, name] { load_scene(qstr(name)); });
+  }
+  shipped->setEnabled(!shipped->actions().isEmpty());
 
   file_menu->addSeparator();
   QAction* quit = file_menu->addAction(tr("&Quit"));
@@ -172,6 +247,8 @@ void MainWindow::create_actions_and_menus() {
 
   QMenu* view_menu = menuBar()->addMenu(tr("&View"));
   view_menu->setObjectName(QStringLiteral("menu.view"));
+  create_view_menu_items(view_menu);
+  view_menu->addSeparator();
   for (QDockWidget* d : std::as_const(docks_)) {
     QAction* toggle = d->toggleViewAction();
     toggle->setObjectName(QStringLiteral("action.toggle.") + d->objectName());
@@ -182,6 +259,62 @@ void MainWindow::create_actions_and_menus() {
   reset_layout_action->setObjectName(QStringLiteral("action.reset_layout"));
   connect(reset_layout_action, &QAction::triggered, this, &MainWindow::reset_layout);
 
+  create_simulation_menu();
+
+  QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
+  help_menu->setObjectName(QStringLiteral("menu.help"));
+  QAction* about = help_menu->addAction(tr("&About Shared Control Studio"));
+  about->setObjectName(QStringLiteral("action.about"));
+  about->setMenuRole(QAction::AboutRole);
+  connect(about, &QAction::triggered, this, &MainWindow::show_about);
+}
+
+void MainWindow::create_view_menu_items(QMenu* view_menu) {
+  QMenu* camera_menu = view_menu->addMenu(tr("&Camera"));
+  camera_menu->setObjectName(QStringLiteral("menu.view.camera"));
+  for (const PresetEntry& p : kPresets) {
+    QAction* a = camera_menu->addAction(tr(p.text));
+    a->setObjectName(QStringLiteral("action.camera.") + QString::fromLatin1(p.name));
+    a->setShortcut(QKeySequence(Qt::CTRL | p.key));
+    const render::CameraPreset preset = p.preset;
+    connect(a, &QAction::triggered, this, [this, preset] { camera_.apply_preset(preset); });
+  }
+  camera_menu->addSeparator();
+  follow_action_ = camera_menu->addAction(tr("&Follow End-Effector"));
+  follow_action_->setObjectName(QStringLiteral("action.camera.follow"));
+  follow_action_->setCheckable(true);
+  follow_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_F));
+  follow_action_->setStatusTip(tr("Keep the camera centred on the end-effector"));
+  connect(follow_action_, &QAction::toggled, this, [this](bool on) { camera_.set_follow(on); });
+
+  QMenu* aids_menu = view_menu->addMenu(tr("Visual &Aids"));
+  aids_menu->setObjectName(QStringLiteral("menu.view.aids"));
+  struct Aid {
+    const char* name;
+    QString text;
+    bool render::VisualAids::*flag;
+  };
+  const Aid aids[] = {
+      {"link_frames", tr("&Link Frames"), &render::VisualAids::link_frames},
+      {"target_ghost", tr("End-Effector &Target Ghost"), &render::VisualAids::target_ghost},
+      {"collision_geometry", tr("&Collision Geometry"), &render::VisualAids::collision_geometry},
+      {"contact_points", tr("Contact &Points"), &render::VisualAids::contact_points},
+      {"workspace_bounds", tr("&Workspace Bounds"), &render::VisualAids::workspace_bounds},
+  };
+  for (const Aid& aid : aids) {
+    QAction* a = aids_menu->addAction(aid.text);
+    a->setObjectName(QStringLiteral("action.aid.") + QString::fromLatin1(aid.name));
+    a->setCheckable(true);
+    a->setChecked(aids_.*aid.flag);
+    bool render::VisualAids::*flag = aid.flag;
+    connect(a, &QAction::toggled, this, [this, flag](bool on) {
+      aids_.*flag = on;
+      ++aids_revision_;
+    });
+  }
+}
+
+void MainWindow::create_simulation_menu() {
   QMenu* sim_menu = menuBar()->addMenu(tr("&Simulation"));
   sim_menu->setObjectName(QStringLiteral("menu.simulation"));
   pause_action_ = sim_menu->addAction(tr("&Pause"));
@@ -190,6 +323,7 @@ void MainWindow::create_actions_and_menus() {
   pause_action_->setShortcut(QKeySequence(Qt::Key_F5));
   pause_action_->setStatusTip(tr("Pause or resume the simulation"));
   connect(pause_action_, &QAction::toggled, this, [this](bool paused) {
+    if (runner_) runner_->set_paused(paused);
     update_simulation_actions();
     Q_EMIT pause_toggled(paused);
   });
@@ -198,20 +332,46 @@ void MainWindow::create_actions_and_menus() {
   step_action_->setObjectName(QStringLiteral("action.step"));
   step_action_->setShortcut(QKeySequence(Qt::Key_F6));
   step_action_->setStatusTip(tr("Advance the paused simulation by one control tick"));
-  connect(step_action_, &QAction::triggered, this, &MainWindow::step_requested);
+  connect(step_action_, &QAction::triggered, this, [this] {
+    if (runner_) runner_->step();
+    Q_EMIT step_requested();
+  });
 
   reset_action_ = sim_menu->addAction(tr("&Reset"));
   reset_action_->setObjectName(QStringLiteral("action.reset"));
   reset_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
   reset_action_->setStatusTip(tr("Put the robot and the scene back in their initial state"));
-  connect(reset_action_, &QAction::triggered, this, &MainWindow::reset_requested);
+  connect(reset_action_, &QAction::triggered, this, [this] {
+    if (runner_) runner_->reset();
+    log(LogLevel::kInfo, tr("Simulation reset"));
+    Q_EMIT reset_requested();
+  });
 
-  QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
-  help_menu->setObjectName(QStringLiteral("menu.help"));
-  QAction* about = help_menu->addAction(tr("&About Shared Control Studio"));
-  about->setObjectName(QStringLiteral("action.about"));
-  about->setMenuRole(QAction::AboutRole);
-  connect(about, &QAction::triggered, this, &MainWindow::show_about);
+  sim_menu->addSeparator();
+  speed_menu_ = sim_menu->addMenu(tr("Spee&d"));
+  speed_menu_->setObjectName(QStringLiteral("menu.simulation.speed"));
+  speed_group_ = new QActionGroup(this);
+  speed_group_->setExclusive(true);
+  for (const double s : kSpeeds) {
+    QAction* a = speed_menu_->addAction(speed_text(s));
+    a->setObjectName(speed_action_name(s));
+    a->setCheckable(true);
+    a->setChecked(s == speed_);
+    a->setStatusTip(tr("Simulated seconds per wall-clock second: %1").arg(s));
+    speed_group_->addAction(a);
+    connect(a, &QAction::triggered, this, [this, s] { set_speed(s); });
+  }
+  speed_menu_->addSeparator();
+  faster_action_ = speed_menu_->addAction(tr("&Faster"));
+  faster_action_->setObjectName(QStringLiteral("action.speed.faster"));
+  // Ctrl+= is Ctrl++ without Shift on most layouts; the keypad plus works too.
+  faster_action_->setShortcuts(
+      {QKeySequence(Qt::CTRL | Qt::Key_Equal), QKeySequence(Qt::CTRL | Qt::Key_Plus)});
+  connect(faster_action_, &QAction::triggered, this, [this] { change_speed(+1); });
+  slower_action_ = speed_menu_->addAction(tr("&Slower"));
+  slower_action_->setObjectName(QStringLiteral("action.speed.slower"));
+  slower_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Minus));
+  connect(slower_action_, &QAction::triggered, this, [this] { change_speed(-1); });
 }
 
 void MainWindow::create_status_bar() {
@@ -235,19 +395,44 @@ void MainWindow::update_simulation_actions() {
   pause_action_->setEnabled(have_robot);
   reset_action_->setEnabled(have_robot);
   step_action_->setEnabled(have_robot && pause_action_->isChecked());
+  const auto index =
+      std::find(std::begin(kSpeeds), std::end(kSpeeds), speed_) - std::begin(kSpeeds);
+  faster_action_->setEnabled(index + 1 < static_cast<long>(std::size(kSpeeds)));
+  slower_action_->setEnabled(index > 0);
+}
+
+void MainWindow::set_speed(double speed) {
+  speed_ = speed;
+  if (runner_) runner_->set_speed(speed);
+  if (QAction* a = findChild<QAction*>(speed_action_name(speed))) a->setChecked(true);
+  update_simulation_actions();
+  statusBar()->showMessage(tr("Simulation speed %1").arg(speed_text(speed)), 2000);
+  refresh_status();
+}
+
+void MainWindow::change_speed(int direction) {
+  const auto* it = std::find(std::begin(kSpeeds), std::end(kSpeeds), speed_);
+  const auto index = std::clamp<long>((it - std::begin(kSpeeds)) + direction, 0,
+                                      static_cast<long>(std::size(kSpeeds)) - 1);
+  set_speed(kSpeeds[index]);
 }
 
 void MainWindow::update_title() {
-  setWindowTitle(robot_ ? qstr(robot_->name) + QStringLiteral(" — ") + kAppTitle : kAppTitle);
+  setWindowTitle(robot_ ? qstr(robot_->model.name) + QStringLiteral(" — ") + kAppTitle : kAppTitle);
 }
 
-const RobotModel* MainWindow::robot() const { return robot_ ? &*robot_ : nullptr; }
+const RobotModel* MainWindow::robot() const { return robot_ ? &robot_->model : nullptr; }
+const Scene* MainWindow::scene_model() const { return scene_ ? &*scene_ : nullptr; }
 
 void MainWindow::set_error_reporter(ErrorReporter reporter) {
   error_reporter_ = std::move(reporter);
 }
 
 void MainWindow::set_file_chooser(FileChooser chooser) { file_chooser_ = std::move(chooser); }
+
+void MainWindow::set_runner_clock(std::shared_ptr<Clock> clock) {
+  runner_clock_ = std::move(clock);
+}
 
 void MainWindow::report_error(const QString& title, const QString& text) {
   if (error_reporter_) error_reporter_(title, text);
@@ -259,33 +444,73 @@ void MainWindow::log(LogLevel level, const QString& text) {
 
 QString MainWindow::log_text() const { return log_view_->toPlainText(); }
 
-bool MainWindow::load_robot_file(const QString& path) {
-  Expected<RobotModel> result = load_urdf_file(path.toStdString(), load_options_);
-  if (!result.ok()) {
-    const QString diagnostic = qstr(result.error().str());
+// --- loading -------------------------------------------------------------------------------
+
+std::unique_ptr<RealtimeRunner> MainWindow::make_runner(const Robot& robot, const Scene& scene,
+                                                        QString* error) {
+  Expected<std::unique_ptr<RealtimeRunner>> created =
+      RealtimeRunner::create(robot, scene, {}, runner_clock_);
+  if (!created.ok()) {
+    *error = qstr(created.error().str());
+    return nullptr;
+  }
+  std::unique_ptr<RealtimeRunner> runner = std::move(created.value());
+  // Queued before the thread starts, so not a single tick runs against the user's settings.
+  if (pause_action_->isChecked()) runner->set_paused(true);
+  runner->set_speed(speed_);
+  return runner;
+}
+
+void MainWindow::install_runner(std::unique_ptr<RealtimeRunner> runner) {
+  runner_.reset();  // joins the old thread first (a ManualClock serves one sleeper)
+  runner_ = std::move(runner);
+  runner_->start();
+  shown_snapshot_.reset();
+  frame_dirty_ = true;
+}
+
+bool MainWindow::adopt_robot(Expected<Robot> result, const QString& file) {
+  const auto fail = [&](const QString& diagnostic) {
     log(LogLevel::kError, tr("Could not load robot: %1").arg(diagnostic));
-    statusBar()->showMessage(tr("Could not load robot from %1").arg(path), 5000);
+    statusBar()->showMessage(tr("Could not load robot from %1").arg(file), 5000);
     QString text = diagnostic;
     if (robot_) {
       text += QStringLiteral("\n\n") +
-              tr("The robot loaded before (%1) is still loaded.").arg(qstr(robot_->name));
+              tr("The robot loaded before (%1) is still loaded.").arg(qstr(robot_->model.name));
     }
     report_error(tr("Could not load robot"), text);
     return false;
-  }
+  };
+  if (!result.ok()) return fail(qstr(result.error().str()));
+  // A robot without a scene stands on the floor of an empty world.
+  static const Scene kNoScene;
+  QString error;
+  std::unique_ptr<RealtimeRunner> runner =
+      make_runner(result.value(), scene_ ? *scene_ : kNoScene, &error);
+  if (!runner) return fail(error);
+
   robot_ = std::move(result).value();
-  robot_file_ = path;
-  const QString name = qstr(robot_->name);
-  viewport_->set_robot(tr("%1 (%2 DoF) from %3").arg(name).arg(robot_->dof).arg(path));
+  robot_file_ = file;
+  install_runner(std::move(runner));
+  viewport_->set_content(&robot_->model, robot_->tcp_link, scene_model());
+  frame_home();
+  const QString name = qstr(robot_->model.name);
   update_title();
   update_simulation_actions();
-  log(LogLevel::kInfo, tr("Loaded robot %1 (%2 DoF) from %3").arg(name).arg(robot_->dof).arg(path));
-  for (const std::string& warning : robot_->warnings) {
-    log(LogLevel::kWarning, tr("%1: %2").arg(path, qstr(warning)));
+  log(LogLevel::kInfo,
+      tr("Loaded robot %1 (%2 DoF) from %3").arg(name).arg(robot_->model.dof).arg(file));
+  for (const std::string& warning : robot_->model.warnings) {
+    log(LogLevel::kWarning, tr("%1: %2").arg(file, qstr(warning)));
   }
   statusBar()->showMessage(tr("Loaded robot %1").arg(name), 5000);
   Q_EMIT robot_loaded(name);
+  display_tick();
+  refresh_status();
   return true;
+}
+
+bool MainWindow::load_robot_file(const QString& path) {
+  return adopt_robot(load_robot_from_urdf(path.toStdString(), load_options_), path);
 }
 
 bool MainWindow::load_robot(const QString& id_or_path) {
@@ -299,7 +524,8 @@ bool MainWindow::load_robot(const QString& id_or_path) {
     log(LogLevel::kWarning, tr("Skipped robot: %1").arg(qstr(d.str())));
   }
   if (const RobotSpec* spec = registry.find(id_or_path.toStdString())) {
-    return load_robot_file(qstr(spec->urdf_path));
+    // Through robot.yaml: its home posture, flange, TCP and gripper, not guessed ones.
+    return adopt_robot(scs::load_robot(*spec, load_options_), qstr(spec->urdf_path));
   }
   QStringList known;
   for (const RobotSpec& r : registry.robots()) known << qstr(r.id);
@@ -312,6 +538,194 @@ bool MainWindow::load_robot(const QString& id_or_path) {
   return false;
 }
 
+bool MainWindow::load_scene_file(const QString& path) {
+  Expected<Scene> result = scs::load_scene_file(path.toStdString());
+  const auto fail = [&](const QString& diagnostic) {
+    log(LogLevel::kError, tr("Could not load scene: %1").arg(diagnostic));
+    statusBar()->showMessage(tr("Could not load scene from %1").arg(path), 5000);
+    QString text = diagnostic;
+    if (scene_) {
+      text += QStringLiteral("\n\n") +
+              tr("The scene loaded before (%1) is still loaded.").arg(scene_name_);
+    }
+    report_error(tr("Could not load scene"), text);
+    return false;
+  };
+  if (!result.ok()) return fail(qstr(result.error().str()));
+  std::unique_ptr<RealtimeRunner> runner;
+  if (robot_) {
+    QString error;
+    runner = make_runner(*robot_, result.value(), &error);
+    if (!runner) return fail(error);
+  }
+
+  scene_ = std::move(result).value();
+  scene_name_ = qstr(scene_->name);
+  if (runner) install_runner(std::move(runner));
+  frame_dirty_ = true;
+  viewport_->set_content(robot(), robot_ ? robot_->tcp_link : -1, scene_model());
+  if (!robot_) frame_home();
+  log(LogLevel::kInfo, tr("Loaded scene %1 (%2 objects) from %3")
+                           .arg(scene_name_)
+                           .arg(scene_->objects.size())
+                           .arg(path));
+  statusBar()->showMessage(tr("Loaded scene %1").arg(scene_name_), 5000);
+  Q_EMIT scene_loaded(scene_name_);
+  display_tick();
+  refresh_status();
+  return true;
+}
+
+bool MainWindow::load_scene(const QString& name_or_path) {
+  if (name_or_path.endsWith(QStringLiteral(".yaml"), Qt::CaseInsensitive) ||
+      name_or_path.endsWith(QStringLiteral(".yml"), Qt::CaseInsensitive) ||
+      name_or_path.contains(QLatin1Char('/'))) {
+    return load_scene_file(name_or_path);
+  }
+  QStringList known;
+  for (const std::string& name : available_scene_names()) known << qstr(name);
+  if (known.contains(name_or_path)) {
+    return load_scene_file(qstr(assets_dir()) + QStringLiteral("/scenes/") + name_or_path +
+                           QStringLiteral(".yaml"));
+  }
+  const QString text =
+      tr("Unknown scene '%1'. Shipped scenes: %2. A path to a .yaml file works too.")
+          .arg(name_or_path, known.isEmpty() ? tr("none found in %1/scenes").arg(qstr(assets_dir()))
+                                             : known.join(QStringLiteral(", ")));
+  log(LogLevel::kError, text);
+  report_error(tr("Could not load scene"), text);
+  return false;
+}
+
+void MainWindow::load_startup_content() {
+  startup_load_begin_s_ = seconds_since_process_start();
+  // The scene first, so the robot's runner is built once, in its scene.
+  if (!options_.scene.empty()) load_scene(qstr(options_.scene));
+  if (!options_.robot.empty()) load_robot(qstr(options_.robot));
+  startup_load_end_s_ = seconds_since_process_start();
+}
+
+void MainWindow::frame_home() {
+  // Frame the robot at home: the box around its link frames, with a margin for the link
+  // bodies around them and some of the workspace in front.
+  Eigen::Vector3d focus(0.3, 0.0, 0.3);
+  double size_m = 1.2;
+  if (runner_) {
+    const std::shared_ptr<const SimSnapshot> s = runner_->snapshot();
+    if (!s->X_WL.empty()) {
+      Eigen::AlignedBox3d box(s->sample.X_WT.translation());
+      for (const Eigen::Isometry3d& X : s->X_WL) box.extend(X.translation());
+      box.min() -= Eigen::Vector3d::Constant(0.1);
+      box.max() += Eigen::Vector3d::Constant(0.1);
+      focus = box.center();
+      size_m = std::max(1.0, 1.25 * box.sizes().norm());
+    }
+  } else if (scene_) {
+    focus = scene_->X_WB ? Eigen::Vector3d(scene_->X_WB->translation()) : Eigen::Vector3d::Zero();
+  }
+  camera_.set_home(focus, size_m);
+  camera_.apply_preset(render::CameraPreset::kIso);
+}
+
+// --- display and status ---------------------------------------------------------------------
+
+void MainWindow::display_tick() {
+  bool changed = frame_dirty_;
+  if (runner_) {
+    std::shared_ptr<const SimSnapshot> snapshot = runner_->snapshot();
+    if (snapshot != shown_snapshot_) {
+      frame_ = frame_from_snapshot(*snapshot);
+      shown_snapshot_ = std::move(snapshot);
+      changed = true;
+    }
+  } else if (frame_dirty_) {
+    frame_ = scene_ ? frame_from_scene(*scene_) : render::FrameState{};
+  }
+  frame_dirty_ = false;
+  if (!frame_) return;
+  if (runner_) camera_.update_follow(frame_->X_WT);
+  // Unchanged picture, no frame: a paused sim costs no rendering.
+  if (!changed && camera_.revision() == shown_camera_revision_ &&
+      aids_revision_ == shown_aids_revision_) {
+    return;
+  }
+  shown_camera_revision_ = camera_.revision();
+  shown_aids_revision_ = aids_revision_;
+  last_show_s_ = seconds_since_process_start();
+  viewport_->show_frame(*frame_, camera_.camera(), aids_);
+}
+
+void MainWindow::on_frame_drawn() {
+  if (first_frame_logged_ || !robot_) return;
+  first_frame_logged_ = true;
+  const double t = seconds_since_process_start();
+  QString text = tr("First frame after %1 s (since the process started").arg(t, 0, 'f', 2);
+  // Where the time went, for whoever has to make startup faster.
+  if (startup_load_end_s_ > 0.0) {
+    text += tr("; loading the scene and robot took %1–%2 s, the renderer the rest")
+                .arg(startup_load_begin_s_, 0, 'f', 2)
+                .arg(startup_load_end_s_, 0, 'f', 2);
+  }
+  log(LogLevel::kInfo, text + QStringLiteral(")"));
+  Q_EMIT first_frame(t);
+}
+
+void MainWindow::refresh_status() {
+  const auto label = [this](const char* name) {
+    return statusBar()->findChild<QLabel*>(QString::fromLatin1(name));
+  };
+  QLabel* time = label("status.simtime");
+  QLabel* rtf = label("status.rtf");
+  QLabel* fps = label("status.fps");
+  QLabel* input = label("status.input");
+  if (!runner_) {
+    time->setText(kPlaceholder);
+    rtf->setText(kPlaceholder);
+    input->setText(kPlaceholder);
+  } else {
+    const RunnerStatus s = runner_->status();
+    time->setText(tr("t = %1 s").arg(s.sim_time_s, 0, 'f', 2));
+    QString text;
+    if (s.paused) {
+      text = tr("paused");
+    } else {
+      text = tr("RTF %1").arg(s.real_time_factor, 0, 'f', 2);
+      if (s.speed != 1.0) text += QStringLiteral(" (") + speed_text(s.speed) + QStringLiteral(")");
+      // Falling behind means the machine cannot keep up: say so, do not hide it.
+      if (s.behind) text += tr(" behind");
+    }
+    rtf->setText(text);
+    rtf->setToolTip(tr("Real-time factor (simulated time / wall time); speed %1%2")
+                        .arg(speed_text(s.speed),
+                             s.dropped_s > 0.0
+                                 ? tr("; %1 s dropped to keep up").arg(s.dropped_s, 0, 'f', 2)
+                                 : QString()));
+    input->setText(tr("keyboard"));
+    for (const SimEvent& e : runner_->take_events()) {
+      log(e.kind == SimEvent::Kind::kStateRestored || e.kind == SimEvent::Kind::kInputRejected
+              ? LogLevel::kWarning
+              : LogLevel::kInfo,
+          tr("t = %1 s: %2")
+              .arg(static_cast<double>(e.step) * runner_->dt_s(), 0, 'f', 3)
+              .arg(qstr(e.message)));
+    }
+    if (s.last_error != logged_runner_error_) {
+      logged_runner_error_ = s.last_error;
+      if (!s.last_error.empty()) log(LogLevel::kError, qstr(s.last_error));
+    }
+  }
+  if (!robot_ && !scene_) {
+    fps->setText(kPlaceholder);
+  } else if (seconds_since_process_start() - last_show_s_ > 1.0) {
+    // Nothing changed for a second (paused, camera still): no frames is right, not slow.
+    fps->setText(tr("idle"));
+  } else {
+    fps->setText(tr("%1 FPS").arg(qRound(viewport_->fps())));
+  }
+}
+
+// --- dialogs and drops ---------------------------------------------------------------------------
+
 void MainWindow::open_robot_dialog() {
   if (!file_chooser_) return;
   QSettings settings = app_settings();
@@ -323,6 +737,18 @@ void MainWindow::open_robot_dialog() {
   // Remembered even if loading fails: the user will likely fix the file and retry from there.
   settings.setValue(kLastRobotDirKey, QFileInfo(path).absolutePath());
   load_robot_file(path);
+}
+
+void MainWindow::open_scene_dialog() {
+  if (!file_chooser_) return;
+  QSettings settings = app_settings();
+  QString dir = settings.value(kLastSceneDirKey).toString();
+  if (dir.isEmpty()) dir = qstr(assets_dir()) + QStringLiteral("/scenes");
+  const QString path =
+      file_chooser_(tr("Open Scene"), dir, tr("Scene files (*.yaml *.yml);;All files (*)"));
+  if (path.isEmpty()) return;
+  settings.setValue(kLastSceneDirKey, QFileInfo(path).absolutePath());
+  load_scene_file(path);
 }
 
 void MainWindow::show_about() {

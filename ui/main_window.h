@@ -1,28 +1,43 @@
 #pragma once
-// The studio's main window: placeholder viewport, docks, menus, status bar.
-// The simulation, renderer and panels plug in here in later issues.
+// The studio's main window: the 3-D viewport in the centre, docks, menus, status bar,
+// and the live simulation (a RealtimeRunner on its own thread) behind them.
+//
+// Threads: the runner ticks on its thread; this window only queues actions on it
+// (pause, step, speed, reset) and reads its latest snapshot from a display timer, so
+// neither side ever waits for the other.
 #include <QMainWindow>
 #include <QString>
 #include <QStringList>
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
+#include <string>
 
+#include "core/control/realtime_runner.h"
 #include "core/robot/robot_model.h"
+#include "core/robot/robot_registry.h"
 #include "core/robot/urdf_loader.h"
+#include "core/sim/scene.h"
+#include "render/frame_state.h"
+#include "ui/camera_controller.h"
 #include "ui/gui_main.h"
 #include "ui/log_view.h"
 
 class QAction;
+class QActionGroup;
 class QCloseEvent;
 class QDockWidget;
 class QDragEnterEvent;
 class QDropEvent;
 class QLabel;
+class QMenu;
 class QMimeData;
+class QTimer;
 
 namespace scs::ui {
 
-class ViewportPlaceholder;
+class Viewport;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -37,25 +52,45 @@ class MainWindow : public QMainWindow {
 
   // Bumped whenever docks are added or renamed, so a stale saved layout is ignored.
   static constexpr int kLayoutVersion = 1;
+  // The speeds of Simulation > Speed, slowest first.
+  static constexpr double kSpeeds[] = {0.25, 0.5, 1.0, 2.0, 4.0};
+  static constexpr int kDisplayIntervalMs = 16;  // ~60 Hz
+  static constexpr int kStatusIntervalMs = 250;  // 4 Hz
 
   explicit MainWindow(const GuiOptions& options = {}, QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  // Loads a URDF file. On failure the error is reported and logged, and the robot that was
-  // loaded before stays loaded. Returns true on success.
+  // Loads a URDF file (robot.yaml-less: the flange and gripper are inferred). On failure
+  // the error is reported and logged, and the robot that was loaded before keeps running.
   bool load_robot_file(const QString& path);
   // `id_or_path` is a robot id of RobotRegistry::builtin() ("panda") or a path to a .urdf.
   bool load_robot(const QString& id_or_path);
+  // A scene file. On failure as above: the previous scene keeps running.
+  bool load_scene_file(const QString& path);
+  // `name_or_path` is a shipped scene ("table") or a path to a scene .yaml file.
+  bool load_scene(const QString& name_or_path);
+  // The scene, then the robot of the GuiOptions; logs the time to the first frame.
+  void load_startup_content();
 
   void set_error_reporter(ErrorReporter reporter);
   void set_file_chooser(FileChooser chooser);
+  // The wall clock of the runners created from now on (tests pass a ManualClock).
+  void set_runner_clock(std::shared_ptr<Clock> clock);
 
   // nullptr until a robot is loaded. Out of line: inlined, g++'s -Wnull-dereference flags
   // every caller that checks the result first.
   [[nodiscard]] const RobotModel* robot() const;
   [[nodiscard]] const QString& robot_file() const { return robot_file_; }
-  [[nodiscard]] const QString& scene() const { return scene_; }
+  // Name of the loaded scene; empty if none.
+  [[nodiscard]] const QString& scene() const { return scene_name_; }
+  [[nodiscard]] const Scene* scene_model() const;
   [[nodiscard]] QString log_text() const;
+  // nullptr until a robot is loaded.
+  [[nodiscard]] RealtimeRunner* runner() const { return runner_.get(); }
+  [[nodiscard]] Viewport& viewport() const { return *viewport_; }
+  [[nodiscard]] CameraController& camera_controller() { return camera_; }
+  [[nodiscard]] const render::VisualAids& visual_aids() const { return aids_; }
+  [[nodiscard]] double speed() const { return speed_; }
 
   // The local .urdf file a drag carries, or empty if it carries none.
   [[nodiscard]] static QString urdf_from_mime(const QMimeData* mime);
@@ -64,13 +99,19 @@ class MainWindow : public QMainWindow {
   void log(scs::ui::LogLevel level, const QString& text);
   // Docks back to their default areas, all shown, none floating.
   void reset_layout();
+  // Hands the viewport the latest snapshot if anything changed (display timer).
+  void display_tick();
+  // Sim time, real-time factor, FPS, input device (status timer).
+  void refresh_status();
 
  Q_SIGNALS:
-  // Simulation requests; the simulation issue connects these to the sim loop.
+  // Emitted after the request went to the runner.
   void pause_toggled(bool paused);
   void step_requested();
   void reset_requested();
   void robot_loaded(const QString& robot_name);
+  void scene_loaded(const QString& scene_name);
+  void first_frame(double seconds_since_start);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -78,31 +119,72 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* event) override;
 
  private:
+  void create_viewport(const GuiOptions& options);
   void create_docks();
   void create_actions_and_menus();
+  void create_view_menu_items(QMenu* view_menu);
+  void create_simulation_menu();
   void create_status_bar();
   QDockWidget* add_dock(const char* object_name, const QString& title, QWidget* content);
   void open_robot_dialog();
+  void open_scene_dialog();
   void show_about();
   void report_error(const QString& title, const QString& text);
+  bool adopt_robot(Expected<Robot> result, const QString& file);
+  // A runner for this robot and scene, carrying over pause and speed; null + reported
+  // error text on failure.
+  std::unique_ptr<RealtimeRunner> make_runner(const Robot& robot, const Scene& scene,
+                                              QString* error);
+  void install_runner(std::unique_ptr<RealtimeRunner> runner);
+  void frame_home();
+  void set_speed(double speed);
+  void change_speed(int direction);
   void update_simulation_actions();
   void update_title();
+  void on_frame_drawn();
   void save_settings() const;
   void restore_settings();
 
+  GuiOptions options_;
   UrdfLoadOptions load_options_;
-  QString scene_;
-  std::optional<RobotModel> robot_;
+  std::optional<Robot> robot_;
   QString robot_file_;
+  std::optional<Scene> scene_;
+  QString scene_name_;
+  std::unique_ptr<RealtimeRunner> runner_;
+  std::shared_ptr<Clock> runner_clock_;  // null = steady clock
   ErrorReporter error_reporter_;
   FileChooser file_chooser_;
 
-  ViewportPlaceholder* viewport_ = nullptr;
+  Viewport* viewport_ = nullptr;  // the central widget
+  CameraController camera_;
+  render::VisualAids aids_;
+  std::uint64_t aids_revision_ = 0;
+  // What the viewport shows, to redraw only on change.
+  std::shared_ptr<const SimSnapshot> shown_snapshot_;
+  std::optional<render::FrameState> frame_;
+  std::uint64_t shown_camera_revision_ = ~0ull;
+  std::uint64_t shown_aids_revision_ = ~0ull;
+  bool frame_dirty_ = true;
+  bool first_frame_logged_ = false;
+  double last_show_s_ = -1e9;          // seconds_since_process_start() of the last show_frame()
+  double startup_load_begin_s_ = 0.0;  // seconds_since_process_start() around
+  double startup_load_end_s_ = 0.0;    // load_startup_content()
+  std::string logged_runner_error_;    // each failed reset is logged once
+  double speed_ = 1.0;
+
   LogView* log_view_ = nullptr;
   QList<QDockWidget*> docks_;
   QAction* pause_action_ = nullptr;
   QAction* step_action_ = nullptr;
   QAction* reset_action_ = nullptr;
+  QAction* follow_action_ = nullptr;
+  QAction* faster_action_ = nullptr;
+  QAction* slower_action_ = nullptr;
+  QActionGroup* speed_group_ = nullptr;
+  QMenu* speed_menu_ = nullptr;
+  QTimer* display_timer_ = nullptr;
+  QTimer* status_timer_ = nullptr;
 };
 
 }  // namespace scs::ui

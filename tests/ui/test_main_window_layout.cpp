@@ -3,13 +3,16 @@
 #include <QDockWidget>
 #include <QKeySequence>
 #include <QLabel>
+#include <QMap>
 #include <QMenu>
 #include <QMenuBar>
 #include <QPlainTextEdit>
 #include <QSettings>
+#include <QShortcut>
 #include <QStatusBar>
 #include <QTest>
 
+#include "render/frame_state.h"
 #include "ui/viewport_placeholder.h"
 #include "ui_test_support.h"
 
@@ -42,12 +45,31 @@ TEST_F(MainWindowLayout, MenusHoldTheirActionsWithShortcuts) {
   };
   const Expected expected[] = {
       {"menu.file", "action.open_robot", QKeySequence(Qt::CTRL | Qt::Key_O)},
-      {"menu.file", "action.open_scene", QKeySequence()},
+      {"menu.file", "action.open_scene", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O)},
+      {"menu.file.scenes", "action.scene.table", QKeySequence()},
       {"menu.file", "action.quit", QKeySequence(Qt::CTRL | Qt::Key_Q)},
       {"menu.view", "action.reset_layout", QKeySequence()},
+      {"menu.view.camera", "action.camera.front", QKeySequence(Qt::CTRL | Qt::Key_1)},
+      {"menu.view.camera", "action.camera.side", QKeySequence(Qt::CTRL | Qt::Key_2)},
+      {"menu.view.camera", "action.camera.top", QKeySequence(Qt::CTRL | Qt::Key_3)},
+      {"menu.view.camera", "action.camera.over_shoulder", QKeySequence(Qt::CTRL | Qt::Key_4)},
+      {"menu.view.camera", "action.camera.iso", QKeySequence(Qt::CTRL | Qt::Key_5)},
+      {"menu.view.camera", "action.camera.follow", QKeySequence(Qt::CTRL | Qt::Key_F)},
+      {"menu.view.aids", "action.aid.link_frames", QKeySequence()},
+      {"menu.view.aids", "action.aid.target_ghost", QKeySequence()},
+      {"menu.view.aids", "action.aid.collision_geometry", QKeySequence()},
+      {"menu.view.aids", "action.aid.contact_points", QKeySequence()},
+      {"menu.view.aids", "action.aid.workspace_bounds", QKeySequence()},
       {"menu.simulation", "action.pause", QKeySequence(Qt::Key_F5)},
       {"menu.simulation", "action.step", QKeySequence(Qt::Key_F6)},
       {"menu.simulation", "action.reset", QKeySequence(Qt::CTRL | Qt::Key_R)},
+      {"menu.simulation.speed", "action.speed.x0_25", QKeySequence()},
+      {"menu.simulation.speed", "action.speed.x0_5", QKeySequence()},
+      {"menu.simulation.speed", "action.speed.x1", QKeySequence()},
+      {"menu.simulation.speed", "action.speed.x2", QKeySequence()},
+      {"menu.simulation.speed", "action.speed.x4", QKeySequence()},
+      {"menu.simulation.speed", "action.speed.faster", QKeySequence(Qt::CTRL | Qt::Key_Equal)},
+      {"menu.simulation.speed", "action.speed.slower", QKeySequence(Qt::CTRL | Qt::Key_Minus)},
       {"menu.help", "action.about", QKeySequence()},
   };
   for (const Expected& e : expected) {
@@ -65,6 +87,30 @@ TEST_F(MainWindowLayout, MenusHoldTheirActionsWithShortcuts) {
   for (QAction* a : w.menuBar()->actions()) titles << a->text();
   EXPECT_EQ(titles, (QStringList{QStringLiteral("&File"), QStringLiteral("&View"),
                                  QStringLiteral("&Simulation"), QStringLiteral("&Help")}));
+  // Visual aids and speeds are checkable; the aids start as render::VisualAids{} says.
+  const render::VisualAids defaults;
+  EXPECT_EQ(action(w, "action.aid.target_ghost")->isChecked(), defaults.target_ghost);
+  EXPECT_EQ(action(w, "action.aid.link_frames")->isChecked(), defaults.link_frames);
+  EXPECT_TRUE(action(w, "action.speed.x1")->isChecked());
+  EXPECT_TRUE(action(w, "action.camera.follow")->isCheckable());
+}
+
+// Every shortcut of the window: its actions (menus and submenus) and any QShortcut.
+QList<QKeySequence> all_shortcuts(ui::MainWindow& w, QStringList* owners) {
+  QList<QKeySequence> out;
+  for (QAction* a : w.findChildren<QAction*>()) {
+    for (const QKeySequence& seq : a->shortcuts()) {
+      out << seq;
+      owners->append(a->objectName());
+    }
+  }
+  for (QShortcut* s : w.findChildren<QShortcut*>()) {
+    for (const QKeySequence& seq : s->keys()) {
+      out << seq;
+      owners->append(s->objectName());
+    }
+  }
+  return out;
 }
 
 TEST_F(MainWindowLayout, NoShortcutTakesATeleoperationKey) {
@@ -74,17 +120,40 @@ TEST_F(MainWindowLayout, NoShortcutTakesATeleoperationKey) {
                        Qt::Key_Q,  Qt::Key_E,    Qt::Key_Left,  Qt::Key_Right,
                        Qt::Key_Up, Qt::Key_Down, Qt::Key_Space, Qt::Key_Shift};
   for (int k = Qt::Key_1; k <= Qt::Key_9; ++k) teleop << k;
-  const auto actions = w.findChildren<QAction*>();
-  ASSERT_FALSE(actions.isEmpty());
-  for (QAction* a : actions) {
-    for (const QKeySequence& seq : a->shortcuts()) {
-      for (int i = 0; i < seq.count(); ++i) {
-        const QKeyCombination combo = seq[static_cast<uint>(i)];
-        const Qt::KeyboardModifiers mods = combo.keyboardModifiers() & ~Qt::ShiftModifier;
-        EXPECT_FALSE(mods == Qt::NoModifier && teleop.contains(combo.key()))
-            << a->objectName().toStdString() << " uses " << seq.toString().toStdString();
-      }
+  QStringList owners;
+  const QList<QKeySequence> shortcuts = all_shortcuts(w, &owners);
+  ASSERT_GE(shortcuts.size(), 15) << "the camera and speed shortcuts are there";
+  for (qsizetype n = 0; n < shortcuts.size(); ++n) {
+    const QKeySequence& seq = shortcuts[n];
+    for (int i = 0; i < seq.count(); ++i) {
+      const QKeyCombination combo = seq[static_cast<uint>(i)];
+      const Qt::KeyboardModifiers mods = combo.keyboardModifiers() & ~Qt::ShiftModifier;
+      EXPECT_FALSE(mods == Qt::NoModifier && teleop.contains(combo.key()))
+          << owners[n].toStdString() << " uses " << seq.toString().toStdString();
     }
+  }
+}
+
+TEST_F(MainWindowLayout, EveryShortcutIsModifiedOrAFunctionKeyAndUnique) {
+  // Stronger than the list above: whatever keys teleoperation adds later (a letter for
+  // the gripper, say), a Ctrl/Alt combination or an F-key cannot take it.
+  ui::MainWindow& w = make_window();
+  QStringList owners;
+  const QList<QKeySequence> shortcuts = all_shortcuts(w, &owners);
+  QMap<QString, QString> seen;
+  for (qsizetype n = 0; n < shortcuts.size(); ++n) {
+    const QKeySequence& seq = shortcuts[n];
+    SCOPED_TRACE(owners[n].toStdString() + ": " + seq.toString().toStdString());
+    ASSERT_EQ(seq.count(), 1) << "no multi-key chords";
+    const QKeyCombination combo = seq[0];
+    const bool function_key = combo.key() >= Qt::Key_F1 && combo.key() <= Qt::Key_F35;
+    const bool modified =
+        (combo.keyboardModifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) !=
+        Qt::NoModifier;
+    EXPECT_TRUE(function_key || modified);
+    const QString key = seq.toString(QKeySequence::PortableText);
+    EXPECT_FALSE(seen.contains(key)) << "also used by " << seen.value(key).toStdString();
+    seen.insert(key, owners[n]);
   }
 }
 
@@ -138,17 +207,22 @@ TEST_F(MainWindowLayout, StatusBarHasPlaceholderLabels) {
   }
 }
 
-TEST_F(MainWindowLayout, ViewportPlaceholderSaysWhatIsLoaded) {
-  ui::GuiOptions options;
-  options.scene = "kitchen";
-  ui::MainWindow& w = make_window(options);
+TEST_F(MainWindowLayout, OffscreenGetsThePlaceholderViewportSayingWhatIsLoaded) {
+  ASSERT_EQ(QGuiApplication::platformName(), QStringLiteral("offscreen"));
+  ui::MainWindow& w = make_window();  // GuiOptions::ViewportKind::kAuto
   auto* viewport = qobject_cast<ui::ViewportPlaceholder*>(w.centralWidget());
-  ASSERT_NE(viewport, nullptr);
+  ASSERT_NE(viewport, nullptr) << "QOpenGLWidget would crash on the offscreen platform";
+  EXPECT_EQ(&w.viewport(), static_cast<ui::Viewport*>(viewport));
   EXPECT_EQ(viewport->objectName(), QStringLiteral("viewport"));
-  EXPECT_TRUE(viewport->text().contains(QStringLiteral("Scene: kitchen")))
+  EXPECT_TRUE(viewport->text().contains(QStringLiteral("Scene: none loaded")))
       << viewport->text().toStdString();
-  EXPECT_TRUE(viewport->text().contains(QStringLiteral("renderer")));
+  EXPECT_TRUE(viewport->text().contains(QStringLiteral("needs OpenGL")));
   EXPECT_TRUE(viewport->robot().isEmpty());
+  EXPECT_TRUE(w.scene().isEmpty()) << "nothing loads before load_startup_content()";
+
+  ASSERT_TRUE(w.load_scene(QStringLiteral("table")));
+  EXPECT_TRUE(viewport->text().contains(QStringLiteral("Scene: table")))
+      << viewport->text().toStdString();
 }
 
 TEST_F(MainWindowLayout, ResetLayoutRedocksAndShowsEveryDock) {
@@ -217,14 +291,6 @@ TEST_F(MainWindowLayout, QuitClosesTheWindow) {
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
   action(w, "action.quit")->trigger();
   EXPECT_FALSE(w.isVisible());
-}
-
-TEST_F(MainWindowLayout, OpenSceneWaitsForTheSimulation) {
-  ui::MainWindow& w = make_window();
-  QAction* open_scene = action(w, "action.open_scene");
-  ASSERT_NE(open_scene, nullptr);
-  EXPECT_FALSE(open_scene->isEnabled());
-  EXPECT_FALSE(open_scene->statusTip().isEmpty());
 }
 
 }  // namespace

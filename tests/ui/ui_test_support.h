@@ -11,9 +11,11 @@
 #include <QTemporaryDir>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <string>
 
+#include "core/control/realtime_runner.h"
 #include "ui/main_window.h"
 
 namespace scs::test {
@@ -77,10 +79,15 @@ class UiTest : public ::testing::Test {
                                          << qt_problems().join(QLatin1Char('\n')).toStdString();
   }
 
-  // A window whose error dialogs are recorded in errors_ instead of shown.
+  // A window whose error dialogs are recorded in errors_ instead of shown. Its simulation
+  // runs on a ManualClock of its own (clock_of(w)): no tick happens unless a test
+  // advances that clock, so nothing depends on the speed of the machine.
   ui::MainWindow& make_window(const ui::GuiOptions& options = {}) {
     windows_.push_back(std::make_unique<ui::MainWindow>(options));
     ui::MainWindow& w = *windows_.back();
+    auto clock = std::make_shared<ManualClock>();
+    clocks_[&w] = clock;
+    w.set_runner_clock(clock);
     w.set_error_reporter([this](const QString& title, const QString& text) {
       errors_.push_back({title, text});
     });
@@ -92,9 +99,19 @@ class UiTest : public ::testing::Test {
     return w;
   }
 
+  ManualClock& clock_of(const ui::MainWindow& w) { return *clocks_.at(&w); }
+  // Waits until w's sim thread applied what was queued and sleeps again.
+  void sync(const ui::MainWindow& w) { ASSERT_TRUE(clock_of(w).wait_idle()) << "sim thread stuck"; }
+  // Wall time passes for w's simulation, in 1 ms increments, each waited for.
+  void run_wall_ms(const ui::MainWindow& w, int ms) {
+    ASSERT_TRUE(clock_of(w).advance_and_wait(1'000'000, ms)) << "sim thread stuck";
+  }
+
   std::vector<ReportedError> errors_;
 
  private:
+  // Declared before windows_: the windows (and their sim threads) go first.
+  std::map<const ui::MainWindow*, std::shared_ptr<ManualClock>> clocks_;
   std::vector<std::unique_ptr<ui::MainWindow>> windows_;
 };
 

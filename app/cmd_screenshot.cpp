@@ -1,0 +1,248 @@
+// scstudio screenshot: one offscreen frame of a robot in a scene, written as an image.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/args.h"
+#include "app/commands.h"
+#include "app/render_cli.h"
+#include "app/robot_options.h"
+#include "core/robot/robot_registry.h"
+#include "core/sim/scene.h"
+
+#ifdef SCS_WITH_GUI
+#include <QImageWriter>
+
+#include "render/gui_application.h"
+#include "render/renderer.h"
+#include "render/scene_view.h"
+#endif
+
+namespace scs::app {
+
+#ifdef SCS_WITH_GUI
+namespace {
+
+constexpr const char* kUsage =
+    "usage: scstudio screenshot --out FILE.png [--robot panda|jaco|FILE.urdf] [--scene "
+    "NAME|FILE|none]\n"
+    "                           [--camera front|side|top|over-shoulder|iso] [--size WxH]\n"
+    "                           [--full-detail] [--aids LIST] [--msaa N] [--shadows MODE]\n"
+    "                           [--package-path NAME=DIR]... [--ee LINK] [--json]\n"
+    "\n"
+    "Renders one frame offscreen (OpenGL 3.3: needs an X display, e.g. `xvfb-run -a`) and\n"
+    "writes it as PNG (or JPEG/BMP by the file's suffix). The robot stands at its home\n"
+    "posture, computed by forward kinematics (no physics settle); objects at their scene\n"
+    "poses.\n"
+    "  --robot       a shipped robot id or a URDF file (default: panda)\n"
+    "  --scene       a shipped scene, a scene YAML file, or none (default: table)\n"
+    "  --camera      preset view (default: iso)\n"
+    "  --size WxH    image size in pixels (default 1280x720)\n"
+    "  --full-detail draw the meshes as loaded, without simplification\n"
+    "  --aids LIST   comma-separated visual aids: frames, collision, workspace\n"
+    "  --msaa N      anti-aliasing samples (default 4; 1 = off)\n"
+    "  --shadows M   shadow-map (default), planar, off\n";
+
+}  // namespace
+
+bool parse_size(const std::string& text, int* width, int* height) {
+  const auto x = text.find('x');
+  if (x == std::string::npos || x == 0 || x + 1 >= text.size()) return false;
+  try {
+    std::size_t used_w = 0, used_h = 0;
+    const int w = std::stoi(text.substr(0, x), &used_w);
+    const int h = std::stoi(text.substr(x + 1), &used_h);
+    if (used_w != x || used_h != text.size() - x - 1) return false;
+    if (w < 16 || h < 16 || w > 8192 || h > 8192) return false;
+    *width = w;
+    *height = h;
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::optional<Scene> resolve_scene_arg(const std::string& name_or_path, const std::string& cmd,
+                                       bool* none) {
+  *none = name_or_path == "none";
+  if (*none) return Scene{};
+  std::error_code ec;
+  Expected<Scene> scene = std::filesystem::is_regular_file(name_or_path, ec)
+                              ? load_scene_file(name_or_path)
+                              : load_scene_by_name(name_or_path);
+  if (!scene) {
+    std::cerr << "scstudio " << cmd << ": " << scene.error().str() << "\n";
+    return std::nullopt;
+  }
+  return std::move(scene).value();
+}
+
+int cmd_screenshot(const std::vector<std::string>& argv) {
+  Args args(argv,
+            {"--robot", "--scene", "--camera", "--size", "--out", "--package-path", "--ee",
+             "--aids", "--msaa", "--shadows"},
+            {"--full-detail", "--json", "--help"});
+  if (args.has("--help")) {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  if (!args.ok() || !args.positionals().empty()) {
+    std::cerr << "scstudio screenshot: "
+              << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
+              << "\n"
+              << kUsage;
+    return kExitBadInput;
+  }
+  const std::string camera_name = args.value("--camera").value_or("iso");
+  const auto preset = render::camera_preset_from_name(camera_name);
+  if (!preset) {
+    std::cerr << "scstudio screenshot: unknown camera '" << camera_name << "' (expected one of:";
+    for (const std::string& n : render::camera_preset_names()) std::cerr << " " << n;
+    std::cerr << ")\n";
+    return kExitBadInput;
+  }
+  int width = 1280, height = 720;
+  const std::string size_text = args.value("--size").value_or("1280x720");
+  if (!parse_size(size_text, &width, &height)) {
+    std::cerr << "scstudio screenshot: bad --size '" << size_text
+              << "' (expected WxH, each 16..8192, e.g. 1280x720)\n";
+    return kExitBadInput;
+  }
+  render::VisualAids aids;
+  aids.target_ghost = false;
+  if (const auto list = args.value("--aids")) {
+    std::stringstream ss(*list);
+    for (std::string item; std::getline(ss, item, ',');) {
+      if (item == "frames") {
+        aids.link_frames = true;
+      } else if (item == "collision") {
+        aids.collision_geometry = true;
+      } else if (item == "workspace") {
+        aids.workspace_bounds = true;
+      } else if (!item.empty()) {
+        std::cerr << "scstudio screenshot: unknown aid '" << item
+                  << "' (expected frames, collision, workspace)\n";
+        return kExitBadInput;
+      }
+    }
+  }
+  const long long msaa = args.integer("--msaa", 4);
+  if (!args.ok() || msaa < 1 || msaa > 16) {
+    std::cerr << "scstudio screenshot: bad --msaa (expected 1..16)\n";
+    return kExitBadInput;
+  }
+  const auto shadows =
+      render::shadow_mode_from_name(args.value("--shadows").value_or("shadow-map"));
+  if (!shadows) {
+    std::cerr << "scstudio screenshot: bad --shadows (expected shadow-map, planar, off, auto)\n";
+    return kExitBadInput;
+  }
+  const auto out = args.value("--out");
+  if (!out || out->empty()) {
+    std::cerr << "scstudio screenshot: --out FILE.png is required\n" << kUsage;
+    return kExitBadInput;
+  }
+  const std::string suffix = std::filesystem::path(*out).extension().string();
+  const QByteArray format =
+      QByteArray::fromStdString(suffix.empty() ? "" : suffix.substr(1)).toLower();
+  if (format.isEmpty() || !QImageWriter::supportedImageFormats().contains(format)) {
+    std::cerr << "scstudio screenshot: cannot write images of type '" << suffix << "' (" << *out
+              << "); use .png\n";
+    return kExitBadInput;
+  }
+  {
+    // Fail before rendering, not after: can the file be created?
+    std::error_code ec;
+    const bool existed = std::filesystem::exists(*out, ec);
+    std::ofstream probe(*out, std::ios::app);
+    if (!probe) {
+      std::cerr << "scstudio screenshot: cannot write '" << *out << "'\n";
+      return kExitBadInput;
+    }
+    probe.close();
+    if (!existed) std::filesystem::remove(*out, ec);
+  }
+  const auto urdf_options = urdf_options_from(args, "screenshot");
+  if (!urdf_options) return kExitBadInput;
+  auto robot = resolve_robot(args.value("--robot").value_or("panda"), *urdf_options,
+                             args.value("--ee").value_or(""));
+  if (!robot) {
+    std::cerr << "scstudio screenshot: " << robot.error().str() << "\n";
+    return kExitBadInput;
+  }
+  bool no_scene = false;
+  const auto scene =
+      resolve_scene_arg(args.value("--scene").value_or("table"), "screenshot", &no_scene);
+  if (!scene) return kExitBadInput;
+
+  std::string error;
+  const auto app = render::make_gui_application(&error);
+  if (!error.empty()) {
+    std::cerr << "scstudio screenshot: " << error << "\n";
+    return kExitCheckFailed;
+  }
+  // A screenshot is one frame: best quality, whatever the renderer.
+  render::RenderOptions options;
+  options.full_detail = args.has("--full-detail");
+  options.msaa_samples = static_cast<int>(msaa);
+  options.shadows = *shadows;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto offscreen = render::OffscreenRenderer::create(width, height, options, &error);
+  if (!offscreen) {
+    std::cerr << "scstudio screenshot: " << error << "\n";
+    return kExitCheckFailed;
+  }
+  std::vector<std::string> warnings =
+      offscreen->renderer().set_robot(robot->model, robot->tcp_link);
+  for (std::string& w : offscreen->renderer().set_scene(*scene)) warnings.push_back(std::move(w));
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+
+  const render::FrameState frame = render::still_frame(*robot, no_scene ? nullptr : &*scene);
+  const render::Camera camera = render::framing_camera(*preset, frame);
+  const QImage image = offscreen->render(frame, camera, aids);
+  const double render_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!image.save(QString::fromStdString(*out), format.constData())) {
+    std::cerr << "scstudio screenshot: cannot write '" << *out << "'\n";
+    return kExitBadInput;
+  }
+  const render::RenderStats stats = offscreen->renderer().stats();
+  if (args.has("--json")) {
+    nlohmann::json j;
+    j["out"] = *out;
+    j["width"] = width;
+    j["height"] = height;
+    j["robot"] = robot->spec.id;
+    j["scene"] = no_scene ? "none" : scene->name;
+    j["camera"] = render::to_string(*preset);
+    j["full_detail"] = options.full_detail;
+    j["msaa_samples"] = offscreen->msaa_samples();
+    j["shadows"] = render::to_string(stats.shadows);
+    j["triangles_drawn"] = stats.triangles_drawn;
+    j["source_triangles"] = stats.source_triangles;
+    j["meshes"] = stats.meshes_loaded;
+    j["load_and_render_s"] = render_s;
+    j["gl"] = offscreen->gl_description();
+    j["warnings"] = warnings;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "wrote " << *out << " (" << width << "x" << height << ", "
+              << render::to_string(*preset) << " camera, " << stats.triangles_drawn
+              << " triangles)\n";
+  }
+  return kExitOk;
+}
+
+#else
+
+int cmd_screenshot(const std::vector<std::string>&) {
+  std::cerr << "scstudio screenshot: built without the GUI/renderer (SCS_BUILD_GUI=OFF)\n";
+  return kExitBadInput;
+}
+
+#endif
+
+}  // namespace scs::app

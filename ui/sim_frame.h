@@ -1,0 +1,14 @@
+#pragma once
+// Core snapshots -> render::FrameState: the one place the sim's types meet the
+// renderer's, so neither layer knows the other.
+#include "core/control/realtime_runner.h"
+#include "core/sim/scene.h"
+#include "render/frame_state.h"
+
+namespace scs::ui {
+
+[[nodiscard]] render::FrameState frame_from_snapshot(const SimSnapshot& snapshot);
+// A scene without a robot (none loaded yet): objects at the poses of the scene file.
+[[nodiscard]] render::FrameState frame_from_scene(const Scene& scene);
+
+}  // namespace scs::ui

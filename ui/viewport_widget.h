@@ -1,0 +1,55 @@
+#pragma once
+// The 3-D view: a QOpenGLWidget (OpenGL 3.3 core, 4x MSAA) hosting render::Renderer. It
+// draws the frame the window hands it (show_frame) and holds no simulation state, so it
+// never waits for the sim. Needs a real GL platform: never create it on "offscreen".
+#include <QElapsedTimer>
+#include <QOpenGLWidget>
+#include <QSurfaceFormat>
+#include <memory>
+#include <optional>
+
+#include "render/renderer.h"
+#include "ui/fps_counter.h"
+#include "ui/viewport.h"
+
+namespace scs::ui {
+
+class ViewportWidget : public QOpenGLWidget, public Viewport {
+  Q_OBJECT
+
+ public:
+  explicit ViewportWidget(QWidget* parent = nullptr);
+  ~ViewportWidget() override;
+
+  // OpenGL 3.3 core, depth 24, 4x multisampling: what the renderer is written for.
+  [[nodiscard]] static QSurfaceFormat surface_format();
+
+  [[nodiscard]] QWidget* widget() override { return this; }
+  void set_content(const RobotModel* model, int tcp_link, const Scene* scene) override;
+  void show_frame(const render::FrameState& frame, const render::Camera& camera,
+                  const render::VisualAids& aids) override;
+  [[nodiscard]] double fps() override;
+
+  [[nodiscard]] bool renderer_ready() const { return renderer_ != nullptr; }
+
+ protected:
+  void initializeGL() override;
+  void paintGL() override;
+
+ private:
+  void upload_content();  // needs the context current
+  void release_gl();
+
+  std::unique_ptr<render::Renderer> renderer_;
+  const RobotModel* model_ = nullptr;
+  int tcp_link_ = -1;
+  const Scene* scene_ = nullptr;
+  bool content_dirty_ = false;
+  std::optional<render::FrameState> frame_;
+  render::Camera camera_;
+  render::VisualAids aids_;
+  QElapsedTimer clock_;
+  FpsCounter fps_;
+};
+
+}  // namespace scs::ui
