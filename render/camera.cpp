@@ -141,8 +141,8 @@ Camera Camera::preset(CameraPreset preset, const Eigen::Vector3d& focus_W, doubl
       c.elevation_rad = 0.40;
       c.distance_m = 0.85 * fit(c.fov_y_deg);
       return c;
-    case CameraPreset::kIso:
-      c.azimuth_rad = 0.25 * pi;
+    case CameraPreset::kIso:  // front-right, above: the shelf, objects and arm in view
+      c.azimuth_rad = -0.25 * pi;
       c.elevation_rad = 0.5;
       break;
   }

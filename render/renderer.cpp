@@ -50,14 +50,12 @@ struct DrawItem {
   std::size_t source = 0;  // shadow casters: the index of the item they stand for
 };
 
-// A posed draw: opaque ones are sorted near to far, translucent ones far to near.
+// A posed translucent draw, sorted far to near.
 struct PosedDraw {
   GpuMesh* mesh = nullptr;
   Eigen::Matrix4f X_WG;
   Eigen::Vector4f rgba;
   float depth = 0.0f;  // distance along the view axis
-  bool grid = false;   // the floor: grid lines on it
-  int stencil = 0;     // planar-shadow receiver id << 2, 0 = none
 };
 
 // Per-vertex-coloured, world-space triangles of many parts: one draw call for all of
@@ -91,14 +89,16 @@ struct Batch {
 // each caster part, so each receiver draws only the casters over it in one call.
 struct CasterSet {
   struct Part {
-    std::uint32_t first = 0, count = 0;  // index range in `indices`
+    std::uint32_t first = 0, count = 0;            // index range in `indices`
+    std::uint32_t min_vertex = 0, max_vertex = 0;  // the vertices those indices use
     Eigen::AlignedBox3f box;
     bool is_static = false;
   };
   std::vector<float> positions;  // xyz
   std::vector<std::uint32_t> indices;
   std::vector<Part> parts;
-  std::uint32_t static_count = 0;  // indices of static parts come first
+  std::uint32_t static_count = 0;     // indices of static parts come first
+  std::uint32_t static_vertices = 0;  // and their vertices
 
   void clear() {
     positions.clear();
@@ -117,6 +117,9 @@ struct CasterSet {
       positions.insert(positions.end(), {p_W.x(), p_W.y(), p_W.z()});
       part.box.extend(p_W);
     }
+    part.min_vertex = base;
+    part.max_vertex =
+        base + static_cast<std::uint32_t>(std::max<std::size_t>(sub.vertices.size(), 1)) - 1;
     // Planar shadows cull by winding: mirrored parts must keep counter-clockwise fronts.
     const bool mirrored = X_WG.block<3, 3>(0, 0).determinant() < 0.0f;
     for (std::size_t t = 0; t + 2 < sub.indices.size(); t += 3) {
@@ -145,7 +148,8 @@ const Eigen::Vector4f kCollisionRgba(1.00f, 0.55f, 0.10f, 0.35f);
 const Eigen::Vector4f kGhostRgba(0.25f, 0.60f, 1.00f, 0.35f);
 const Eigen::Vector4f kWorkspaceRgba(0.30f, 0.70f, 0.45f, 0.10f);
 const Eigen::Vector4f kContactRgba(0.95f, 0.10f, 0.10f, 1.0f);
-constexpr double kContactRadiusM = 0.008;
+// Contact markers grow with the viewing distance so they stay a few pixels wide.
+constexpr double kContactRadiusPerM = 0.006;
 constexpr double kFrameAxisLengthM = 0.08;
 constexpr double kFrameAxisRadiusM = 0.0035;
 constexpr float kGridRadiusM = 4.0f;
@@ -459,6 +463,7 @@ struct Renderer::Impl {
 
   // Scene.
   std::vector<DrawItem> objects, object_casters;
+  std::vector<bool> object_static;  // per scene object
   double ground_z = 0.0;
   bool has_floor = false;            // a floor object carries the grid; else its own plane
   Eigen::AlignedBox3d scene_bounds;  // of the objects except floors
@@ -902,6 +907,8 @@ std::vector<std::string> Renderer::set_scene(const Scene& scene) {
   std::vector<std::string> warnings;
   d.objects.clear();
   d.object_casters.clear();
+  d.object_static.clear();
+  for (const SceneObject& o : scene.objects) d.object_static.push_back(o.is_static());
   d.scene_meshes.clear();
   d.static_valid = false;
   d.static_batch_valid = false;
@@ -996,12 +1003,12 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
   };
   std::vector<Single> singles;
   std::vector<Receiver> receivers;
-  bool static_moved = !d.static_batch_valid;
-  if (d.static_batch_valid) {
-    for (std::size_t i = 0; i < d.static_batch_poses.size() && !static_moved; ++i) {
-      static_moved = i >= frame.X_WO.size() ||
-                     !frame.X_WO[i].matrix().isApprox(d.static_batch_poses[i].matrix(), 1e-9);
-    }
+  // Static objects do not move in a simulation; should a caller pose them elsewhere
+  // anyway, their batch and cached shadow depth are rebuilt.
+  bool static_moved = !d.static_batch_valid || frame.X_WO.size() != d.static_batch_poses.size();
+  for (std::size_t i = 0; i < d.object_static.size() && !static_moved; ++i) {
+    static_moved = d.object_static[i] && i < frame.X_WO.size() &&
+                   !frame.X_WO[i].matrix().isApprox(d.static_batch_poses[i].matrix(), 1e-9);
   }
   if (static_moved) {
     d.static_batch->clear();
@@ -1059,6 +1066,7 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
       }
     }
     d.casters.static_count = static_cast<std::uint32_t>(d.casters.indices.size());
+    d.casters.static_vertices = static_cast<std::uint32_t>(d.casters.positions.size() / 3);
     for (const DrawItem& item : d.object_casters) {
       if (!item.is_static && !item.floor && item.rgba.w() >= 0.5f && item.mesh->cpu != nullptr) {
         d.casters.append(*item.mesh->cpu, X_W(item, false), false);
@@ -1074,11 +1082,12 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
                     d.casters.positions.data(), GL_STREAM_DRAW);
     gl.glBindBuffer(GL_ARRAY_BUFFER, 0);
   }
-  auto draw_caster_range = [&](std::uint32_t first, std::uint32_t count) {
+  // [min_vertex, max_vertex]: a software vertex stage may shade every vertex in it.
+  auto draw_caster_range = [&](std::uint32_t first, std::uint32_t count, std::uint32_t min_vertex,
+                               std::uint32_t max_vertex) {
     if (count == 0) return;
-    const auto last = static_cast<GLuint>(d.casters.positions.size() / 3 - 1);
     gl.glDrawRangeElements(
-        GL_TRIANGLES, 0, last, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
+        GL_TRIANGLES, min_vertex, max_vertex, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
         reinterpret_cast<const void*>(static_cast<std::uintptr_t>(first) * sizeof(std::uint32_t)));
     ++d.stats.draw_calls;
     d.stats.triangles_drawn += count / 3;
@@ -1133,7 +1142,7 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
     if (!d.static_valid || static_moved || light_view_proj != d.static_light_view_proj) {
       gl.glBindFramebuffer(GL_FRAMEBUFFER, d.static_fbo);
       gl.glClear(GL_DEPTH_BUFFER_BIT);
-      draw_caster_range(0, d.casters.static_count);
+      draw_caster_range(0, d.casters.static_count, 0, d.casters.static_vertices - 1);
       d.static_valid = true;
       d.static_light_view_proj = light_view_proj;
     }
@@ -1142,8 +1151,10 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
     gl.glBlitFramebuffer(0, 0, d.shadow_size, d.shadow_size, 0, 0, d.shadow_size, d.shadow_size,
                          GL_DEPTH_BUFFER_BIT, GL_NEAREST);
     gl.glBindFramebuffer(GL_FRAMEBUFFER, d.shadow_fbo);
-    draw_caster_range(d.casters.static_count, static_cast<std::uint32_t>(d.casters.indices.size()) -
-                                                  d.casters.static_count);
+    draw_caster_range(d.casters.static_count,
+                      static_cast<std::uint32_t>(d.casters.indices.size()) - d.casters.static_count,
+                      d.casters.static_vertices,
+                      static_cast<std::uint32_t>(d.casters.positions.size() / 3) - 1);
     gl.glDisable(GL_POLYGON_OFFSET_FILL);
   }
 
@@ -1334,10 +1345,14 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
     // whose light does not land on a face between them first (that spot is in that
     // face's shadow anyway). The two jittered passes widen the box a little.
     const Eigen::Vector3f side_W = key_W.cross(Eigen::Vector3f::UnitZ()).normalized();
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;  // per receiver
+    struct Range {
+      std::uint32_t first = 0, count = 0, min_vertex = ~0u, max_vertex = 0;
+    };
+    std::vector<Range> ranges;  // per receiver
     d.receiver_indices.clear();
     for (const Receiver& r : receivers) {
-      const auto first = static_cast<std::uint32_t>(d.receiver_indices.size());
+      Range range;
+      range.first = static_cast<std::uint32_t>(d.receiver_indices.size());
       if (eye_W.z() > r.z) {  // seen from below the face is hidden
         for (const CasterSet::Part& c : d.casters.parts) {
           if (c.box.max().z() <= r.z + 1e-3f) continue;
@@ -1354,9 +1369,12 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
           if (shadowed_by_higher_face(c.box, r, receivers, key_W)) continue;
           d.receiver_indices.insert(d.receiver_indices.end(), d.casters.indices.begin() + c.first,
                                     d.casters.indices.begin() + c.first + c.count);
+          range.min_vertex = std::min(range.min_vertex, c.min_vertex);
+          range.max_vertex = std::max(range.max_vertex, c.max_vertex);
         }
       }
-      ranges.emplace_back(first, static_cast<std::uint32_t>(d.receiver_indices.size()) - first);
+      range.count = static_cast<std::uint32_t>(d.receiver_indices.size()) - range.first;
+      ranges.push_back(range);
     }
     gl.glBindVertexArray(d.caster_vao);
     gl.glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.caster_ibo);
@@ -1373,6 +1391,7 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
     gl.glEnable(GL_POLYGON_OFFSET_FILL);  // on the receiver's face, not behind it
     gl.glPolygonOffset(-1.0f, -4.0f);
     gl.glStencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
+    for (int i = 0; i < 5; ++i) gl.glEnable(GL_CLIP_DISTANCE0 + static_cast<GLenum>(i));
     // Only the casters' light-facing triangles: flattened, they keep their winding seen
     // from above the face, and cover the same shadow as all of them for half the work.
     gl.glEnable(GL_CULL_FACE);
@@ -1384,15 +1403,17 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
       gl.glStencilMask(bit);
       for (std::size_t i = 0; i < receivers.size(); ++i) {
         const Receiver& r = receivers[i];
-        if (ranges[i].second == 0) continue;
+        if (ranges[i].count == 0) continue;
         gl.glUniform1f(P.loc.plane_z, r.z);
         gl.glUniformMatrix4fv(P.loc.X_RW, 1, GL_FALSE, r.X_RW.data());
         gl.glUniform2fv(P.loc.half_extents, 1, r.half.data());
         gl.glStencilFunc(GL_EQUAL, r.id << 2, 0xFCu | bit);
-        draw_caster_range(ranges[i].first, ranges[i].second);
+        draw_caster_range(ranges[i].first, ranges[i].count, ranges[i].min_vertex,
+                          ranges[i].max_vertex);
       }
     }
     gl.glDisable(GL_CULL_FACE);
+    for (int i = 0; i < 5; ++i) gl.glDisable(GL_CLIP_DISTANCE0 + static_cast<GLenum>(i));
     gl.glStencilMask(0xFF);
     gl.glDisable(GL_POLYGON_OFFSET_FILL);
   }
@@ -1413,7 +1434,7 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
     for (const Eigen::Vector3d& p_WC : frame.contact_points_W) {
       d.draw_lit(L, d.sphere.get(),
                  scaled(Eigen::Isometry3d(Eigen::Translation3d(p_WC)),
-                        Eigen::Vector3d::Constant(kContactRadiusM)),
+                        Eigen::Vector3d::Constant(kContactRadiusPerM * camera.distance_m)),
                  kContactRgba);
     }
     gl.glEnable(GL_DEPTH_TEST);

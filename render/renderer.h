@@ -69,6 +69,7 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Compiles shaders, creates buffers. False + message if the context is unusable.
+  // Calling it again (a new context) drops what was uploaded: set robot and scene again.
   [[nodiscard]] bool initialize(std::string* error);
   // Uploads the robot's visual and collision meshes (each file read once, through the
   // mesh cache; GPU buffers shared between robots using the same file). A mesh that

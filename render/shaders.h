@@ -183,8 +183,10 @@ void main() {
 )";
 
 // Planar projected shadows: caster geometry flattened onto a receiver's top face along
-// the key light, clipped to the face and to what lies above it; the stencil buffer
-// limits it to pixels where that face is visible and darkens each pixel once per pass.
+// the key light. What lay below the face and what falls outside it is clipped away
+// (gl_ClipDistance, per triangle; a discard would run the shader for every fragment
+// before the stencil test could reject it); the stencil buffer limits the rest to
+// pixels where that face is visible and darkens each pixel once per pass.
 inline constexpr const char* kPlanarVertex = R"(
 layout(location = 0) in vec3 a_position;
 uniform mat4 u_model;
@@ -192,27 +194,25 @@ uniform mat4 u_view_proj;
 uniform vec3 u_light_W;   // towards the light, z > 0
 uniform float u_plane_z;  // receiver top face height in W
 uniform mat4 u_X_RW;      // world -> receiver face frame (face centre, z up)
-out float v_height;
-out vec2 v_p_R;
+uniform vec2 u_half;      // half extents of the receiver face
 void main() {
   vec3 p_W = (u_model * vec4(a_position, 1.0)).xyz;
-  v_height = p_W.z - u_plane_z;
-  vec3 q_W = p_W - u_light_W * (v_height / u_light_W.z);
-  v_p_R = (u_X_RW * vec4(q_W, 1.0)).xy;
+  float height = p_W.z - u_plane_z;
+  vec3 q_W = p_W - u_light_W * (height / u_light_W.z);
+  vec2 q_R = (u_X_RW * vec4(q_W, 1.0)).xy;
+  gl_ClipDistance[0] = height - 0.0005;
+  gl_ClipDistance[1] = u_half.x - q_R.x;
+  gl_ClipDistance[2] = u_half.x + q_R.x;
+  gl_ClipDistance[3] = u_half.y - q_R.y;
+  gl_ClipDistance[4] = u_half.y + q_R.y;
   gl_Position = u_view_proj * vec4(q_W, 1.0);
 }
 )";
 
 inline constexpr const char* kPlanarFragment = R"(
-in float v_height;
-in vec2 v_p_R;
-uniform vec2 u_half;  // half extents of the receiver face
 uniform float u_alpha;
 out vec4 o_color;
-void main() {
-  if (v_height < 0.0005 || abs(v_p_R.x) > u_half.x || abs(v_p_R.y) > u_half.y) discard;
-  o_color = vec4(0.0, 0.0, 0.0, u_alpha);
-}
+void main() { o_color = vec4(0.0, 0.0, 0.0, u_alpha); }
 )";
 
 }  // namespace scs::render::shaders

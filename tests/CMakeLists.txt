@@ -44,6 +44,41 @@ if(SCS_BUILD_GUI)
   endif()
 endif()
 
+if(SCS_BUILD_GUI)
+  # render/ without a GL context: camera math, still frames.
+  file(GLOB SCS_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+  add_executable(scstudio_render_tests ${SCS_RENDER_TEST_SOURCES} support/test_paths.cpp)
+  target_include_directories(scstudio_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(scstudio_render_tests PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
+                                                           SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
+  target_link_libraries(scstudio_render_tests PRIVATE scstudio_render scs_options GTest::gtest_main)
+  gtest_discover_tests(scstudio_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+
+  # OpenGL: rendered frames, reference images, the screenshot/bench subcommands. GL needs
+  # an X server here (Mesa llvmpipe through xcb), so ctest runs the whole binary as one
+  # test under xvfb-run; without xvfb-run it uses the caller's DISPLAY.
+  file(GLOB SCS_GL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
+  add_executable(scstudio_gl_tests ${SCS_GL_TEST_SOURCES} support/test_paths.cpp
+                                   integration/cli_process.cpp)
+  target_include_directories(scstudio_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(scstudio_gl_tests PRIVATE
+    SCS_SHARED_DIR="${SCS_SHARED_DIR}" SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}"
+    SCS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
+  target_link_libraries(scstudio_gl_tests PRIVATE scstudio_render scs_options GTest::gtest
+                                                  GTest::gmock nlohmann_json::nlohmann_json)
+  add_dependencies(scstudio_gl_tests scstudio)
+  find_program(SCS_XVFB_RUN xvfb-run)
+  if(SCS_XVFB_RUN)
+    add_test(NAME gl.render
+             COMMAND ${SCS_XVFB_RUN} -a "--server-args=-screen 0 1280x1024x24"
+                     $<TARGET_FILE:scstudio_gl_tests>)
+  else()
+    add_test(NAME gl.render COMMAND $<TARGET_FILE:scstudio_gl_tests>)
+  endif()
+  set_tests_properties(gl.render PROPERTIES LABELS gl TIMEOUT 900
+                       ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+endif()
+
 if(SCS_BUILD_BENCHMARKS)
   file(GLOB SCS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   if(SCS_BENCH_SOURCES)

@@ -87,7 +87,13 @@ SubMesh make_unit_sphere(int segments, int rings) {
     for (int s = 0; s < segments; ++s) {
       const std::uint32_t a = static_cast<std::uint32_t>(r) * row + static_cast<std::uint32_t>(s);
       const std::uint32_t b = a + row;
-      for (std::uint32_t i : {a, b, b + 1, a, b + 1, a + 1}) m.indices.push_back(i);
+      // At the poles one triangle of each quad has no area: leave it out.
+      if (r > 0) {
+        for (std::uint32_t i : {a, b + 1, a + 1}) m.indices.push_back(i);
+      }
+      if (r + 1 < rings) {
+        for (std::uint32_t i : {a, b, b + 1}) m.indices.push_back(i);
+      }
     }
   }
   return m;
