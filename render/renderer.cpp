@@ -6,11 +6,13 @@
 #include <QOpenGLShaderProgram>
 #include <QOpenGLVertexArrayObject>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
+#include <thread>
 
 #include "core/geometry/primitives.h"
 #include "render/shaders.h"
@@ -586,6 +588,28 @@ struct Renderer::Impl {
     return gpu_models.emplace(key, std::move(model)).first->second.get();
   }
 
+  // Reads and simplifies mesh files on worker threads (the cache is thread-safe), so
+  // that add_geometry() below finds them ready: startup time is mostly mesh parsing.
+  void preload(const std::vector<std::string>& paths) {
+    std::vector<std::string> todo(paths);
+    std::sort(todo.begin(), todo.end());
+    todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
+    if (todo.size() < 2) return;
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      for (std::size_t i = next++; i < todo.size(); i = next++) {
+        (void)cache->get_lod(todo[i], budget());
+        (void)cache->get_lod(todo[i], shadow_budget());
+      }
+    };
+    const std::size_t n =
+        std::min<std::size_t>(todo.size(), std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> workers;
+    for (std::size_t t = 1; t < n; ++t) workers.emplace_back(work);
+    work();
+    for (std::thread& w : workers) w.join();
+  }
+
   // Draw items of one URDF/scene geometry. `rgba_override` wins when set (URDF
   // material colour, collision colour); else the mesh file's colour; else `fallback`.
   // With `casters`, also the items its shadow is drawn from.
@@ -833,6 +857,13 @@ std::vector<std::string> Renderer::set_robot(const RobotModel& model, int tcp_li
     warnings.push_back("Renderer::set_robot before initialize()");
     return warnings;
   }
+  std::vector<std::string> mesh_paths;
+  for (const Link& link : model.links) {
+    for (const Geometry& g : link.visuals) {
+      if (g.type == Geometry::Type::kMesh) mesh_paths.push_back(g.mesh_path);
+    }
+  }
+  d.preload(mesh_paths);
   for (std::size_t l = 0; l < model.links.size(); ++l) {
     const Link& link = model.links[l];
     for (const Geometry& g : link.visuals) {
@@ -919,6 +950,13 @@ std::vector<std::string> Renderer::set_scene(const Scene& scene) {
     warnings.push_back("Renderer::set_scene before initialize()");
     return warnings;
   }
+  std::vector<std::string> mesh_paths;
+  for (const SceneObject& o : scene.objects) {
+    for (const Geometry& g : o.parts) {
+      if (g.type == Geometry::Type::kMesh) mesh_paths.push_back(g.mesh_path);
+    }
+  }
+  d.preload(mesh_paths);
   std::optional<double> floor_top, lowest;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& o = scene.objects[i];
