@@ -8,6 +8,11 @@
 #include "app/pose_format.h"
 #include "app/robot_options.h"
 #include "core/control/control_loop.h"
+#include "core/control/teleop.h"
+#include "core/input/bindings.h"
+#include "core/input/input_pipeline.h"
+#include "core/input/input_recording.h"
+#include "core/input/input_source.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
 
@@ -17,13 +22,21 @@ namespace {
 constexpr const char* kUsage =
     "usage: scstudio run --robot panda|jaco|FILE.urdf [--scene NAME|FILE] --steps N --seed K\n"
     "                    [--package-path NAME=DIR]... [--ee LINK] [--json]\n"
+    "                    [--keys SCRIPT | --input RECORDING] [--bindings NAME|FILE]...\n"
+    "                    [--record FILE]\n"
     "\n"
     "Runs the simulation headless at 1 kHz, as fast as the machine allows, and prints the\n"
     "final joint state, the end-effector pose and the real-time factor (simulated seconds\n"
-    "per wall-clock second). With no input device the robot holds its posture.\n"
+    "per wall-clock second). With no input the robot holds its posture.\n"
     "  --scene NAME|FILE  a shipped scene (default: table) or a scene YAML file\n"
-    "  --steps N          physics steps of 1 ms (default 1000)\n"
-    "  --seed K           seed for everything random in the run (default 1)\n";
+    "  --steps N          physics steps of 1 ms (default 1000; with --input: the recording's)\n"
+    "  --seed K           seed for everything random in the run (default 1)\n"
+    "  --keys SCRIPT      keyboard input from a script: lines '<time_s> press|release <key>'\n"
+    "  --input FILE       replay a recorded input stream (robot, scene, seed and bindings\n"
+    "                     default to the recording's): the same run, bit for bit\n"
+    "  --bindings X       bindings by shipped name (gamepad, keyboard, one-handed, switch)\n"
+    "                     or file; repeatable (default: keyboard for --keys)\n"
+    "  --record FILE      save the run's input stream for --input\n";
 
 Expected<Scene> resolve_scene(const std::string& name_or_path) {
   std::error_code ec;
@@ -34,14 +47,30 @@ Expected<Scene> resolve_scene(const std::string& name_or_path) {
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-  Args args(argv, {"--robot", "--scene", "--steps", "--seed", "--package-path", "--ee"},
+  Args args(argv,
+            {"--robot", "--scene", "--steps", "--seed", "--package-path", "--ee", "--keys",
+             "--input", "--bindings", "--record"},
             {"--json", "--help"});
   if (args.has("--help")) {
     std::cout << kUsage;
     return kExitOk;
   }
-  const long long steps = args.integer("--steps", 1000);
-  const long long seed = args.integer("--seed", 1);
+  if (args.has("--keys") && args.has("--input")) {
+    std::cerr << "scstudio run: --keys and --input are two input sources; give one\n";
+    return kExitBadInput;
+  }
+  // A replay defaults everything that shapes the run to what the recording says.
+  std::shared_ptr<InputRecording> recording;
+  if (const auto path = args.value("--input")) {
+    Expected<InputRecording> loaded = load_input_recording(*path);
+    if (!loaded) {
+      std::cerr << "error: " << loaded.error().str() << "\n";
+      return kExitBadInput;
+    }
+    recording = std::make_shared<InputRecording>(std::move(loaded.value()));
+  }
+  const long long steps = args.integer("--steps", recording ? recording->end_tick : 1000);
+  const long long seed = args.integer("--seed", recording ? recording->header.seed : 1);
   if (!args.ok() || !args.positionals().empty()) {
     std::cerr << "scstudio run: "
               << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
@@ -55,13 +84,18 @@ int cmd_run(const std::vector<std::string>& argv) {
   }
   const auto urdf_options = urdf_options_from(args, "run");
   if (!urdf_options) return kExitBadInput;
-  auto robot = resolve_robot(args.value("--robot").value_or("panda"), *urdf_options,
-                             args.value("--ee").value_or(""));
+  const std::string default_robot =
+      recording && !recording->header.robot.empty() ? recording->header.robot : "panda";
+  const std::string default_scene =
+      recording && !recording->header.scene.empty() ? recording->header.scene : "table";
+  const std::string robot_arg = args.value("--robot").value_or(default_robot);
+  const std::string scene_arg = args.value("--scene").value_or(default_scene);
+  auto robot = resolve_robot(robot_arg, *urdf_options, args.value("--ee").value_or(""));
   if (!robot) {
     std::cerr << "error: " << robot.error().str() << "\n";
     return kExitBadInput;
   }
-  auto scene = resolve_scene(args.value("--scene").value_or("table"));
+  auto scene = resolve_scene(scene_arg);
   if (!scene) {
     std::cerr << "error: " << scene.error().str() << "\n";
     return kExitBadInput;
@@ -76,21 +110,84 @@ int cmd_run(const std::vector<std::string>& argv) {
   ControlLoop& loop = *created.value();
   const Eigen::Isometry3d X_WT_start = loop.tcp_pose();
 
-  // No input device in a headless run: every tick gets the zero command, so the
-  // robot must hold still (safety rule); the drift is reported so it can be checked.
-  const Command idle;
+  // Input: a key script or a recording through bindings, else none at all.
+  auto pipeline = std::make_shared<InputPipeline>();
+  std::vector<Bindings> bindings;
+  std::vector<std::string> binding_args = args.values("--bindings");
+  if (recording && binding_args.empty()) {
+    for (std::size_t i = 0; i < recording->header.bindings_yaml.size(); ++i) {
+      Expected<Bindings> b = load_bindings_string(
+          recording->header.bindings_yaml[i],
+          *args.value("--input") + " (recorded bindings " + std::to_string(i + 1) + ")");
+      if (!b) {
+        std::cerr << "error: " << b.error().str() << "\n";
+        return kExitBadInput;
+      }
+      bindings.push_back(std::move(b.value()));
+    }
+  } else {
+    if (binding_args.empty() && args.has("--keys")) binding_args.push_back("keyboard");
+    for (const std::string& name : binding_args) {
+      Expected<Bindings> b = resolve_bindings(name);
+      if (!b) {
+        std::cerr << "error: " << b.error().str() << "\n";
+        return kExitBadInput;
+      }
+      bindings.push_back(std::move(b.value()));
+    }
+  }
+  if (const auto path = args.value("--keys")) {
+    Expected<KeyScript> script = KeyScript::load_file(*path);
+    if (!script) {
+      std::cerr << "error: " << script.error().str() << "\n";
+      return kExitBadInput;
+    }
+    pipeline->add_source(std::make_shared<KeyScript>(std::move(script.value())));
+  }
+  if (recording) pipeline->add_source(std::make_shared<InputPlayback>(recording));
+  pipeline->set_bindings(bindings);
+  std::shared_ptr<InputRecorder> recorder;
+  if (const auto path = args.value("--record")) {
+    RecordingHeader header;
+    header.dt_s = loop.sim().dt_s();
+    header.robot = robot_arg;
+    header.scene = scene_arg;
+    header.seed = seed;
+    for (const Bindings& b : bindings) header.bindings_yaml.push_back(bindings_to_yaml(b));
+    Expected<std::unique_ptr<InputRecorder>> opened = InputRecorder::open(*path, header);
+    if (!opened) {
+      std::cerr << "error: " << opened.error().str() << "\n";
+      return kExitBadInput;
+    }
+    recorder = std::move(opened.value());
+    pipeline->set_recorder(recorder);
+  }
+  InputTeleop teleop(pipeline);
+
+  // Without input every tick gets the zero command, so the robot must hold still (safety
+  // rule); the drift is reported so it can be checked.
   SampleRecord last;
   std::size_t restored = 0;
   double max_drift_m = 0.0;
+  long long motion_ticks = 0;
+  std::vector<std::string> input_warnings;
   const auto t0 = std::chrono::steady_clock::now();
   for (long long i = 0; i < steps; ++i) {
-    last = loop.tick(idle);
+    const Command command = teleop.next_command(i, loop.sim().time_s(), loop);
+    motion_ticks += command.is_zero() ? 0 : 1;
+    for (std::string& w : pipeline->take_warnings()) input_warnings.push_back(std::move(w));
+    last = loop.tick(command);
     for (const SimEvent& e : last.events) restored += e.kind == SimEvent::Kind::kStateRestored;
     max_drift_m =
         std::max(max_drift_m, (last.X_WT.translation() - X_WT_start.translation()).norm());
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (recorder && !recorder->finish()) {
+    std::cerr << "error: " << recorder->path() << ": " << recorder->error() << "\n";
+    return kExitBadInput;
+  }
+  const char* input_kind = recording ? "recording" : args.has("--keys") ? "keys" : "none";
   const double sim_s = loop.sim().time_s();
   const double rtf = wall_s > 0.0 ? sim_s / wall_s : 0.0;
   const RobotModel& m = loop.model();
@@ -117,6 +214,13 @@ int cmd_run(const std::vector<std::string>& argv) {
     j["max_tcp_drift_m"] = max_drift_m;
     j["grasped_object"] = loop.sim().grasped_object_name();
     j["states_restored"] = restored;
+    nlohmann::json bindings_names = nlohmann::json::array();
+    for (const Bindings& b : bindings) bindings_names.push_back(b.name);
+    j["input"] = {{"source", input_kind},
+                  {"bindings", bindings_names},
+                  {"motion_ticks", motion_ticks},
+                  {"warnings", input_warnings}};
+    if (recorder) j["input"]["recorded"] = recorder->path();
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -131,7 +235,10 @@ int cmd_run(const std::vector<std::string>& argv) {
     std::cout << "  " << jt.name << " = " << q[jt.q_index] << "\n";
   }
   std::cout << "end-effector (" << robot->spec.tcp_link << "): " << pose_text(X_WT) << "\n"
-            << "max TCP drift with no input: " << max_drift_m << " m\n";
+            << "max TCP distance from the start: " << max_drift_m << " m\n"
+            << "input: " << input_kind << ", " << motion_ticks << " ticks with motion\n";
+  for (const std::string& w : input_warnings) std::cout << "input warning: " << w << "\n";
+  if (recorder) std::cout << "input recorded to " << recorder->path() << "\n";
   if (restored > 0) std::cout << "states restored after a numerical blow-up: " << restored << "\n";
   return kExitOk;
 }

@@ -9,6 +9,8 @@ find_package(assimp REQUIRED)
 # Level of detail for large visual meshes (core/geometry).
 find_package(meshoptimizer REQUIRED)
 find_package(Threads REQUIRED)
+# Gamepads, joysticks and key names (core/input).
+find_package(SDL2 REQUIRED CONFIG)
 # Double precision Bullet: joint positions are compared with Eigen's doubles.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 

@@ -11,7 +11,7 @@ target_include_directories(scstudio_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_compile_definitions(scstudio_core_tests PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
                                                        SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
 target_link_libraries(scstudio_core_tests PRIVATE scstudio_core scs_options GTest::gtest_main
-                                                  GTest::gmock)
+                                                  GTest::gmock SDL2::SDL2)
 gtest_discover_tests(scstudio_core_tests PROPERTIES LABELS core
                      DISCOVERY_TIMEOUT 60)
 
@@ -86,7 +86,8 @@ if(SCS_BUILD_BENCHMARKS)
     target_include_directories(scstudio_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(scstudio_bench PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
                                                       SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
-    target_link_libraries(scstudio_bench PRIVATE scstudio_core scs_options benchmark::benchmark)
+    target_link_libraries(scstudio_bench PRIVATE scstudio_core scs_options benchmark::benchmark
+                                                 SDL2::SDL2)
   endif()
 endif()
 

@@ -79,13 +79,22 @@ void YamlReader::expect_map(const YAML::Node& node, const std::string& path) con
   if (!node.IsMap()) fail(node, std::string("expected a map, got ") + kind_name(node), path);
 }
 
-void YamlReader::check_keys(const YAML::Node& map, const std::string& path,
-                            std::initializer_list<const char*> allowed, bool any_name) const {
+std::vector<Diagnostic> YamlReader::key_errors(const YAML::Node& map, const std::string& path,
+                                               std::initializer_list<const char*> allowed,
+                                               bool any_name) const {
+  std::vector<Diagnostic> errors;
   std::set<std::string> seen;
   for (auto it = map.begin(); it != map.end(); ++it) {
-    if (!it->first.IsScalar()) fail(it->first, "keys must be plain names", path);
+    if (!it->first.IsScalar()) {
+      errors.push_back(at_mark(file_, it->first.Mark(), "keys must be plain names", path));
+      continue;
+    }
     const std::string key = it->first.Scalar();
-    if (!seen.insert(key).second) fail(it->first, "duplicate key '" + key + "'", join(path, key));
+    if (!seen.insert(key).second) {
+      errors.push_back(
+          at_mark(file_, it->first.Mark(), "duplicate key '" + key + "'", join(path, key)));
+      continue;
+    }
     const bool known =
         std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
     if (known || any_name) continue;
@@ -100,8 +109,15 @@ void YamlReader::check_keys(const YAML::Node& map, const std::string& path,
       }
     }
     if (!best.empty()) message += "; did you mean '" + best + "'?";
-    fail(it->first, message, join(path, key));
+    errors.push_back(at_mark(file_, it->first.Mark(), message, join(path, key)));
   }
+  return errors;
+}
+
+void YamlReader::check_keys(const YAML::Node& map, const std::string& path,
+                            std::initializer_list<const char*> allowed, bool any_name) const {
+  std::vector<Diagnostic> errors = key_errors(map, path, allowed, any_name);
+  if (!errors.empty()) throw YamlError{std::move(errors.front())};
 }
 
 YAML::Node YamlReader::require(const YAML::Node& map, const char* key,

@@ -35,6 +35,10 @@ class YamlReader {
   // of user-chosen names), duplicates still are not.
   void check_keys(const YAML::Node& map, const std::string& path,
                   std::initializer_list<const char*> allowed, bool any_name = false) const;
+  // All unknown/duplicate key problems of `map`, for loaders that report every error.
+  [[nodiscard]] std::vector<Diagnostic> key_errors(const YAML::Node& map, const std::string& path,
+                                                   std::initializer_list<const char*> allowed,
+                                                   bool any_name = false) const;
   [[nodiscard]] YAML::Node require(const YAML::Node& map, const char* key,
                                    const std::string& path) const;
 

@@ -166,6 +166,11 @@ void RealtimeRunner::set_speed(double speed) {
 }
 void RealtimeRunner::reset() { enqueue({Action::Kind::kReset}); }
 
+void RealtimeRunner::set_command_source(std::shared_ptr<CommandSource> source) {
+  const std::lock_guard lock(command_mutex_);
+  command_source_ = std::move(source);
+}
+
 void RealtimeRunner::set_command(const Command& command) {
   const std::lock_guard lock(command_mutex_);
   command_ = command;
@@ -271,14 +276,20 @@ void RealtimeRunner::apply_actions(std::int64_t now_ns) {
 }
 
 void RealtimeRunner::run_ticks(int n) {
-  if (n <= 0) return;
   Command command;
+  std::shared_ptr<CommandSource> source;
   {
     const std::lock_guard lock(command_mutex_);
     command = command_;  // one command per wake: the sync point
+    source = command_source_;
+  }
+  if (n <= 0) {
+    if (source) source->idle(loop_->sim().time_s());
+    return;
   }
   SampleRecord sample;
   for (int i = 0; i < n; ++i) {
+    if (source) command = source->next_command(total_steps_, loop_->sim().time_s(), *loop_);
     sample = loop_->tick(command);
     ++total_steps_;
     if (!sample.events.empty()) {

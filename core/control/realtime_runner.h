@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/common/diagnostic.h"
+#include "core/control/command_source.h"
 #include "core/control/control_loop.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
@@ -143,6 +144,10 @@ class RealtimeRunner {
   // command is zero: the robot holds still.
   void set_command(const Command& command);
   void clear_command() { set_command(Command{}); }
+  // A source asked for the command of every tick, on the sim thread (input devices, a
+  // controller); while set it replaces set_command(). While paused it gets idle() calls
+  // instead. Tick numbers count every tick since start, across resets. Null removes it.
+  void set_command_source(std::shared_ptr<CommandSource> source);
 
   // --- reading ------------------------------------------------------------------------
   // Never null. Immutable: hold it as long as you like, the sim publishes a new one.
@@ -203,6 +208,7 @@ class RealtimeRunner {
   std::vector<Action> actions_;
   mutable std::mutex command_mutex_;
   Command command_;
+  std::shared_ptr<CommandSource> command_source_;
   mutable std::mutex snapshot_mutex_;
   std::shared_ptr<const SimSnapshot> snapshot_;
   mutable std::mutex status_mutex_;
