@@ -1,10 +1,13 @@
 #pragma once
 // Gamepads and joysticks through SDL2's GameController API: hot-plug, the community
-// mapping database format (SDL_GameControllerAddMappingsFromFile: a bundled default file
-// and an optional user file), and raw axes/buttons for joysticks SDL has no mapping for.
+// mapping database format (a bundled default file and an optional user file, added line by
+// line so a bad line is reported as FILE:LINE and the rest still loads), and raw
+// axes/buttons for joysticks SDL has no mapping for.
 //
 // All SDL calls happen in create(), poll() and the destructor; poll() must not run on two
-// threads at once (the pipeline calls it from the ticking thread only).
+// threads at once (the pipeline calls it from the ticking thread only). Hot-plug shows on
+// the first poll after it happens. SDL is initialised without its signal handlers, so
+// Ctrl-C still ends a headless run.
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,8 +36,10 @@ class SdlGamepadSource final : public InputSource {
 
   void poll(std::int64_t tick, double t_s, InputFrame& frame) override;
 
-  // Informational and warning lines since the last call ("mappings: 12 from FILE",
-  // "FILE: line 3: not a mapping, skipped", "connected 'Pad' (gamepad, id 2)").
+  // Informational and warning lines since the last call, oldest first; thread-safe
+  // ("mappings: 12 from FILE", "FILE:3: not a mapping (expected GUID,name,mappings),
+  // skipped", "connected 'Pad' (gamepad, id 2)", "disconnected 'Pad' (gamepad, id 2)").
+  // A joystick without a mapping is announced with the GUID to write one for.
   [[nodiscard]] std::vector<std::string> take_messages();
   [[nodiscard]] int mappings_loaded() const { return mappings_loaded_; }
 
