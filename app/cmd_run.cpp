@@ -170,12 +170,12 @@ int cmd_run(const std::vector<std::string>& argv) {
   std::size_t restored = 0;
   double max_drift_m = 0.0;
   long long motion_ticks = 0;
-  std::vector<std::string> input_warnings;
+  std::vector<std::string> input_warnings;  // device notices
   const auto t0 = std::chrono::steady_clock::now();
   for (long long i = 0; i < steps; ++i) {
     const Command command = teleop.next_command(i, loop.sim().time_s(), loop);
     motion_ticks += command.is_zero() ? 0 : 1;
-    for (std::string& w : pipeline->take_warnings()) input_warnings.push_back(std::move(w));
+    for (InputNotice& n : pipeline->take_notices()) input_warnings.push_back(std::move(n.text));
     last = loop.tick(command);
     for (const SimEvent& e : last.events) restored += e.kind == SimEvent::Kind::kStateRestored;
     max_drift_m =

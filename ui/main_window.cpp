@@ -22,7 +22,11 @@
 #include <cmath>
 #include <utility>
 
+#include "core/control/teleop.h"
+#include "core/input/sdl_gamepad.h"
 #include "ui/camera_input.h"
+#include "ui/input_dock.h"
+#include "ui/keyboard_input.h"
 #include "ui/sim_frame.h"
 #include "ui/viewport.h"
 #include "ui/viewport_placeholder.h"
@@ -104,13 +108,22 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   file_chooser_ = [this](const QString& caption, const QString& dir, const QString& filter) {
     return QFileDialog::getOpenFileName(this, caption, dir, filter);
   };
+  save_file_chooser_ = [this](const QString& caption, const QString& dir, const QString& filter) {
+    return QFileDialog::getSaveFileName(this, caption, dir, filter);
+  };
 
+  // The pipeline before the docks (the Input dock shows it); its devices after them (they
+  // log).
+  input_ = std::make_shared<InputPipeline>();
+  keyboard_ = std::make_shared<KeyboardState>();
+  input_->add_source(keyboard_);
   create_viewport(options);
   create_docks();
   create_actions_and_menus();
   create_status_bar();
   update_simulation_actions();
   restore_settings();
+  create_input();
 
   // Explicit --package-path entries win over ROS_PACKAGE_PATH (PackageMap's rule).
   load_options_.packages = PackageMap::from_environment();
@@ -152,6 +165,42 @@ void MainWindow::create_viewport(const GuiOptions& options) {
   viewport_->set_message_callback(
       [this](LogLevel level, const QString& text) { log(level, text); });
   viewport_->set_content(nullptr, -1, nullptr);
+  // The keyboard drives the robot where the user looks: the viewport takes the focus on a
+  // click (CameraInput) and has it from the start.
+  viewport_->widget()->setFocusPolicy(Qt::ClickFocus);
+  viewport_->widget()->setFocus(Qt::OtherFocusReason);
+}
+
+void MainWindow::create_input() {
+  keyboard_input_ = new KeyboardInput(keyboard_, this, viewport_->widget());
+  // Gamepads are a bonus, never a requirement: without SDL the keyboard still drives.
+  Expected<std::unique_ptr<SdlGamepadSource>> sdl = SdlGamepadSource::create();
+  if (sdl.ok()) {
+    gamepads_ = std::move(sdl).value();
+    input_->add_source(gamepads_);
+  } else {
+    log(LogLevel::kWarning, tr("Gamepads are unavailable (%1); the keyboard still works")
+                                .arg(qstr(sdl.error().message)));
+  }
+  for (const char* name : {"gamepad", "keyboard"}) {
+    Expected<Bindings> b = load_shipped_bindings(name);
+    if (!b.ok()) {
+      log(LogLevel::kWarning,
+          tr("No default %1 bindings: %2").arg(QString::fromLatin1(name), qstr(b.error().str())));
+      continue;
+    }
+    const std::string source = b->source;
+    input_dock_->set_bindings(std::move(b).value(), source);
+  }
+  // The keyboard is always there: its bindings are what the editor shows first.
+  if (input_dock_->bindings(DeviceKind::kKeyboard) != nullptr) {
+    input_dock_->set_edited_kind(DeviceKind::kKeyboard);
+  }
+  connect(input_dock_, &InputDock::bindings_changed, this, [this] { refresh_status(); });
+  input_timer_ = new QTimer(this);
+  input_timer_->setInterval(kInputIntervalMs);
+  connect(input_timer_, &QTimer::timeout, this, &MainWindow::input_tick);
+  input_timer_->start();
 }
 
 void MainWindow::create_docks() {
@@ -174,6 +223,19 @@ void MainWindow::create_docks() {
   add_dock("dock.editor", tr("Template Editor"),
            make_pending_panel(tr("The SCT YAML editor will appear here.")));
   add_dock("dock.log", tr("Log"), log_view_);
+  InputDock::Hooks hooks;
+  hooks.log = [this](LogLevel level, const QString& text) { log(level, text); };
+  hooks.report_error = [this](const QString& title, const QString& text) {
+    report_error(title, text);
+  };
+  hooks.open_file = [this](const QString& caption, const QString& dir, const QString& filter) {
+    return file_chooser_ ? file_chooser_(caption, dir, filter) : QString();
+  };
+  hooks.save_file = [this](const QString& caption, const QString& dir, const QString& filter) {
+    return save_file_chooser_ ? save_file_chooser_(caption, dir, filter) : QString();
+  };
+  input_dock_ = new InputDock(input_, std::move(hooks));
+  add_dock("dock.input", tr("Input"), input_dock_);
   reset_layout();
 }
 
@@ -203,6 +265,7 @@ void MainWindow::reset_layout() {
   addDockWidget(Qt::RightDockWidgetArea, dock("dock.plots"));
   tabifyDockWidget(dock("dock.plots"), dock("dock.study"));
   tabifyDockWidget(dock("dock.study"), dock("dock.editor"));
+  tabifyDockWidget(dock("dock.editor"), dock("dock.input"));
   addDockWidget(Qt::BottomDockWidgetArea, dock("dock.log"));
   for (QDockWidget* d : std::as_const(docks_)) d->show();
   dock("dock.task")->raise();
@@ -324,6 +387,7 @@ void MainWindow::create_simulation_menu() {
   pause_action_->setStatusTip(tr("Pause or resume the simulation"));
   connect(pause_action_, &QAction::toggled, this, [this](bool paused) {
     if (runner_) runner_->set_paused(paused);
+    if (!paused) abort_banner_.clear();  // resuming acknowledges an abort
     update_simulation_actions();
     Q_EMIT pause_toggled(paused);
   });
@@ -387,6 +451,14 @@ void MainWindow::create_status_bar() {
   add("status.rtf", tr("Real-time factor (simulated time / wall time)"));
   add("status.fps", tr("Rendered frames per second"));
   add("status.input", tr("Active input device"));
+  // Device lost, experimenter abort: red, left of the permanent labels, hidden otherwise.
+  input_banner_ = new QLabel(this);
+  input_banner_->setObjectName(QStringLiteral("status.input_warning"));
+  input_banner_->setStyleSheet(
+      QStringLiteral("QLabel { color: white; background: #c62828; font-weight: bold; "
+                     "padding: 1px 6px; border-radius: 3px; }"));
+  input_banner_->hide();
+  statusBar()->insertPermanentWidget(0, input_banner_);
 }
 
 void MainWindow::update_simulation_actions() {
@@ -430,6 +502,10 @@ void MainWindow::set_error_reporter(ErrorReporter reporter) {
 
 void MainWindow::set_file_chooser(FileChooser chooser) { file_chooser_ = std::move(chooser); }
 
+void MainWindow::set_save_file_chooser(FileChooser chooser) {
+  save_file_chooser_ = std::move(chooser);
+}
+
 void MainWindow::set_runner_clock(std::shared_ptr<Clock> clock) {
   runner_clock_ = std::move(clock);
 }
@@ -458,6 +534,9 @@ std::unique_ptr<RealtimeRunner> MainWindow::make_runner(const Robot& robot, cons
   // Queued before the thread starts, so not a single tick runs against the user's settings.
   if (pause_action_->isChecked()) runner->set_paused(true);
   runner->set_speed(speed_);
+  // Every tick steps the input pipeline on the sim thread: a key or button reaches the
+  // very tick that polls it. One runner at a time (install_runner joins the old one first).
+  runner->set_command_source(std::make_shared<InputTeleop>(input_));
   return runner;
 }
 
@@ -700,7 +779,10 @@ void MainWindow::refresh_status() {
                              s.dropped_s > 0.0
                                  ? tr("; %1 s dropped to keep up").arg(s.dropped_s, 0, 'f', 2)
                                  : QString()));
-    input->setText(tr("keyboard"));
+    const InputStatus input_status = input_->status();
+    input->setText(input_dock_->device_summary(input_status));
+    input->setToolTip(
+        tr("Active input devices and bindings:\n%1").arg(input_dock_->bindings_summary()));
     for (const SimEvent& e : runner_->take_events()) {
       log(e.kind == SimEvent::Kind::kStateRestored || e.kind == SimEvent::Kind::kInputRejected
               ? LogLevel::kWarning
@@ -722,6 +804,73 @@ void MainWindow::refresh_status() {
   } else {
     fps->setText(tr("%1 FPS").arg(qRound(viewport_->fps())));
   }
+}
+
+// --- input -----------------------------------------------------------------------------------
+
+void MainWindow::input_tick() {
+  for (const Action a : input_->take_pressed_actions()) handle_input_action(a);
+  for (const InputNotice& n : input_->take_notices()) handle_input_notice(n);
+  if (gamepads_) {
+    for (const std::string& m : gamepads_->take_messages()) {
+      const bool info =
+          m.starts_with("connected ") || m.starts_with("disconnected ") ||
+          (m.starts_with("mappings: ") && m.find("bad line") == std::string::npos &&
+           m.find("not found") == std::string::npos && m.find("cannot") == std::string::npos);
+      log(info ? LogLevel::kInfo : LogLevel::kWarning, tr("Gamepads: %1").arg(qstr(m)));
+    }
+  }
+  const InputStatus status = input_->status();
+  update_input_banner(status.frame);
+  input_dock_->update_status(status);
+}
+
+void MainWindow::handle_input_action(Action action) {
+  switch (action) {
+    case Action::kPause:
+      if (!pause_action_->isEnabled()) return;
+      pause_action_->trigger();  // checkable: toggles, exactly as the menu does
+      log(LogLevel::kInfo, pause_action_->isChecked() ? tr("Paused from the input device")
+                                                      : tr("Resumed from the input device"));
+      break;
+    case Action::kAbort: {
+      if (!runner_) return;
+      if (!pause_action_->isChecked()) pause_action_->setChecked(true);
+      const double t = runner_->snapshot()->sample.t_s;
+      log(LogLevel::kError,
+          tr("Experimenter abort at t = %1 s: the simulation is paused").arg(t, 0, 'f', 3));
+      abort_banner_ = tr("Experimenter abort — simulation paused");
+      statusBar()->showMessage(tr("Experimenter abort"), 10000);
+      break;
+    }
+    default:
+      break;  // motion, gripper and modes are read on the sim thread
+  }
+}
+
+void MainWindow::handle_input_notice(const InputNotice& notice) {
+  const bool lost = notice.kind == InputNotice::Kind::kLost;
+  log(lost ? LogLevel::kWarning : LogLevel::kInfo, tr("Input: %1").arg(qstr(notice.text)));
+  // Any news of that kind (lost again, resumed, replaced) replaces the banner's.
+  std::erase_if(lost_devices_, [&](const auto& entry) { return entry.first == notice.device; });
+  if (lost) {
+    QString what = qstr(device_kind_name(notice.device));
+    if (!what.isEmpty()) what[0] = what[0].toUpper();
+    lost_devices_.emplace_back(notice.device, tr("%1 disconnected — motion stopped").arg(what));
+    input_banner_->setToolTip(qstr(notice.text));
+  }
+}
+
+void MainWindow::update_input_banner(const InputFrame& frame) {
+  // A device of the lost kind is back: the mapper reads it again.
+  std::erase_if(lost_devices_,
+                [&](const auto& entry) { return frame.first(entry.first) != nullptr; });
+  QStringList parts;
+  if (!abort_banner_.isEmpty()) parts << abort_banner_;
+  for (const auto& entry : lost_devices_) parts << entry.second;
+  const QString text = parts.join(QStringLiteral(" · "));
+  if (input_banner_->text() != text) input_banner_->setText(text);
+  input_banner_->setVisible(!text.isEmpty());
 }
 
 // --- dialogs and drops ---------------------------------------------------------------------------

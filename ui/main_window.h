@@ -5,6 +5,11 @@
 // Threads: the runner ticks on its thread; this window only queues actions on it
 // (pause, step, speed, reset) and reads its latest snapshot from a display timer, so
 // neither side ever waits for the other.
+//
+// Input: the window owns the InputPipeline (the keyboard, and gamepads through SDL when
+// SDL starts). Every runner it creates steps the pipeline on the sim thread, once per
+// tick (InputTeleop); the window only feeds key events in and reads the pipeline's status,
+// pressed actions (pause, abort) and warnings from its input timer.
 #include <QMainWindow>
 #include <QString>
 #include <QStringList>
@@ -13,8 +18,13 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/control/realtime_runner.h"
+#include "core/input/input_mapper.h"
+#include "core/input/input_pipeline.h"
+#include "core/input/input_source.h"
 #include "core/robot/robot_model.h"
 #include "core/robot/robot_registry.h"
 #include "core/robot/urdf_loader.h"
@@ -35,8 +45,14 @@ class QMenu;
 class QMimeData;
 class QTimer;
 
+namespace scs {
+class SdlGamepadSource;
+}
+
 namespace scs::ui {
 
+class InputDock;
+class KeyboardInput;
 class Viewport;
 
 class MainWindow : public QMainWindow {
@@ -51,11 +67,13 @@ class MainWindow : public QMainWindow {
       std::function<QString(const QString& caption, const QString& dir, const QString& filter)>;
 
   // Bumped whenever docks are added or renamed, so a stale saved layout is ignored.
-  static constexpr int kLayoutVersion = 1;
+  static constexpr int kLayoutVersion = 2;  // 2: the Input dock
   // The speeds of Simulation > Speed, slowest first.
   static constexpr double kSpeeds[] = {0.25, 0.5, 1.0, 2.0, 4.0};
   static constexpr int kDisplayIntervalMs = 16;  // ~60 Hz
   static constexpr int kStatusIntervalMs = 250;  // 4 Hz
+  // Pressed actions, warnings and the Input dock: ~30 Hz, so pause and abort feel at once.
+  static constexpr int kInputIntervalMs = 33;
 
   explicit MainWindow(const GuiOptions& options = {}, QWidget* parent = nullptr);
   ~MainWindow() override;
@@ -74,6 +92,8 @@ class MainWindow : public QMainWindow {
 
   void set_error_reporter(ErrorReporter reporter);
   void set_file_chooser(FileChooser chooser);
+  // Asks for a file to save to; empty = cancelled. Default: QFileDialog::getSaveFileName.
+  void set_save_file_chooser(FileChooser chooser);
   // The wall clock of the runners created from now on (tests pass a ManualClock).
   void set_runner_clock(std::shared_ptr<Clock> clock);
 
@@ -91,6 +111,13 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] CameraController& camera_controller() { return camera_; }
   [[nodiscard]] const render::VisualAids& visual_aids() const { return aids_; }
   [[nodiscard]] double speed() const { return speed_; }
+  // The input devices and bindings every runner of this window reads.
+  [[nodiscard]] const std::shared_ptr<InputPipeline>& input_pipeline() const { return input_; }
+  // The keyboard as a device (fed by key events on the viewport and the window).
+  [[nodiscard]] KeyboardState& keyboard() const { return *keyboard_; }
+  [[nodiscard]] InputDock& input_dock() const { return *input_dock_; }
+  // Whether SDL started (gamepads and joysticks are read); false = keyboard only.
+  [[nodiscard]] bool gamepads_available() const { return gamepads_ != nullptr; }
 
   // The local .urdf file a drag carries, or empty if it carries none.
   [[nodiscard]] static QString urdf_from_mime(const QMimeData* mime);
@@ -103,6 +130,8 @@ class MainWindow : public QMainWindow {
   void display_tick();
   // Sim time, real-time factor, FPS, input device (status timer).
   void refresh_status();
+  // Input actions (pause, abort), warnings (device lost) and the Input dock (input timer).
+  void input_tick();
 
  Q_SIGNALS:
   // Emitted after the request went to the runner.
@@ -125,6 +154,10 @@ class MainWindow : public QMainWindow {
   void create_view_menu_items(QMenu* view_menu);
   void create_simulation_menu();
   void create_status_bar();
+  void create_input();
+  void handle_input_action(Action action);
+  void handle_input_notice(const InputNotice& notice);
+  void update_input_banner(const InputFrame& frame);
   QDockWidget* add_dock(const char* object_name, const QString& title, QWidget* content);
   void open_robot_dialog();
   void open_scene_dialog();
@@ -155,6 +188,17 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<Clock> runner_clock_;  // null = steady clock
   ErrorReporter error_reporter_;
   FileChooser file_chooser_;
+  FileChooser save_file_chooser_;
+
+  // Input. The pipeline outlives every runner (runner_ is reset first in the destructor).
+  std::shared_ptr<InputPipeline> input_;
+  std::shared_ptr<KeyboardState> keyboard_;
+  std::shared_ptr<SdlGamepadSource> gamepads_;  // null: SDL did not start
+  KeyboardInput* keyboard_input_ = nullptr;
+  InputDock* input_dock_ = nullptr;
+  // Banner texts: per device kind lost, and an experimenter abort.
+  std::vector<std::pair<DeviceKind, QString>> lost_devices_;
+  QString abort_banner_;
 
   Viewport* viewport_ = nullptr;  // the central widget
   CameraController camera_;
@@ -185,6 +229,8 @@ class MainWindow : public QMainWindow {
   QMenu* speed_menu_ = nullptr;
   QTimer* display_timer_ = nullptr;
   QTimer* status_timer_ = nullptr;
+  QTimer* input_timer_ = nullptr;
+  QLabel* input_banner_ = nullptr;
 };
 
 }  // namespace scs::ui

@@ -284,7 +284,8 @@ void RealtimeRunner::run_ticks(int n) {
     source = command_source_;
   }
   if (n <= 0) {
-    if (source) source->idle(loop_->sim().time_s());
+    // Only while paused: an idle poll consumes button edges the next tick would act on.
+    if (source && paused_) source->idle(loop_->sim().time_s());
     return;
   }
   SampleRecord sample;

@@ -65,7 +65,7 @@ const DeviceState* InputFrame::first(DeviceKind kind) const {
 }
 
 bool InputFrame::same_content(const InputFrame& other) const {
-  return devices == other.devices && events == other.events;
+  return devices == other.devices && events == other.events && edges_reset == other.edges_reset;
 }
 
 int gamepad_axis_index(std::string_view name) { return index_in(kGamepadAxisNames, name); }

@@ -50,6 +50,9 @@ struct InputFrame {
   std::int64_t tick = 0;             // control tick this frame is for (0-based)
   std::vector<DeviceState> devices;  // connected devices, by ascending id
   std::vector<DeviceEvent> events;   // hot-plug events since the previous frame
+  // Ticks resume after a pause during which the controls were watched (for the pause
+  // button): controls held now are not fresh presses.
+  bool edges_reset = false;
 
   [[nodiscard]] const DeviceState* find(int id) const;
   // The connected device of `kind` with the lowest id, or null.

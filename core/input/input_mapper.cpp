@@ -94,11 +94,14 @@ InputCommand InputMapper::apply(const InputFrame& frame) {
     // The device that was driving is gone: this tick's command is zero (it reads nothing),
     // and the user is told at once.
     if (had_device_ && d == nullptr) {
-      cmd.warnings.push_back(active_name_ + " disconnected: motion stopped");
+      cmd.notices.push_back({InputNotice::Kind::kLost, bindings_.device, active_device_,
+                             active_name_ + " disconnected: motion stopped"});
     } else if (d != nullptr && !had_device_ && lost_device_) {
-      cmd.warnings.push_back(describe(*d) + " connected: input resumed");
+      cmd.notices.push_back({InputNotice::Kind::kResumed, d->kind, d->id,
+                             describe(*d) + " connected: input resumed"});
     } else if (d != nullptr && had_device_) {
-      cmd.warnings.push_back(active_name_ + " replaced by " + describe(*d));
+      cmd.notices.push_back({InputNotice::Kind::kReplaced, d->kind, d->id,
+                             active_name_ + " replaced by " + describe(*d)});
     }
     if (had_device_ && d == nullptr) lost_device_ = true;
     // Edges restart with the new device: what a re-plugged pad holds now is not a fresh
@@ -119,6 +122,18 @@ InputCommand InputMapper::apply(const InputFrame& frame) {
   cmd.device_connected = d != nullptr;
   cmd.scan_index = bindings_.scan ? scan_index_ : -1;
   if (d == nullptr) return cmd;
+  if (frame.edges_reset) {
+    // Ticks resume after a pause: what is held now was seen (and acted on) while paused.
+    for (int a = 0; a < kActionCount; ++a) {
+      const auto& ref = bindings_.actions[static_cast<std::size_t>(a)];
+      held_before_[static_cast<std::size_t>(a)] = ref && read_digital(d, *ref);
+    }
+    for (int a = 0; a < kDiscreteActionCount; ++a) {
+      const auto& ref = bindings_.discrete[static_cast<std::size_t>(a)];
+      discrete_before_[static_cast<std::size_t>(a)] = ref && read_digital(d, *ref);
+    }
+    if (bindings_.scan) scan_next_before_ = read_digital(d, bindings_.scan->next);
+  }
 
   // Actions and discrete moves: held now, pressed = went down this tick.
   for (int a = 0; a < kActionCount; ++a) {
@@ -200,7 +215,7 @@ InputCommand merge_commands(const std::vector<InputCommand>& commands, std::int6
     out.device_connected = out.device_connected || c.device_connected;
     out.deadman_blocked = out.deadman_blocked || c.deadman_blocked;
     if (out.scan_index < 0) out.scan_index = c.scan_index;
-    out.warnings.insert(out.warnings.end(), c.warnings.begin(), c.warnings.end());
+    out.notices.insert(out.notices.end(), c.notices.begin(), c.notices.end());
   }
   out.x = out.x.cwiseMax(-1.0).cwiseMin(1.0);
   out.c = out.c.cwiseMax(-1.0).cwiseMin(1.0);

@@ -19,6 +19,20 @@
 
 namespace scs {
 
+// A change of the device a mapper reads, for the log and the UI's banner.
+struct InputNotice {
+  enum class Kind {
+    kLost,      // the driving device disappeared: motion stopped on this tick
+    kResumed,   // a device of the kind is back after a loss
+    kReplaced,  // another device of the kind took over
+  };
+  Kind kind = Kind::kLost;
+  DeviceKind device = DeviceKind::kGamepad;
+  int id = 0;        // the device lost / now read
+  std::string text;  // "gamepad 'Pad' (id 3) disconnected: motion stopped"
+  bool operator==(const InputNotice&) const = default;
+};
+
 struct InputCommand {
   std::int64_t tick = 0;
   Eigen::Vector3d x = Eigen::Vector3d::Zero();         // SCT command, each in [-1, 1]
@@ -34,8 +48,8 @@ struct InputCommand {
   // A dead-man is bound and not held: all motion channels are zero.
   bool deadman_blocked = false;
   int scan_index = -1;  // selected scan item, -1 without a scan binding
-  // New this tick: "gamepad 'Pad' (id 3) disconnected: motion stopped".
-  std::vector<std::string> warnings;
+  // New this tick: device lost / resumed / replaced.
+  std::vector<InputNotice> notices;
 
   [[nodiscard]] bool is_pressed(Action a) const { return pressed[static_cast<int>(a)]; }
   [[nodiscard]] bool is_held(Action a) const { return held[static_cast<int>(a)]; }
@@ -66,6 +80,7 @@ class InputMapper {
 
   Bindings bindings_;
   int active_device_ = -1;
+  DeviceKind active_kind_ = DeviceKind::kGamepad;
   bool had_device_ = false;
   bool lost_device_ = false;  // the driving device went away (reconnect is reported)
   std::string active_name_;

@@ -60,30 +60,17 @@ InputCommand InputPipeline::step(std::int64_t tick, double t_s) {
     }
     recorder = recorder_;
   }
-  const InputFrame frame = poll_sources(tick, t_s);
+  InputFrame frame = poll_sources(tick, t_s);
+  frame.edges_reset = idle_since_step_;
+  idle_since_step_ = false;
+  idle_mappers_.clear();
   if (recorder) recorder->write(frame);
 
   std::vector<InputCommand> commands;
   commands.reserve(mappers_.size());
   for (InputMapper& m : mappers_) commands.push_back(m.apply(frame));
   InputCommand command = merge_commands(commands, tick);
-
-  const std::lock_guard lock(status_mutex_);
-  status_.frame = frame;
-  status_.command = command;
-  status_.bindings.clear();
-  status_.active_devices.clear();
-  for (const InputMapper& m : mappers_) {
-    status_.bindings.push_back(m.bindings().name);
-    status_.active_devices.push_back(m.active_device());
-  }
-  ++status_.steps;
-  for (const std::string& w : command.warnings) warnings_.push_back(w);
-  for (int a = 0; a < kActionCount; ++a) {
-    if (command.pressed[static_cast<std::size_t>(a)]) pressed_.push_back(static_cast<Action>(a));
-  }
-  while (warnings_.size() > kMaxQueued) warnings_.pop_front();
-  while (pressed_.size() > kMaxQueued) pressed_.pop_front();
+  publish(frame, command, false);
   return command;
 }
 
@@ -94,10 +81,34 @@ void InputPipeline::poll_idle(double t_s) {
     tick = status_.frame.tick;
   }
   InputFrame frame = poll_sources(tick, t_s);
+  if (!idle_since_step_) {
+    // Copies carry the live edge state: the control that paused is still held, no press.
+    idle_mappers_ = mappers_;
+    idle_since_step_ = true;
+  }
+  std::vector<InputCommand> commands;
+  for (InputMapper& m : idle_mappers_) commands.push_back(m.apply(frame));
+  InputCommand command = merge_commands(commands, tick);
+  publish(frame, command, true);
+}
+
+void InputPipeline::publish(const InputFrame& frame, const InputCommand& command, bool idle) {
   const std::lock_guard lock(status_mutex_);
-  // Keep hot-plug events that happened while paused visible to the next reader.
-  status_.frame.devices = std::move(frame.devices);
-  status_.frame.events.insert(status_.frame.events.end(), frame.events.begin(), frame.events.end());
+  status_.frame = frame;
+  status_.command = command;
+  status_.bindings.clear();
+  status_.active_devices.clear();
+  for (const InputMapper& m : idle ? idle_mappers_ : mappers_) {
+    status_.bindings.push_back(m.bindings().name);
+    status_.active_devices.push_back(m.active_device());
+  }
+  if (!idle) ++status_.steps;
+  for (const InputNotice& n : command.notices) notices_.push_back(n);
+  for (int a = 0; a < kActionCount; ++a) {
+    if (command.pressed[static_cast<std::size_t>(a)]) pressed_.push_back(static_cast<Action>(a));
+  }
+  while (notices_.size() > kMaxQueued) notices_.pop_front();
+  while (pressed_.size() > kMaxQueued) pressed_.pop_front();
 }
 
 InputStatus InputPipeline::status() const {
@@ -105,10 +116,10 @@ InputStatus InputPipeline::status() const {
   return status_;
 }
 
-std::vector<std::string> InputPipeline::take_warnings() {
+std::vector<InputNotice> InputPipeline::take_notices() {
   const std::lock_guard lock(status_mutex_);
-  std::vector<std::string> out(warnings_.begin(), warnings_.end());
-  warnings_.clear();
+  std::vector<InputNotice> out(notices_.begin(), notices_.end());
+  notices_.clear();
   return out;
 }
 

@@ -47,13 +47,15 @@ class InputPipeline {
   // One control tick: poll, record, map, merge. `tick` increases by one per call.
   InputCommand step(std::int64_t tick, double t_s);
   // Polls the sources without a tick (while the simulation is paused), so the UI still
-  // sees live device state. Nothing is recorded and no command results.
+  // sees live device state and actions (the pause button, to resume) still reach
+  // take_pressed_actions(). Nothing is recorded and no motion results; the next step()'s
+  // frame is marked edges_reset, so a control held across the pause is not pressed twice.
   void poll_idle(double t_s);
 
   [[nodiscard]] InputStatus status() const;
-  // Warnings of the mappers (device lost, ...) and actions pressed since the last call,
+  // Notices of the mappers (device lost, ...) and actions pressed since the last call,
   // oldest first, for the UI thread.
-  [[nodiscard]] std::vector<std::string> take_warnings();
+  [[nodiscard]] std::vector<InputNotice> take_notices();
   [[nodiscard]] std::vector<Action> take_pressed_actions();
 
  private:
@@ -65,12 +67,16 @@ class InputPipeline {
   bool bindings_changed_ = false;
   std::shared_ptr<InputRecorder> recorder_;
 
+  void publish(const InputFrame& frame, const InputCommand& command, bool idle);
+
   // step() thread only
   std::vector<InputMapper> mappers_;
+  std::vector<InputMapper> idle_mappers_;  // copies of mappers_ watching a pause
+  bool idle_since_step_ = false;
 
   mutable std::mutex status_mutex_;
   InputStatus status_;
-  std::deque<std::string> warnings_;
+  std::deque<InputNotice> notices_;
   std::deque<Action> pressed_;
 };
 

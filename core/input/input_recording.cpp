@@ -132,10 +132,13 @@ InputRecorder::~InputRecorder() { finish(); }
 void InputRecorder::write(const InputFrame& frame) {
   if (finished_) return;
   end_tick_ = frame.tick + 1;
-  if (have_last_ && frame.events.empty() && frame.devices == last_.devices) return;
+  if (have_last_ && frame.events.empty() && !frame.edges_reset && frame.devices == last_.devices) {
+    return;
+  }
   json devices = json::array();
   for (const DeviceState& d : frame.devices) devices.push_back(device_json(d));
   json line{{"tick", frame.tick}, {"devices", std::move(devices)}};
+  if (frame.edges_reset) line["edges_reset"] = true;
   if (!frame.events.empty()) {
     json events = json::array();
     for (const DeviceEvent& e : frame.events) events.push_back(event_json(e));
@@ -213,6 +216,11 @@ Expected<InputRecording> load_input_recording(const std::string& path) {
       for (std::size_t i = 0; i < devices.size(); ++i) {
         f.devices.push_back(device_from(devices[i], "devices[" + std::to_string(i) + "]"));
       }
+      if (j.contains("edges_reset")) {
+        if (!j.at("edges_reset").is_boolean())
+          throw BadField{"expected true or false", "edges_reset"};
+        f.edges_reset = j.at("edges_reset").get<bool>();
+      }
       if (j.contains("events")) {
         const json& events = j.at("events");
         if (!events.is_array()) throw BadField{"expected a list", "events"};
@@ -242,7 +250,10 @@ void InputPlayback::poll(std::int64_t tick, double, InputFrame& frame) {
   if (next_ == 0) return;  // before the first recorded frame: no devices
   const InputFrame& f = frames[next_ - 1];
   frame.devices.insert(frame.devices.end(), f.devices.begin(), f.devices.end());
-  if (f.tick == tick) frame.events.insert(frame.events.end(), f.events.begin(), f.events.end());
+  if (f.tick == tick) {
+    frame.events.insert(frame.events.end(), f.events.begin(), f.events.end());
+    frame.edges_reset = frame.edges_reset || f.edges_reset;
+  }
 }
 
 }  // namespace scs

@@ -26,6 +26,7 @@ bool KeyboardState::set_key(const std::string& name, bool down) {
   const std::lock_guard lock(mutex_);
   if (down) {
     down_.insert(key);
+    tapped_.insert(key);
   } else {
     down_.erase(key);
   }
@@ -35,6 +36,7 @@ bool KeyboardState::set_key(const std::string& name, bool down) {
 void KeyboardState::release_all() {
   const std::lock_guard lock(mutex_);
   down_.clear();
+  tapped_.clear();  // focus lost: not even a tap survives
 }
 
 std::vector<std::string> KeyboardState::pressed() const {
@@ -47,6 +49,8 @@ void KeyboardState::poll(std::int64_t, double, InputFrame& frame) {
   {
     const std::lock_guard lock(mutex_);
     down = down_;
+    down.insert(tapped_.begin(), tapped_.end());
+    tapped_.clear();
   }
   add_keyboard(down, frame);
 }

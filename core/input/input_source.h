@@ -24,6 +24,7 @@ class InputSource {
 
 // The keyboard as the GUI sees it: key events from the UI thread, read by the tick.
 // Thread-safe. Key names are canonicalised; unknown names are ignored (returns false).
+// A tap shorter than the time between two polls still reaches one poll as held.
 class KeyboardState final : public InputSource {
  public:
   bool set_key(const std::string& name, bool down);
@@ -34,6 +35,7 @@ class KeyboardState final : public InputSource {
  private:
   mutable std::mutex mutex_;
   std::set<std::string> down_;
+  std::set<std::string> tapped_;  // went down since the last poll
 };
 
 // A keyboard driven by a script, for headless runs. One event per line:

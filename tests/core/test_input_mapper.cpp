@@ -110,14 +110,19 @@ TEST(InputMapper, LosingTheDrivingDeviceStopsMotionOnThatTickAndWarns) {
   EXPECT_GT(m.apply(frame(0, {pad(3, 0.9f)})).x[0], 0.5);
   const InputCommand lost = m.apply(frame(1, {}));
   EXPECT_TRUE(lost.motion_zero());
-  ASSERT_EQ(lost.warnings.size(), 1u);
-  EXPECT_THAT(lost.warnings[0], HasSubstr("gamepad 'Pad' (id 3) disconnected: motion stopped"));
-  EXPECT_TRUE(m.apply(frame(2, {})).warnings.empty());  // said once
+  ASSERT_EQ(lost.notices.size(), 1u);
+  EXPECT_EQ(lost.notices[0].kind, InputNotice::Kind::kLost);
+  EXPECT_EQ(lost.notices[0].device, DeviceKind::kGamepad);
+  EXPECT_EQ(lost.notices[0].id, 3);
+  EXPECT_EQ(lost.notices[0].text, "gamepad 'Pad' (id 3) disconnected: motion stopped");
+  EXPECT_TRUE(m.apply(frame(2, {})).notices.empty());  // said once
   // Re-plugged (SDL gives it a new id): input resumes, and the user is told.
   const InputCommand back = m.apply(frame(3, {pad(4, 0.9f)}));
   EXPECT_GT(back.x[0], 0.5);
-  ASSERT_EQ(back.warnings.size(), 1u);
-  EXPECT_THAT(back.warnings[0], HasSubstr("connected: input resumed"));
+  ASSERT_EQ(back.notices.size(), 1u);
+  EXPECT_EQ(back.notices[0].kind, InputNotice::Kind::kResumed);
+  EXPECT_EQ(back.notices[0].id, 4);
+  EXPECT_THAT(back.notices[0].text, HasSubstr("connected: input resumed"));
 }
 
 TEST(InputMapper, AButtonHeldWhileReconnectingIsNotAFreshPress) {
@@ -125,6 +130,19 @@ TEST(InputMapper, AButtonHeldWhileReconnectingIsNotAFreshPress) {
   DeviceState held = pad(5);
   held.buttons[static_cast<std::size_t>(gamepad_button_index("start"))] = 1;
   EXPECT_FALSE(m.apply(frame(0, {held})).is_pressed(Action::kPause));
+}
+
+TEST(InputMapper, AfterAPauseAControlHeldThroughItIsNotPressedAgain) {
+  InputMapper m(parse(kPad));
+  DeviceState up = pad(3);
+  DeviceState start = pad(3);
+  start.buttons[static_cast<std::size_t>(gamepad_button_index("start"))] = 1;
+  (void)m.apply(frame(0, {up}));
+  InputFrame resumed = frame(1, {start});
+  resumed.edges_reset = true;  // the press was seen (it resumed the run) while paused
+  EXPECT_FALSE(m.apply(resumed).is_pressed(Action::kPause));
+  (void)m.apply(frame(2, {up}));
+  EXPECT_TRUE(m.apply(frame(3, {start})).is_pressed(Action::kPause));
 }
 
 TEST(InputMapper, DeadmanMustBeHeldForAnyMotion) {
@@ -192,7 +210,7 @@ TEST(InputMapper, MergedCommandsSumClampAndOrButtons) {
   b.x = {0.8, -0.2, 0.0};
   b.c = Eigen::VectorXd::Constant(1, 0.25);
   b.pressed[static_cast<int>(Action::kAbort)] = true;
-  b.warnings = {"w"};
+  b.notices = {{InputNotice::Kind::kLost, DeviceKind::kGamepad, 2, "w"}};
   const InputCommand m = merge_commands({a, b}, 7);
   EXPECT_EQ(m.tick, 7);
   EXPECT_EQ(m.x, Eigen::Vector3d(1.0, -0.2, 0.0));
@@ -201,7 +219,8 @@ TEST(InputMapper, MergedCommandsSumClampAndOrButtons) {
   EXPECT_DOUBLE_EQ(m.c[1], 0.5);
   EXPECT_TRUE(m.is_held(Action::kPause));
   EXPECT_TRUE(m.is_pressed(Action::kAbort));
-  EXPECT_EQ(m.warnings, std::vector<std::string>{"w"});
+  ASSERT_EQ(m.notices.size(), 1u);
+  EXPECT_EQ(m.notices[0].text, "w");
 }
 
 }  // namespace

@@ -260,6 +260,36 @@ TEST(InputPipeline, PressedActionsAndWarningsReachTheUiQueueOnce) {
   EXPECT_EQ(s.frame.devices[0].keys, std::vector<std::string>{"P"});
 }
 
+TEST(InputPipeline, ThePauseButtonResumesFromAPauseAndIsNotPressedTwice) {
+  auto keyboard = std::make_shared<KeyboardState>();
+  InputPipeline p;
+  p.add_source(keyboard);
+  p.set_bindings({load_shipped_bindings("keyboard").value()});
+  (void)p.step(0, 0.0);
+  keyboard->set_key("P", true);
+  EXPECT_TRUE(p.step(1, 0.001).is_pressed(Action::kPause));  // pauses
+  keyboard->set_key("P", false);
+  p.poll_idle(0.002);
+  keyboard->set_key("P", true);
+  p.poll_idle(0.002);  // pressed while paused: resume
+  EXPECT_EQ(p.take_pressed_actions(), (std::vector<Action>{Action::kPause, Action::kPause}));
+  const InputCommand resumed = p.step(2, 0.002);  // P still held: no third press
+  EXPECT_FALSE(resumed.is_pressed(Action::kPause));
+  EXPECT_TRUE(p.status().frame.edges_reset);
+  EXPECT_TRUE(p.take_pressed_actions().empty());
+}
+
+TEST(KeyboardState, ATapBetweenTwoPollsIsSeenByOnePoll) {
+  KeyboardState k;
+  k.set_key("C", true);
+  k.set_key("C", false);
+  InputFrame first, second;
+  k.poll(0, 0.0, first);
+  k.poll(1, 0.001, second);
+  EXPECT_EQ(first.devices[0].keys, std::vector<std::string>{"C"});
+  EXPECT_TRUE(second.devices[0].keys.empty());
+}
+
 TEST(InputPipeline, NewBindingsTakeEffectOnTheNextStep) {
   auto keyboard = std::make_shared<KeyboardState>();
   InputPipeline p;

@@ -356,7 +356,7 @@ TEST(SdlGamepadPipeline, StickMotionReachesCommandXOnTheStepThatPollsIt) {
   InputCommand c = p.step();
   EXPECT_TRUE(c.device_connected);
   EXPECT_TRUE(c.motion_zero());
-  EXPECT_THAT(c.warnings, IsEmpty());
+  EXPECT_THAT(c.notices, IsEmpty());
 
   pad.set_axis(kLeftX, 16384);
   pad.set_axis(kLeftY, -32768);  // up on the stick; bound inverted, so +1
@@ -447,25 +447,26 @@ TEST(SdlGamepadPipeline, UnplugMidMotionGivesZeroAndAWarningOnThatStepAndReplugR
   InputCommand c = p.step();
   EXPECT_DOUBLE_EQ(c.x[0], 1.0);
   EXPECT_TRUE(c.device_connected);
-  EXPECT_THAT(c.warnings, IsEmpty());
-  (void)p.pipeline.take_warnings();
+  EXPECT_THAT(c.notices, IsEmpty());
+  (void)p.pipeline.take_notices();
 
   pad->detach();  // mid-motion: the stick was still deflected
   c = p.step();
   EXPECT_TRUE(c.motion_zero());
   EXPECT_EQ(c.x, Eigen::Vector3d::Zero());
   EXPECT_FALSE(c.device_connected);
-  ASSERT_EQ(c.warnings.size(), 1u);
-  EXPECT_THAT(c.warnings[0], HasSubstr("Study Pad"));
-  EXPECT_THAT(c.warnings[0], HasSubstr("disconnected"));
-  EXPECT_THAT(p.pipeline.take_warnings(), ElementsAre(c.warnings[0]));
+  ASSERT_EQ(c.notices.size(), 1u);
+  EXPECT_EQ(c.notices[0].kind, InputNotice::Kind::kLost);
+  EXPECT_THAT(c.notices[0].text, HasSubstr("Study Pad"));
+  EXPECT_THAT(c.notices[0].text, HasSubstr("disconnected"));
+  EXPECT_THAT(p.pipeline.take_notices(), ElementsAre(c.notices[0]));
   const InputStatus status = p.pipeline.status();
   EXPECT_THAT(status.frame.events, ElementsAre(DeviceEvent{DeviceEvent::Kind::kRemoved, first_id,
                                                            DeviceKind::kGamepad, "Study Pad"}));
   // Later steps stay at zero without repeating the warning.
   c = p.step();
   EXPECT_TRUE(c.motion_zero());
-  EXPECT_THAT(c.warnings, IsEmpty());
+  EXPECT_THAT(c.notices, IsEmpty());
 
   // Plugged in again: a new SDL instance id, same source, pipeline and bindings.
   pad = std::make_unique<VirtualDevice>(VirtualDevice::Spec{.name = "Study Pad"});
@@ -474,9 +475,10 @@ TEST(SdlGamepadPipeline, UnplugMidMotionGivesZeroAndAWarningOnThatStepAndReplugR
   c = p.step();
   EXPECT_TRUE(c.device_connected);
   EXPECT_NEAR(c.x[0], 16384.0 / 32767.0, 1e-6);
-  ASSERT_EQ(c.warnings.size(), 1u);  // the mapper says input resumed
-  EXPECT_THAT(c.warnings[0], HasSubstr("'Study Pad' (id " + std::to_string(pad->id()) + ")"));
-  EXPECT_THAT(c.warnings[0], HasSubstr("connected"));
+  ASSERT_EQ(c.notices.size(), 1u);  // the mapper says input resumed
+  EXPECT_EQ(c.notices[0].kind, InputNotice::Kind::kResumed);
+  EXPECT_THAT(c.notices[0].text, HasSubstr("'Study Pad' (id " + std::to_string(pad->id()) + ")"));
+  EXPECT_THAT(c.notices[0].text, HasSubstr("connected"));
   EXPECT_EQ(p.pipeline.status().active_devices, std::vector<int>{pad->id()});
 }
 

@@ -20,7 +20,7 @@ namespace scs::test {
 namespace {
 
 const char* const kDockNames[] = {"dock.task",  "dock.autonomy", "dock.modes", "dock.plots",
-                                  "dock.study", "dock.editor",   "dock.log"};
+                                  "dock.study", "dock.editor",   "dock.input", "dock.log"};
 
 QDockWidget* dock(ui::MainWindow& w, const char* name) {
   return w.findChild<QDockWidget*>(QString::fromLatin1(name));
@@ -242,6 +242,8 @@ TEST_F(MainWindowLayout, ResetLayoutRedocksAndShowsEveryDock) {
   EXPECT_EQ(w.dockWidgetArea(dock(w, "dock.plots")), Qt::RightDockWidgetArea);
   EXPECT_EQ(w.dockWidgetArea(dock(w, "dock.log")), Qt::BottomDockWidgetArea);
   EXPECT_TRUE(w.tabifiedDockWidgets(dock(w, "dock.task")).contains(dock(w, "dock.modes")));
+  EXPECT_EQ(w.dockWidgetArea(dock(w, "dock.input")), Qt::RightDockWidgetArea);
+  EXPECT_TRUE(w.tabifiedDockWidgets(dock(w, "dock.plots")).contains(dock(w, "dock.input")));
 }
 
 TEST_F(MainWindowLayout, GeometryAndDockStateSurviveARestart) {

@@ -8,6 +8,7 @@
 #include <QTest>
 
 #include "support/test_paths.h"
+#include "ui/input_dock.h"
 #include "ui_test_support.h"
 
 namespace scs::test {
@@ -244,7 +245,12 @@ TEST_F(MainWindowSimulation, StatusBarShowsTheLiveSimulation) {
   EXPECT_EQ(status_text("status.rtf"), QStringLiteral("RTF 1.00"));
   EXPECT_TRUE(status_text("status.fps").endsWith(QStringLiteral(" FPS")))
       << status_text("status.fps").toStdString();
-  EXPECT_EQ(status_text("status.input"), QStringLiteral("keyboard"));
+  // The keyboard is always there; which bindings it has depends on the shipped files.
+  const Bindings* keys = window_->input_dock().bindings(DeviceKind::kKeyboard);
+  ASSERT_NE(keys, nullptr) << "the shipped keyboard bindings are loaded by default";
+  EXPECT_TRUE(status_text("status.input")
+                  .contains(QStringLiteral("Keyboard (") + QString::fromStdString(keys->name)))
+      << status_text("status.input").toStdString();
 }
 
 }  // namespace

@@ -96,6 +96,10 @@ class UiTest : public ::testing::Test {
       ADD_FAILURE() << "unexpected file dialog: " << caption.toStdString();
       return QString();
     });
+    w.set_save_file_chooser([](const QString& caption, const QString&, const QString&) {
+      ADD_FAILURE() << "unexpected save dialog: " << caption.toStdString();
+      return QString();
+    });
     return w;
   }
 
