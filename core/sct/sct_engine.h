@@ -1,0 +1,134 @@
+#pragma once
+// The SCT engine (sct-integrated-autonomy §III): runs a Template's state machine on the
+// world the simulation reports, mapping the command x to end-effector poses,
+//   eq. (1)  H_t = phi_s(x_t, H_{t-1}),
+// with the guarantee of eq. (2): H_{t-1} in M(s)  =>  phi_s(x_t, H_{t-1}) in M(s).
+//
+// phi_s = the state's input mapping, then its active constraints as projections; when the
+// projections cannot satisfy every constraint at once, the step is refused (phi_s returns
+// H_{t-1}), so (2) holds by construction. M(s) = the poses whose constraints hold and whose
+// orientation follows the mapping (orient-towards, orientation locks).
+//
+// Frame names are resolved once, at creation, to a root (world, base, tcp, a scene
+// object) and a fixed offset, so phi_s costs a few matrix products: the automaton
+// evaluates it hundreds of times per tick.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/diagnostic.h"
+#include "core/sct/sct_template.h"
+
+namespace scs::sct {
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+// What the SCT reads from the world each tick (the simulation now, perception later).
+struct WorldState {
+  double t_s = 0.0;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // robot base
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  // actual TCP
+  std::vector<Eigen::Isometry3d> X_WO;                     // per object of object_names
+  Vector6 wrench_W = Vector6::Zero();  // [force; torque] the environment puts on the hand
+  std::string grasped_object;          // "" if none
+};
+
+struct EngineOptions {
+  double dt_s = 0.001;
+  std::string robot_id;  // picks the template's per-robot override, if any
+  // Numerical tolerance of "on the manifold" (metres, radians).
+  double tolerance = 1e-6;
+  // Passes of the position projections before giving up (and refusing the step).
+  int projection_passes = 4;
+  // The alignment on entering a state whose manifold the pose is not on yet.
+  double align_speed_m_s = 0.1;
+  double align_rate_rad_s = 0.5;
+};
+
+struct TransitionStatus {
+  std::string to;
+  double value = 0.0;      // the metric D now
+  double threshold = 0.0;  // in effect (hysteresis included)
+  Comparison when = Comparison::kBelow;
+  bool fires = false;
+};
+
+struct StepResult {
+  Eigen::Isometry3d X_WT_target = Eigen::Isometry3d::Identity();  // H_t for the TCP
+  int state = 0;
+  bool entered = false;        // the state changed this tick
+  bool user_silenced = false;  // an automatic motion runs: the command x was ignored
+  GripperAction gripper = GripperAction::kNone;  // on entering a state
+  bool goal_reached = false;
+  std::vector<TransitionStatus> transitions;  // of the current state, after this tick
+};
+
+class SctEngine {
+ public:
+  // Resolves every frame of `t` against `object_names` (the scene's objects, by index of
+  // WorldState::X_WO). Fails naming the frame if a template object is not in the scene.
+  [[nodiscard]] static Expected<std::unique_ptr<SctEngine>> create(
+      Template t, const std::vector<std::string>& object_names, const EngineOptions& options = {});
+  ~SctEngine();
+  SctEngine(const SctEngine&) = delete;
+  SctEngine& operator=(const SctEngine&) = delete;
+
+  // Back to the initial state with H = the actual TCP pose of `world`.
+  void reset(const WorldState& world);
+  // One control tick: automatic motion or phi_s(x), then the transitions.
+  StepResult step(const Eigen::Vector3d& x, const WorldState& world);
+
+  // --- pure functions of the current tick's world (the automaton's interface) ------------
+  // eq. (1) for state `s` from H_prev, without changing anything.
+  [[nodiscard]] Eigen::Isometry3d phi(int s, const Eigen::Vector3d& x,
+                                      const Eigen::Isometry3d& H_prev) const;
+  // Whether H lies on M(s): every constraint holds and the orientation follows the mapping.
+  [[nodiscard]] bool on_manifold(int s, const Eigen::Isometry3d& H) const;
+  // The worst constraint violation of H in state s (0 = on M(s)); for tests and the UI.
+  [[nodiscard]] double violation(int s, const Eigen::Isometry3d& H) const;
+  // The metric D of transition `k` of state `s` at TCP pose H.
+  [[nodiscard]] double metric(int s, int k, const Eigen::Isometry3d& H) const;
+  // The automaton's loss for transition k (sct NOTES): below-thresholds the metric itself,
+  // above-thresholds threshold - metric, force transitions the angle between the motion
+  // H_prev -> H of the controlled frame and the expected motion.
+  [[nodiscard]] double loss(int s, int k, const Eigen::Isometry3d& H,
+                            const Eigen::Isometry3d& H_prev) const;
+  // Pose of a named frame at TCP pose H (for the UI's 3-D cues).
+  [[nodiscard]] std::optional<Eigen::Isometry3d> frame_pose(const std::string& name,
+                                                            const Eigen::Isometry3d& H) const;
+
+  // Transitions from `from` to the goal (or `to`), by breadth-first search: (state,
+  // transition index) pairs; empty if already there or unreachable.
+  [[nodiscard]] std::vector<std::pair<int, int>> plan(int from, int to = -1) const;
+
+  [[nodiscard]] const Template& templ() const { return t_; }
+  [[nodiscard]] int state() const { return state_; }
+  [[nodiscard]] int goal() const { return goal_; }
+  [[nodiscard]] const Eigen::Isometry3d& pose() const { return H_; }  // H_{t}
+  [[nodiscard]] double time_in_state_s() const { return t_in_state_s_; }
+  [[nodiscard]] bool silenced() const { return moving_to_.has_value(); }
+
+  struct Impl;
+
+ private:
+  SctEngine() = default;
+  void enter(int s, int from);
+  [[nodiscard]] bool fires(int s, int k, double value) const;
+
+  Template t_;
+  EngineOptions options_;
+  std::unique_ptr<Impl> impl_;
+  int state_ = 0;
+  int goal_ = 0;
+  int came_from_ = -1;
+  double t_in_state_s_ = 0.0;
+  Eigen::Isometry3d H_ = Eigen::Isometry3d::Identity();
+  std::optional<Eigen::Isometry3d> moving_to_;  // TCP goal of the running auto motion
+  double moving_speed_m_s_ = 0.1;
+  double moving_rate_rad_s_ = 0.5;
+};
+
+}  // namespace scs::sct
