@@ -681,7 +681,13 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
 
   StepResult r;
   r.user_silenced = moving_to_.has_value();
-  if (moving_to_) {
+  // Safety rule (sct §III, DESIGN.md): without a command nothing moves, automatic motions
+  // included. They advance only while a command comes in (its direction is ignored):
+  // the user holds any direction, or the automaton, which always commands, is on.
+  const bool commanded = !x.isZero(0.0);
+  if (moving_to_ && !commanded) {
+    // Held where it is.
+  } else if (moving_to_) {
     // Automatic motion at limited speed, user input ignored (footnote 7: the automaton
     // resets here too).
     const Eigen::Vector3d dp = moving_to_->translation() - H_.translation();

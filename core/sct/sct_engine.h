@@ -78,7 +78,9 @@ class SctEngine {
 
   // Back to the initial state with H = the actual TCP pose of `world`.
   void reset(const WorldState& world);
-  // One control tick: automatic motion or phi_s(x), then the transitions.
+  // One control tick: automatic motion or phi_s(x), then the transitions. An automatic
+  // motion advances only while x is non-zero (its direction is ignored): with no command
+  // nothing moves.
   StepResult step(const Eigen::Vector3d& x, const WorldState& world);
 
   // --- pure functions of the current tick's world (the automaton's interface) ------------

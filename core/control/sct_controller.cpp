@@ -1,0 +1,57 @@
+#include "core/control/sct_controller.h"
+
+namespace scs {
+
+sct::WorldState world_state(const ControlLoop& loop) {
+  const Simulation& sim = loop.sim();
+  sct::WorldState w;
+  w.t_s = sim.time_s();
+  w.X_WB = sim.link_pose(0);  // the root link is the base
+  w.X_WT = loop.tcp_pose();
+  w.X_WO.reserve(static_cast<std::size_t>(sim.object_count()));
+  for (int i = 0; i < sim.object_count(); ++i) w.X_WO.push_back(sim.object_pose(i));
+  // The flange wrench is in the flange frame; the SCT reads forces in W.
+  const int flange = std::max(0, loop.model().link_index(loop.spec().flange_link));
+  const Eigen::Matrix3d R_WF = sim.link_pose(flange).linear();
+  w.wrench_W.head<3>() = R_WF * sim.flange_wrench().head<3>();
+  w.wrench_W.tail<3>() = R_WF * sim.flange_wrench().tail<3>();
+  w.grasped_object = sim.grasped_object_name();
+  return w;
+}
+
+Expected<std::unique_ptr<SctController>> SctController::create(
+    sct::Template t, const ControlLoop& loop, std::shared_ptr<InputPipeline> pipeline) {
+  std::vector<std::string> objects;
+  for (const SceneObject& o : loop.sim().scene().objects) objects.push_back(o.name);
+  sct::EngineOptions options;
+  options.dt_s = loop.sim().dt_s();
+  options.robot_id = loop.spec().id;
+  Expected<std::unique_ptr<sct::SctEngine>> engine =
+      sct::SctEngine::create(std::move(t), objects, options);
+  if (!engine) return engine.error();
+  std::unique_ptr<SctController> c(new SctController());
+  c->engine_ = std::move(engine.value());
+  c->pipeline_ = std::move(pipeline);
+  c->engine_->reset(world_state(loop));
+  return c;
+}
+
+Command SctController::next_command(std::int64_t tick, double t_s, const ControlLoop& loop) {
+  last_input_ = pipeline_ ? pipeline_->step(tick, t_s) : InputCommand{};
+  const Eigen::Vector3d x = x_override_ ? *x_override_ : last_input_.x;
+  last_ = engine_->step(x, world_state(loop));
+  Command cmd;
+  cmd.X_WT = last_.X_WT_target;
+  if (last_.gripper == sct::GripperAction::kClose) cmd.gripper = GripperCommand::kClose;
+  if (last_.gripper == sct::GripperAction::kOpen) cmd.gripper = GripperCommand::kOpen;
+  // The user's buttons win over the template's on-enter action.
+  if (last_input_.is_held(Action::kGripperClose)) cmd.gripper = GripperCommand::kClose;
+  if (last_input_.is_held(Action::kGripperOpen)) cmd.gripper = GripperCommand::kOpen;
+  return cmd;
+}
+
+void SctController::idle(double t_s) {
+  if (pipeline_) pipeline_->poll_idle(t_s);
+}
+
+}  // namespace scs
