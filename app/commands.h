@@ -14,5 +14,6 @@ int cmd_urdf_info(const std::vector<std::string>& args);
 int cmd_run(const std::vector<std::string>& args);
 int cmd_screenshot(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
+int cmd_validate(const std::vector<std::string>& args);
 
 }  // namespace scs::app

@@ -19,7 +19,8 @@ constexpr const char* kUsage =
     "  urdf-info   describe a robot (URDF file or shipped robot id)\n"
     "  run         run the simulation headless and print a summary\n"
     "  screenshot  render one frame offscreen to an image (needs X: xvfb-run -a)\n"
-    "  bench       benchmarks: `bench render` measures the renderer's frame rate\n";
+    "  bench       benchmarks: `bench render` measures the renderer's frame rate\n"
+    "  validate    check Shared Control Template files (every error of every file)\n";
 
 }  // namespace
 
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return scs::app::cmd_run(rest);
     if (cmd == "screenshot") return scs::app::cmd_screenshot(rest);
     if (cmd == "bench") return scs::app::cmd_bench(rest);
+    if (cmd == "validate") return scs::app::cmd_validate(rest);
     std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
     return scs::app::kExitBadInput;
   }

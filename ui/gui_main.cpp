@@ -7,6 +7,7 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <chrono>
+#include <clocale>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -64,6 +65,10 @@ int run_gui(int argc, char** argv, const GuiOptions& options) {
   // QApplication keeps a reference to argc, so it must outlive the application object.
   int qt_argc = argc;
   QApplication app(qt_argc, argv);
+  // QApplication set LC_ALL from the environment; the libraries that read URDF and YAML
+  // (urdfdom, tinyxml2, yaml-cpp) parse numbers with the C library, so under a
+  // decimal-comma locale they would misread "0.5". Numbers in files are C-locale.
+  std::setlocale(LC_NUMERIC, "C");
   QApplication::setOrganizationName(QStringLiteral("scstudio"));
   QApplication::setApplicationName(QStringLiteral("scstudio"));
   QApplication::setApplicationVersion(QStringLiteral(SCS_VERSION));

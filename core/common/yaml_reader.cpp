@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/numbers.h"
+
 namespace scs {
 namespace {
 
@@ -137,14 +139,9 @@ double YamlReader::number(const YAML::Node& node, const std::string& path) const
   const std::string& text = node.Scalar();
   // Quoted scalars carry the "!" tag: "0.5" is a string, not a number.
   if (node.Tag() == "!") fail(node, "expected a number, got the string \"" + text + "\"", path);
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(begin, &end);
-  if (text.empty() || end != begin + text.size() || errno == ERANGE || !std::isfinite(value)) {
-    fail(node, "bad number '" + text + "'", path);
-  }
-  return value;
+  const std::optional<double> value = parse_double(text);
+  if (!value) fail(node, "bad number '" + text + "'", path);
+  return *value;
 }
 
 double YamlReader::positive(const YAML::Node& node, const std::string& path,

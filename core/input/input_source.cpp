@@ -3,6 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/common/numbers.h"
+
 namespace scs {
 namespace {
 
@@ -72,13 +74,9 @@ Expected<KeyScript> KeyScript::parse(const std::string& text, const std::string&
                         "expected '<time_s> press|release <key>'"};
     };
     Event e;
-    std::size_t used = 0;
-    try {
-      e.t_s = std::stod(t_text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != t_text.size() || !std::isfinite(e.t_s) || e.t_s < 0.0) {
+    const std::optional<double> t = parse_double(t_text);
+    e.t_s = t.value_or(-1.0);
+    if (!t || e.t_s < 0.0) {
       return fail("bad time '" + t_text + "' (seconds >= 0)");
     }
     if (e.t_s < last_t) return fail("time " + t_text + " s is before the previous event");

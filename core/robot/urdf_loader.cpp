@@ -14,6 +14,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "core/common/numbers.h"
+
 namespace scs {
 namespace fs = std::filesystem;
 
@@ -97,9 +99,7 @@ bool parse_number_list(const char* text, std::size_t expected, std::string* bad_
   std::string token;
   std::size_t count = 0;
   while (ss >> token) {
-    char* end = nullptr;
-    const double v = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0' || !std::isfinite(v)) {
+    if (!parse_double(token)) {
       *bad_token = token;
       return false;
     }

@@ -627,6 +627,18 @@ std::optional<Eigen::Isometry3d> SctEngine::frame_pose(const std::string& name,
 
 // --- the tick -----------------------------------------------------------------------------
 
+void SctEngine::capture_locks() {
+  Impl& im = *impl_;
+  CompiledState& cs = im.states[static_cast<std::size_t>(state_)];
+  const State& st = t_.states[static_cast<std::size_t>(state_)];
+  const Eigen::Isometry3d C = H_ * im.X_TC(cs.controlled);
+  for (std::size_t i = 0; i < st.constraints.size(); ++i) {
+    if (std::holds_alternative<OrientationLock>(st.constraints[i].shape)) {
+      cs.locked_R_FC[i] = im.pose(cs.constraints[i].frame, H_).linear().transpose() * C.linear();
+    }
+  }
+}
+
 void SctEngine::enter(int s, int from) {
   Impl& im = *impl_;
   came_from_ = from;
@@ -635,11 +647,7 @@ void SctEngine::enter(int s, int from) {
   CompiledState& cs = im.states[static_cast<std::size_t>(s)];
   const State& st = t_.states[static_cast<std::size_t>(s)];
   const Eigen::Isometry3d C = H_ * im.X_TC(cs.controlled);
-  for (std::size_t i = 0; i < st.constraints.size(); ++i) {
-    if (std::holds_alternative<OrientationLock>(st.constraints[i].shape)) {
-      cs.locked_R_FC[i] = im.pose(cs.constraints[i].frame, H_).linear().transpose() * C.linear();
-    }
-  }
+  capture_locks();
   moving_to_.reset();
   if (st.auto_motion) {
     const AutoMotion& m = *st.auto_motion;
@@ -701,6 +709,7 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
     if (f >= 1.0) {
       H_ = *moving_to_;
       moving_to_.reset();
+      capture_locks();  // the orientation the motion arrived at is the one to keep
     } else {
       H_.translation() += f * dp;
       H_.linear() = Eigen::AngleAxisd(f * dR.angle(), dR.axis()).toRotationMatrix() * H_.linear();

@@ -78,6 +78,9 @@ class SctEngine {
 
   // Back to the initial state with H = the actual TCP pose of `world`.
   void reset(const WorldState& world);
+  // Into state s as if a transition had led there (template authors debugging a state,
+  // tests): orientation locks take the current orientation, an auto motion starts.
+  void jump_to(int s) { enter(s, -1); }
   // One control tick: automatic motion or phi_s(x), then the transitions. An automatic
   // motion advances only while x is non-zero (its direction is ignored): with no command
   // nothing moves.
@@ -118,6 +121,8 @@ class SctEngine {
  private:
   SctEngine() = default;
   void enter(int s, int from);
+  // Orientation locks without a given orientation keep the one of this moment.
+  void capture_locks();
   [[nodiscard]] bool fires(int s, int k, double value) const;
 
   Template t_;

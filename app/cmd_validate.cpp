@@ -1,0 +1,121 @@
+// `scstudio validate`: checks Shared Control Template files the way the loader reads them,
+// printing every error of every file.
+#include <deque>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "app/args.h"
+#include "app/commands.h"
+#include "core/sct/sct_yaml.h"
+
+namespace scs::app {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: scstudio validate FILE.yaml|NAME... [--json]\n"
+    "\n"
+    "Checks Shared Control Template files (docs/sct-yaml.md): YAML syntax, keys, units,\n"
+    "frame references, transitions, and that the goal state is reachable from the initial\n"
+    "state. A NAME that is not a file is a shipped template (templates/NAME.yaml).\n"
+    "Prints every error as `file:line:col: message (key path)` on stderr and, for each\n"
+    "valid file, `FILE: ok (N states, goal G reachable in K transitions)` on stdout.\n"
+    "Exit code 0 if every file is valid, 2 if any is not.\n"
+    "  --json  machine-readable output on stdout:\n"
+    "          [{\"file\", \"ok\", \"errors\": [{\"line\", \"column\", \"message\", \"key\"}]}]\n";
+
+// Fewest transitions from the initial state to the goal (the loader checked there is a way).
+int transitions_to_goal(const sct::Template& t) {
+  std::map<std::string, int> depth{{t.initial, 0}};
+  std::deque<std::string> todo{t.initial};
+  while (!todo.empty()) {
+    const std::string s = todo.front();
+    todo.pop_front();
+    if (s == t.goal) return depth[s];
+    const int i = t.state_index(s);
+    if (i < 0) continue;
+    for (const sct::Transition& tr : t.states[static_cast<std::size_t>(i)].transitions) {
+      if (depth.emplace(tr.to, depth[s] + 1).second) todo.push_back(tr.to);
+    }
+  }
+  return -1;
+}
+
+std::string plural(std::size_t n, const char* word) {
+  return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
+}
+
+// A file, else the shipped template of that name.
+std::string template_path(const std::string& arg) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(arg, ec)) return arg;
+  if (arg.find('/') == std::string::npos) {
+    const std::string shipped = sct::templates_dir() + "/" + arg + ".yaml";
+    if (std::filesystem::is_regular_file(shipped, ec)) return shipped;
+  }
+  return {};
+}
+
+}  // namespace
+
+int cmd_validate(const std::vector<std::string>& argv) {
+  Args args(argv, {}, {"--json", "--help"});
+  if (args.has("--help")) {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  if (!args.ok() || args.positionals().empty()) {
+    std::cerr << "scstudio validate: " << (args.ok() ? "expected at least one FILE" : args.error())
+              << "\n"
+              << kUsage;
+    return kExitBadInput;
+  }
+  const bool json = args.has("--json");
+  nlohmann::json report = nlohmann::json::array();
+  bool all_ok = true;
+  for (const std::string& arg : args.positionals()) {
+    std::vector<Diagnostic> errors;
+    Expected<sct::Template> t = Diagnostic{};
+    if (const std::string path = template_path(arg); !path.empty()) {
+      t = sct::load_template_file(path, &errors);
+    } else {
+      const std::vector<std::string> names = sct::shipped_template_names();
+      std::string shipped;
+      for (const std::string& n : names) shipped += (shipped.empty() ? "" : ", ") + n;
+      errors.push_back(Diagnostic{arg, 0, 0,
+                                  "no such file, and no shipped template of that name (shipped: " +
+                                      (shipped.empty() ? std::string("none") : shipped) + ")",
+                                  ""});
+    }
+    const bool ok = errors.empty() && t.ok();
+    all_ok = all_ok && ok;
+    if (!ok && errors.empty()) errors.push_back(t.error());
+    if (json) {
+      nlohmann::json entry{{"file", arg}, {"ok", ok}, {"errors", nlohmann::json::array()}};
+      for (const Diagnostic& d : errors) {
+        entry["errors"].push_back(
+            {{"line", d.line}, {"column", d.column}, {"message", d.message}, {"key", d.element}});
+      }
+      if (ok) {
+        entry["name"] = t->name;
+        entry["states"] = t->states.size();
+        entry["goal"] = t->goal;
+        entry["transitions_to_goal"] = transitions_to_goal(*t);
+      }
+      report.push_back(std::move(entry));
+      continue;
+    }
+    if (ok) {
+      const int k = transitions_to_goal(*t);
+      std::cout << arg << ": ok (" << plural(t->states.size(), "state") << ", goal " << t->goal
+                << " reachable in " << plural(static_cast<std::size_t>(k), "transition") << ")\n";
+    } else {
+      for (const Diagnostic& d : errors) std::cerr << d.str() << "\n";
+    }
+  }
+  if (json) std::cout << report.dump(2) << "\n";
+  return all_ok ? kExitOk : kExitBadInput;
+}
+
+}  // namespace scs::app

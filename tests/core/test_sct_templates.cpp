@@ -1,0 +1,89 @@
+// The shipped templates (templates/*.yaml) against eq. (2) of sct-integrated-autonomy:
+// for every state, random commands from random poses on M(s) keep the pose on M(s), and
+// no active constraint is ever violated.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/sct/sct_engine.h"
+#include "core/sct/sct_yaml.h"
+#include "core/sim/scene.h"
+
+namespace scs::sct {
+namespace {
+
+const Scene& table() {
+  static const Scene scene = load_scene_by_name("table").value();
+  return scene;
+}
+
+// The scene object a frame is attached to, or "" (builtin frames).
+std::string object_of(const Template& t, std::string frame) {
+  for (int guard = 0; guard < 32; ++guard) {
+    if (std::find(t.objects.begin(), t.objects.end(), frame) != t.objects.end()) return frame;
+    const FrameDef* f = t.frame(frame);
+    if (f == nullptr) return "";
+    frame = f->parent;
+  }
+  return "";
+}
+
+TEST(SctTemplates, TheFourTemplatesOfThePaperAreShipped) {
+  EXPECT_THAT(shipped_template_names(),
+              ::testing::IsSupersetOf({"grasp", "pour", "pick-and-place", "drawer-open"}));
+}
+
+TEST(SctTemplates, EveryStateKeepsRandomCommandsOnItsManifold) {
+  std::vector<std::string> objects;
+  WorldState base_world;
+  for (const SceneObject& o : table().objects) {
+    objects.push_back(o.name);
+    base_world.X_WO.push_back(o.X_WO);
+  }
+  for (const std::string& name : shipped_template_names()) {
+    Expected<Template> t = resolve_template(name);
+    ASSERT_TRUE(t.ok()) << t.error().str();
+    auto created = SctEngine::create(t.value(), objects);
+    ASSERT_TRUE(created.ok()) << created.error().str();
+    SctEngine& engine = *created.value();
+    std::mt19937 rng(2024);
+    std::uniform_real_distribution<double> ux(0.2, 0.8), uy(-0.6, 0.5), uz(0.02, 0.6), u(-1, 1);
+    for (int s = 0; s < static_cast<int>(t->states.size()); ++s) {
+      const State& st = t->states[static_cast<std::size_t>(s)];
+      WorldState world = base_world;
+      world.grasped_object = object_of(*t, st.mapping.controlled);
+      int starts = 0, commands = 0, attempts = 0, moved = 0;
+      while (commands < 10000 && attempts < 20000) {
+        ++attempts;
+        // A random pose, projected onto M(s) by a zero command; kept if it landed there.
+        world.X_WT = Eigen::Isometry3d::Identity();
+        world.X_WT.linear() = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+        world.X_WT.translation() = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+        engine.reset(world);
+        engine.jump_to(s);
+        (void)engine.step(Eigen::Vector3d::Zero(), world);  // the grasp offset, projection
+        Eigen::Isometry3d H = engine.phi(s, Eigen::Vector3d::Zero(), engine.pose());
+        if (!engine.on_manifold(s, H)) continue;
+        ++starts;
+        for (int i = 0; i < 200; ++i, ++commands) {
+          const Eigen::Vector3d x(u(rng), u(rng), u(rng));
+          const Eigen::Isometry3d H_next = engine.phi(s, x, H);
+          moved += H_next.isApprox(H, 1e-12) ? 0 : 1;
+          H = H_next;
+          ASSERT_LE(engine.violation(s, H), 1e-6)
+              << name << " state '" << st.name << "' start " << starts << " command " << i;
+        }
+      }
+      EXPECT_GE(commands, 10000) << name << " state '" << st.name << "': only " << starts << " of "
+                                 << attempts << " random poses reached M(s)";
+      // The constraints hold by projecting, not by refusing: the user still moves.
+      if (!st.mapping.axes.empty() || st.mapping.path) {
+        EXPECT_GT(moved, commands / 2) << name << " state '" << st.name << "'";
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace scs::sct
