@@ -8,12 +8,14 @@
 #include "app/pose_format.h"
 #include "app/robot_options.h"
 #include "core/control/control_loop.h"
+#include "core/control/sct_controller.h"
 #include "core/control/teleop.h"
 #include "core/input/bindings.h"
 #include "core/input/input_pipeline.h"
 #include "core/input/input_recording.h"
 #include "core/input/input_source.h"
 #include "core/robot/robot_registry.h"
+#include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
 
 namespace scs::app {
@@ -23,7 +25,7 @@ constexpr const char* kUsage =
     "usage: scstudio run --robot panda|jaco|FILE.urdf [--scene NAME|FILE] --steps N --seed K\n"
     "                    [--package-path NAME=DIR]... [--ee LINK] [--json]\n"
     "                    [--keys SCRIPT | --input RECORDING] [--bindings NAME|FILE]...\n"
-    "                    [--record FILE]\n"
+    "                    [--record FILE] [--template NAME|FILE]\n"
     "\n"
     "Runs the simulation headless at 1 kHz, as fast as the machine allows, and prints the\n"
     "final joint state, the end-effector pose and the real-time factor (simulated seconds\n"
@@ -36,7 +38,9 @@ constexpr const char* kUsage =
     "                     default to the recording's): the same run, bit for bit\n"
     "  --bindings X       bindings by shipped name (gamepad, keyboard, one-handed, switch)\n"
     "                     or file; repeatable (default: keyboard for --keys)\n"
-    "  --record FILE      save the run's input stream for --input\n";
+    "  --record FILE      save the run's input stream for --input\n"
+    "  --template X       shared control through a template (grasp, pour, pick-and-place,\n"
+    "                     drawer-open, or a file): the input drives the SCT, not the TCP\n";
 
 Expected<Scene> resolve_scene(const std::string& name_or_path) {
   std::error_code ec;
@@ -49,7 +53,7 @@ Expected<Scene> resolve_scene(const std::string& name_or_path) {
 int cmd_run(const std::vector<std::string>& argv) {
   Args args(argv,
             {"--robot", "--scene", "--steps", "--seed", "--package-path", "--ee", "--keys",
-             "--input", "--bindings", "--record"},
+             "--input", "--bindings", "--record", "--template"},
             {"--json", "--help"});
   if (args.has("--help")) {
     std::cout << kUsage;
@@ -163,6 +167,25 @@ int cmd_run(const std::vector<std::string>& argv) {
     pipeline->set_recorder(recorder);
   }
   InputTeleop teleop(pipeline);
+  std::unique_ptr<SctController> sct;
+  if (const auto name = args.value("--template")) {
+    Expected<sct::Template> t = sct::resolve_template(*name);
+    if (!t) {
+      std::cerr << "error: " << t.error().str() << "\n";
+      return kExitBadInput;
+    }
+    Expected<std::unique_ptr<SctController>> c = SctController::create(t.value(), loop, pipeline);
+    if (!c) {
+      std::cerr << "error: " << c.error().str() << "\n";
+      return kExitBadInput;
+    }
+    sct = std::move(c.value());
+  }
+  CommandSource& source = sct ? static_cast<CommandSource&>(*sct) : teleop;
+  std::vector<std::string> states_visited;
+  std::optional<Eigen::Isometry3d> last_target;
+  if (sct) last_target = sct->engine().pose();  // where the template starts: not a motion
+  if (sct) states_visited.push_back(sct->engine().templ().states[sct->engine().state()].name);
 
   // Without input every tick gets the zero command, so the robot must hold still (safety
   // rule); the drift is reported so it can be checked.
@@ -173,8 +196,14 @@ int cmd_run(const std::vector<std::string>& argv) {
   std::vector<std::string> input_warnings;  // device notices
   const auto t0 = std::chrono::steady_clock::now();
   for (long long i = 0; i < steps; ++i) {
-    const Command command = teleop.next_command(i, loop.sim().time_s(), loop);
-    motion_ticks += command.is_zero() ? 0 : 1;
+    const Command command = source.next_command(i, loop.sim().time_s(), loop);
+    // A tick with motion: a twist, or a TCP target that differs from the last one.
+    motion_ticks += command.X_WT ? !(last_target && command.X_WT->matrix() == last_target->matrix())
+                                 : !command.is_zero();
+    last_target = command.X_WT;
+    if (sct && sct->last().entered) {
+      states_visited.push_back(sct->engine().templ().states[sct->last().state].name);
+    }
     for (InputNotice& n : pipeline->take_notices()) input_warnings.push_back(std::move(n.text));
     last = loop.tick(command);
     for (const SimEvent& e : last.events) restored += e.kind == SimEvent::Kind::kStateRestored;
@@ -221,6 +250,14 @@ int cmd_run(const std::vector<std::string>& argv) {
                   {"motion_ticks", motion_ticks},
                   {"warnings", input_warnings}};
     if (recorder) j["input"]["recorded"] = recorder->path();
+    if (sct) {
+      const sct::SctEngine& e = sct->engine();
+      j["sct"] = {{"template", e.templ().name},
+                  {"state", e.templ().states[static_cast<std::size_t>(e.state())].name},
+                  {"goal", e.templ().goal},
+                  {"goal_reached", e.state() == e.goal()},
+                  {"states_visited", states_visited}};
+    }
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -239,6 +276,11 @@ int cmd_run(const std::vector<std::string>& argv) {
             << "input: " << input_kind << ", " << motion_ticks << " ticks with motion\n";
   for (const std::string& w : input_warnings) std::cout << "input warning: " << w << "\n";
   if (recorder) std::cout << "input recorded to " << recorder->path() << "\n";
+  if (sct) {
+    std::cout << "template " << sct->engine().templ().name << ": states";
+    for (const std::string& s : states_visited) std::cout << " " << s;
+    std::cout << (sct->engine().state() == sct->engine().goal() ? " (goal reached)" : "") << "\n";
+  }
   if (restored > 0) std::cout << "states restored after a numerical blow-up: " << restored << "\n";
   return kExitOk;
 }

@@ -22,7 +22,7 @@ if(SCS_INTEGRATION_TEST_SOURCES)
   target_include_directories(scstudio_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(scstudio_integration_tests PRIVATE
     SCS_SHARED_DIR="${SCS_SHARED_DIR}" SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}"
-    SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
+    SCS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
   target_link_libraries(scstudio_integration_tests PRIVATE scstudio_core scs_options GTest::gtest_main
                                                            GTest::gmock nlohmann_json::nlohmann_json)
   add_dependencies(scstudio_integration_tests scstudio)

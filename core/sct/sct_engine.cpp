@@ -341,6 +341,18 @@ void SctEngine::reset(const WorldState& world) {
 
 Eigen::Isometry3d SctEngine::phi(int s, const Eigen::Vector3d& x,
                                  const Eigen::Isometry3d& H_prev) const {
+  // Safety rule and eq. (2) for x = 0: the pose stays exactly where it is (recomputing an
+  // orientation from the position would change it by rounding every tick).
+  if (x.isZero(0.0)) return H_prev;
+  return map_and_project(s, x, H_prev);
+}
+
+Eigen::Isometry3d SctEngine::project(int s, const Eigen::Isometry3d& H) const {
+  return map_and_project(s, Eigen::Vector3d::Zero(), H);
+}
+
+Eigen::Isometry3d SctEngine::map_and_project(int s, const Eigen::Vector3d& x,
+                                             const Eigen::Isometry3d& H_prev) const {
   const Impl& im = *impl_;
   const CompiledState& cs = im.states[static_cast<std::size_t>(s)];
   const double dt = options_.dt_s;
@@ -660,7 +672,7 @@ void SctEngine::enter(int s, int from) {
   } else if (!on_manifold(s, H_)) {
     // Not on the new state's manifold yet (orient towards the object, say): the robot
     // aligns itself, the user input silenced, then the user drives on M(s).
-    moving_to_ = phi(s, Eigen::Vector3d::Zero(), H_);
+    moving_to_ = project(s, H_);
     moving_speed_m_s_ = options_.align_speed_m_s;
     moving_rate_rad_s_ = options_.align_rate_rad_s;
     if (!on_manifold(s, *moving_to_)) moving_to_.reset();  // cannot reach it: user drives

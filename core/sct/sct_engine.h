@@ -87,9 +87,13 @@ class SctEngine {
   StepResult step(const Eigen::Vector3d& x, const WorldState& world);
 
   // --- pure functions of the current tick's world (the automaton's interface) ------------
-  // eq. (1) for state `s` from H_prev, without changing anything.
+  // eq. (1) for state `s` from H_prev, without changing anything. A zero command returns
+  // H_prev bit for bit: with no command nothing moves.
   [[nodiscard]] Eigen::Isometry3d phi(int s, const Eigen::Vector3d& x,
                                       const Eigen::Isometry3d& H_prev) const;
+  // The pose the constraints and the mapping's orientation make of H (the alignment on
+  // entering a state starts from here); H itself if that fails.
+  [[nodiscard]] Eigen::Isometry3d project(int s, const Eigen::Isometry3d& H) const;
   // Whether H lies on M(s): every constraint holds and the orientation follows the mapping.
   [[nodiscard]] bool on_manifold(int s, const Eigen::Isometry3d& H) const;
   // The worst constraint violation of H in state s (0 = on M(s)); for tests and the UI.
@@ -121,6 +125,8 @@ class SctEngine {
  private:
   SctEngine() = default;
   void enter(int s, int from);
+  [[nodiscard]] Eigen::Isometry3d map_and_project(int s, const Eigen::Vector3d& x,
+                                                  const Eigen::Isometry3d& H_prev) const;
   // Orientation locks without a given orientation keep the one of this moment.
   void capture_locks();
   [[nodiscard]] bool fires(int s, int k, double value) const;

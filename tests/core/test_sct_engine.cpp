@@ -81,10 +81,30 @@ TEST(SctEngine, ATranslationMappingMovesTheTcpAlongItsAxisAtTheGain) {
 }
 
 TEST(SctEngine, ZeroCommandKeepsThePoseExactly) {
-  Fixture f = make(one_state(state("s", {translate(0, kX), rotate(1, kZ, "mug")})));
+  State s = state("s", {translate(0, kX), rotate(1, kZ, "mug")});
+  s.mapping.orient = OrientTowards{"bottle", kZ, kZ};
+  Fixture f = make(one_state(s));
+  for (int i = 0; i < 20000 && f.engine->silenced(); ++i) {
+    f.engine->step(Eigen::Vector3d(1, 0, 0), f.world);  // the alignment on entering
+  }
+  ASSERT_FALSE(f.engine->silenced());
+  f.engine->step(Eigen::Vector3d(0.5, 0.5, 0), f.world);
   const Eigen::Isometry3d H0 = f.engine->pose();
   for (int i = 0; i < 1000; ++i) f.engine->step(Eigen::Vector3d::Zero(), f.world);
-  EXPECT_TRUE(f.engine->pose().isApprox(H0, 1e-12));
+  EXPECT_EQ(f.engine->pose().matrix(), H0.matrix());  // bit for bit
+}
+
+TEST(SctEngine, WithoutACommandAnAutomaticMotionWaits) {
+  State s = state("s", {translate(0, kX)});
+  s.mapping.orient = OrientTowards{"bottle", kZ, kZ};
+  Fixture f = make(one_state(s));
+  ASSERT_TRUE(f.engine->silenced());  // the hand must turn towards the bottle first
+  const Eigen::Isometry3d H0 = f.engine->pose();
+  for (int i = 0; i < 500; ++i) f.engine->step(Eigen::Vector3d::Zero(), f.world);
+  EXPECT_EQ(f.engine->pose().matrix(), H0.matrix());
+  EXPECT_TRUE(f.engine->silenced());
+  f.engine->step(Eigen::Vector3d(0, 0, 1), f.world);  // any command lets it proceed
+  EXPECT_FALSE(f.engine->pose().isApprox(H0, 1e-12));
 }
 
 TEST(SctEngine, RotationAboutAnObjectOrbitsAtConstantDistance) {

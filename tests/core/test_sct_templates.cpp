@@ -63,7 +63,7 @@ TEST(SctTemplates, EveryStateKeepsRandomCommandsOnItsManifold) {
         engine.reset(world);
         engine.jump_to(s);
         (void)engine.step(Eigen::Vector3d::Zero(), world);  // the grasp offset, projection
-        Eigen::Isometry3d H = engine.phi(s, Eigen::Vector3d::Zero(), engine.pose());
+        Eigen::Isometry3d H = engine.project(s, engine.pose());
         if (!engine.on_manifold(s, H)) continue;
         ++starts;
         for (int i = 0; i < 200; ++i, ++commands) {
