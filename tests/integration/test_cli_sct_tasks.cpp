@@ -39,6 +39,17 @@ TEST(CliSctTasks, PandaGraspsTheBottleAndLiftsIt) {
   EXPECT_GT(p[2].get<double>(), 0.25);
 }
 
+TEST(CliSctTasks, JacoGraspsTheBottleAndLiftsItWithTheSameTemplate) {
+  const auto j = run_task("jaco", "grasp", "grasp-jaco.keys", 13500);
+  ASSERT_FALSE(j.is_null());
+  EXPECT_EQ(j["sct"]["goal_reached"], true) << j["sct"].dump();
+  EXPECT_EQ(j["grasped_object"], "bottle");
+  const auto& p = j["end_effector"]["pose"]["xyz"];
+  EXPECT_NEAR(p[0].get<double>(), 0.52, 0.03);
+  EXPECT_NEAR(p[1].get<double>(), 0.20, 0.03);
+  EXPECT_GT(p[2].get<double>(), 0.25);
+}
+
 TEST(CliSctTasks, WithoutInputTheTemplateDoesNotMoveTheRobot) {
   const auto r = test::run_scstudio(
       {"run", "--robot", "panda", "--template", "grasp", "--steps", "2000", "--json"});
