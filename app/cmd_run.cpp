@@ -242,6 +242,16 @@ int cmd_run(const std::vector<std::string>& argv) {
     j["end_effector"] = {{"link", robot->spec.tcp_link}, {"pose", pose_json(X_WT)}};
     j["max_tcp_drift_m"] = max_drift_m;
     j["grasped_object"] = loop.sim().grasped_object_name();
+    nlohmann::json objects = nlohmann::json::array();
+    for (int i = 0; i < loop.sim().object_count(); ++i) {
+      const SceneObject& o = loop.sim().scene().objects[static_cast<std::size_t>(i)];
+      if (o.is_static()) continue;
+      const Eigen::Isometry3d X_WO = loop.sim().object_pose(i);
+      // Upright: the angle between the object's z-axis and the world's.
+      const double tilt = std::acos(std::clamp(X_WO.linear()(2, 2), -1.0, 1.0));
+      objects.push_back({{"name", o.name}, {"pose", pose_json(X_WO)}, {"tilt_rad", tilt}});
+    }
+    j["objects"] = objects;
     j["states_restored"] = restored;
     nlohmann::json bindings_names = nlohmann::json::array();
     for (const Bindings& b : bindings) bindings_names.push_back(b.name);

@@ -34,7 +34,7 @@ states:
         when: {time: {}, above: 3.0}
   lift:
     description: Lift the bottle by 4 cm, by itself.
-    auto_motion: {target: neck, xyz: [0, 0, 0.04], orientation: false, speed: 0.04}
+    auto_motion: {target: bottle, xyz: [0, 0, 0.04], orientation: false, speed: 0.04}
     mapping:
       controlled: bottle
       axes: []
@@ -54,8 +54,9 @@ states:
     transitions:
       - to: release
         # The bottle's weight (about -4.9 N) hangs on the hand; once the table carries
-        # it the vertical force rises towards 0.
-        when: {force: {axis: [0, 0, 1]}, above: -2.0}
+        # it the vertical force rises towards 0. (Starting and stopping a motion shakes
+        # it by up to about 3 N, hence the margin.)
+        when: {force: {axis: [0, 0, 1]}, above: -1.0}
         expected_motion: [0, 0, -1]
   release:
     description: The hand opens.
