@@ -25,7 +25,7 @@ constexpr const char* kUsage =
     "usage: scstudio run --robot panda|jaco|FILE.urdf [--scene NAME|FILE] --steps N --seed K\n"
     "                    [--package-path NAME=DIR]... [--ee LINK] [--json]\n"
     "                    [--keys SCRIPT | --input RECORDING] [--bindings NAME|FILE]...\n"
-    "                    [--record FILE] [--template NAME|FILE]\n"
+    "                    [--record FILE] [--template NAME|FILE[,NAME|FILE]...]\n"
     "\n"
     "Runs the simulation headless at 1 kHz, as fast as the machine allows, and prints the\n"
     "final joint state, the end-effector pose and the real-time factor (simulated seconds\n"
@@ -40,7 +40,9 @@ constexpr const char* kUsage =
     "                     or file; repeatable (default: keyboard for --keys)\n"
     "  --record FILE      save the run's input stream for --input\n"
     "  --template X       shared control through a template (grasp, pour, pick-and-place,\n"
-    "                     drawer-open, or a file): the input drives the SCT, not the TCP\n";
+    "                     drawer-open, or a file): the input drives the SCT, not the TCP;\n"
+    "                     a comma-separated list runs them in turn (grasp,pour), each\n"
+    "                     starting when the one before reaches its goal\n";
 
 Expected<Scene> resolve_scene(const std::string& name_or_path) {
   std::error_code ec;
@@ -167,21 +169,43 @@ int cmd_run(const std::vector<std::string>& argv) {
     pipeline->set_recorder(recorder);
   }
   InputTeleop teleop(pipeline);
-  std::unique_ptr<SctController> sct;
-  if (const auto name = args.value("--template")) {
-    Expected<sct::Template> t = sct::resolve_template(*name);
-    if (!t) {
-      std::cerr << "error: " << t.error().str() << "\n";
-      return kExitBadInput;
+  // Templates, loaded (and checked against the scene) before the run starts.
+  std::vector<sct::Template> templates;
+  if (const auto names = args.value("--template")) {
+    std::string rest = *names;
+    while (!rest.empty()) {
+      const std::size_t comma = rest.find(',');
+      const std::string name = rest.substr(0, comma);
+      rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+      Expected<sct::Template> t = sct::resolve_template(name);
+      if (!t) {
+        std::cerr << "error: " << t.error().str() << "\n";
+        return kExitBadInput;
+      }
+      templates.push_back(std::move(t.value()));
     }
-    Expected<std::unique_ptr<SctController>> c = SctController::create(t.value(), loop, pipeline);
+  }
+  std::unique_ptr<SctController> sct;
+  std::size_t next_template = 0;
+  auto start_template = [&]() -> bool {
+    Expected<std::unique_ptr<SctController>> c =
+        SctController::create(templates[next_template++], loop, pipeline);
+    if (!c) {
+      std::cerr << "error: " << c.error().str() << "\n";
+      return false;
+    }
+    sct = std::move(c.value());
+    return true;
+  };
+  for (const sct::Template& t : templates) {  // every one fits the scene, checked now
+    Expected<std::unique_ptr<SctController>> c = SctController::create(t, loop, nullptr);
     if (!c) {
       std::cerr << "error: " << c.error().str() << "\n";
       return kExitBadInput;
     }
-    sct = std::move(c.value());
   }
-  CommandSource& source = sct ? static_cast<CommandSource&>(*sct) : teleop;
+  if (!templates.empty() && !start_template()) return kExitBadInput;
+  std::vector<std::string> templates_completed;
   std::vector<std::string> states_visited;
   std::optional<Eigen::Isometry3d> last_target;
   if (sct) last_target = sct->engine().pose();  // where the template starts: not a motion
@@ -196,6 +220,7 @@ int cmd_run(const std::vector<std::string>& argv) {
   std::vector<std::string> input_warnings;  // device notices
   const auto t0 = std::chrono::steady_clock::now();
   for (long long i = 0; i < steps; ++i) {
+    CommandSource& source = sct ? static_cast<CommandSource&>(*sct) : teleop;
     const Command command = source.next_command(i, loop.sim().time_s(), loop);
     // A tick with motion: a twist, or a TCP target that differs from the last one.
     motion_ticks += command.X_WT ? !(last_target && command.X_WT->matrix() == last_target->matrix())
@@ -206,6 +231,13 @@ int cmd_run(const std::vector<std::string>& argv) {
     }
     for (InputNotice& n : pipeline->take_notices()) input_warnings.push_back(std::move(n.text));
     last = loop.tick(command);
+    if (sct && sct->engine().state() == sct->engine().goal() && next_template < templates.size()) {
+      // The next template takes over from here, at the pose the last one reached.
+      templates_completed.push_back(sct->engine().templ().name);
+      if (!start_template()) return kExitBadInput;
+      last_target = sct->engine().pose();
+      states_visited.push_back(sct->engine().templ().states[sct->engine().state()].name);
+    }
     for (const SimEvent& e : last.events) restored += e.kind == SimEvent::Kind::kStateRestored;
     max_drift_m =
         std::max(max_drift_m, (last.X_WT.translation() - X_WT_start.translation()).norm());
@@ -266,7 +298,8 @@ int cmd_run(const std::vector<std::string>& argv) {
                   {"state", e.templ().states[static_cast<std::size_t>(e.state())].name},
                   {"goal", e.templ().goal},
                   {"goal_reached", e.state() == e.goal()},
-                  {"states_visited", states_visited}};
+                  {"states_visited", states_visited},
+                  {"templates_completed", templates_completed}};
     }
     std::cout << j.dump(2) << "\n";
     return kExitOk;

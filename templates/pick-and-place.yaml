@@ -54,9 +54,10 @@ states:
     transitions:
       - to: release
         # The bottle's weight (about -4.9 N) hangs on the hand; once the table carries
-        # it the vertical force rises towards 0. (Starting and stopping a motion shakes
-        # it by up to about 3 N, hence the margin.)
+        # it the vertical force rises towards 0. Starting and stopping a motion jolts it
+        # by up to about 3 N for a few milliseconds: the force must hold for 0.15 s.
         when: {force: {axis: [0, 0, 1]}, above: -1.0}
+        hold_s: 0.15
         expected_motion: [0, 0, -1]
   release:
     description: The hand opens.

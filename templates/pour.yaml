@@ -8,7 +8,7 @@ initial: translate
 goal: done
 frames:
   tip: {parent: bottle, xyz: [0, 0, 0.24]}
-  pour_point: {parent: mug, xyz: [0, 0, 0.20]}
+  pour_point: {parent: mug, xyz: [0, 0, 0.36]}  # the bottle (24 cm) clears the mug
   rim: {parent: mug, xyz: [0, 0, 0.10]}
 states:
   translate:
@@ -21,7 +21,7 @@ states:
         - {input: x3, translate: [0, 0, 1], frame: world, gain: 0.06}
     constraints:
       - {orientation_lock: {frame: world}, name: upright}
-      - {plane: {frame: table, normal: [0, 0, 1], offset: 0.30}, name: above the mug}
+      - {plane: {frame: table, normal: [0, 0, 1], offset: 0.34}, name: above the mug}
     transitions:
       - to: tilt
         when: {distance: {a: tip, b: pour_point}, below: 0.08}
@@ -35,7 +35,7 @@ states:
         - {input: x3, translate: [0, 0, 1], frame: world, gain: 0.04}
     constraints:
       - {max_tilt: {axis: [0, 0, 1], reference: [0, 0, 1], max_deg: 110}, name: spill limit}
-      - {cylinder: {frame: mug, radius: 0.06, z_min: 0.16, z_max: 0.30}, name: over the mug}
+      - {cylinder: {frame: mug, radius: 0.06, z_min: 0.28, z_max: 0.45}, name: over the mug}
     transitions:
       - to: rotate_tip
         when: {angle: {a: bottle, axis_a: [0, 0, 1], b: world, axis_b: [0, 0, 1]}, above_deg: 60}
@@ -51,7 +51,7 @@ states:
         - {input: x3, translate: [0, 0, 1], frame: world, gain: 0.03}
     constraints:
       - {max_tilt: {axis: [0, 0, 1], reference: [0, 0, 1], max_deg: 120}, name: spill limit}
-      - {cylinder: {frame: mug, radius: 0.06, z_min: 0.16, z_max: 0.30}, name: over the mug}
+      - {cylinder: {frame: mug, radius: 0.06, z_min: 0.28, z_max: 0.45}, name: over the mug}
     transitions:
       - to: retreat
         when: {angle: {a: bottle, axis_a: [0, 0, 1], b: world, axis_b: [0, 0, 1]}, below_deg: 20}
@@ -65,7 +65,7 @@ states:
         - {input: x3, translate: [0, 0, 1], frame: world, gain: 0.06}
     constraints:
       - {max_tilt: {axis: [0, 0, 1], reference: [0, 0, 1], max_deg: 20}, name: upright}
-      - {plane: {frame: table, normal: [0, 0, 1], offset: 0.30}, name: above the mug}
+      - {plane: {frame: table, normal: [0, 0, 1], offset: 0.34}, name: above the mug}
     transitions:
       - to: done
         when: {distance: {a: tip, b: rim}, above: 0.25}

@@ -656,6 +656,7 @@ void SctEngine::enter(int s, int from) {
   came_from_ = from;
   state_ = s;
   t_in_state_s_ = 0.0;
+  held_s_.assign(t_.states[static_cast<std::size_t>(s)].transitions.size(), 0.0);
   CompiledState& cs = im.states[static_cast<std::size_t>(s)];
   const State& st = t_.states[static_cast<std::size_t>(s)];
   const Eigen::Isometry3d C = H_ * im.X_TC(cs.controlled);
@@ -734,7 +735,12 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
   const State& st = t_.states[static_cast<std::size_t>(state_)];
   if (!moving_to_) {
     for (std::size_t k = 0; k < st.transitions.size(); ++k) {
-      if (fires(state_, static_cast<int>(k), metric(state_, static_cast<int>(k), H_))) {
+      const bool holds =
+          fires(state_, static_cast<int>(k), metric(state_, static_cast<int>(k), H_));
+      held_s_[k] = holds ? held_s_[k] + options_.dt_s : 0.0;
+      // hold_s: the condition held for that long without a break (debounce). The
+      // tolerance keeps n ticks of dt from missing n * dt by rounding.
+      if (holds && held_s_[k] + 1e-9 >= st.transitions[k].hold_s + options_.dt_s) {
         const int from = state_;
         enter(t_.state_index(st.transitions[k].to), from);
         r.entered = true;
@@ -756,7 +762,7 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
     const double h = back ? tr.hysteresis : 0.0;
     ts.threshold = tr.when == Comparison::kBelow ? tr.threshold - h : tr.threshold + h;
     ts.when = tr.when;
-    ts.fires = fires(state_, static_cast<int>(k), ts.value);
+    ts.fires = fires(state_, static_cast<int>(k), ts.value);  // the condition, hold_s aside
     r.transitions.push_back(ts);
   }
   return r;

@@ -129,6 +129,7 @@ class SctEngine {
                                                   const Eigen::Isometry3d& H_prev) const;
   // Orientation locks without a given orientation keep the one of this moment.
   void capture_locks();
+  // The condition of transition k of the current state holds now (hold_s not counted).
   [[nodiscard]] bool fires(int s, int k, double value) const;
 
   Template t_;
@@ -138,6 +139,7 @@ class SctEngine {
   int goal_ = 0;
   int came_from_ = -1;
   double t_in_state_s_ = 0.0;
+  std::vector<double> held_s_;  // per transition of the current state: how long it has held
   Eigen::Isometry3d H_ = Eigen::Isometry3d::Identity();
   std::optional<Eigen::Isometry3d> moving_to_;  // TCP goal of the running auto motion
   double moving_speed_m_s_ = 0.1;

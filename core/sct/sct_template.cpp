@@ -57,7 +57,7 @@ bool Metric::operator==(const Metric& o) const {
 }
 bool Transition::operator==(const Transition& o) const {
   return to == o.to && metric == o.metric && when == o.when && threshold == o.threshold &&
-         hysteresis == o.hysteresis && expected_motion == o.expected_motion;
+         hysteresis == o.hysteresis && hold_s == o.hold_s && expected_motion == o.expected_motion;
 }
 bool AutoMotion::operator==(const AutoMotion& o) const {
   return target == o.target && same(X_target_goal, o.X_target_goal) && position == o.position &&

@@ -177,6 +177,9 @@ struct Transition {
   Comparison when = Comparison::kBelow;
   double threshold = 0.0;   // SI / radians
   double hysteresis = 0.0;  // a transition back needs the metric this far past the threshold
+  // The condition must hold this long without a break before the transition fires: a
+  // force threshold must not fire on the jolt of a motion starting.
+  double hold_s = 0.0;
   // kForce transitions: the direction the controlled frame should move to produce the
   // expected force (the automaton's loss is the angle to it). Default: -axis.
   std::optional<Eigen::Vector3d> expected_motion;

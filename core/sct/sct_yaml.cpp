@@ -861,7 +861,8 @@ class Parser {
       }
       Transition tr;
       tr.line = node.Mark().line + 1;
-      if (keys(node, p, {"to", "when", "hysteresis", "hysteresis_deg", "expected_motion"}) > 0) {
+      if (keys(node, p,
+               {"to", "when", "hysteresis", "hysteresis_deg", "hold_s", "expected_motion"}) > 0) {
         graph_incomplete_ = true;
       }
       bool ok = guarded([&] {
@@ -882,6 +883,12 @@ class Parser {
       const bool force = cond.IsMap() && cond["force"];
       ok = guarded([&] { when(r_.require(node, "when", p), join(p, "when"), tr); }) && ok;
       ok = guarded([&] { hysteresis(node, p, angle, tr); }) && ok;
+      if (node["hold_s"]) {
+        ok = guarded([&] {
+               tr.hold_s = number_at_least(node["hold_s"], join(p, "hold_s"), 0.0, "hold_s");
+             }) &&
+             ok;
+      }
       if (node["expected_motion"]) {
         ok = guarded([&] {
                const std::string ep = join(p, "expected_motion");
@@ -1415,6 +1422,7 @@ void emit_state(YAML::Emitter& out, const State& s) {
           key_number(out, "hysteresis", tr.hysteresis);
         }
       }
+      if (tr.hold_s != 0.0) key_number(out, "hold_s", tr.hold_s);
       if (tr.expected_motion) key_vector(out, "expected_motion", *tr.expected_motion);
       out << YAML::EndMap;
     }

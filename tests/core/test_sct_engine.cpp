@@ -290,6 +290,38 @@ TEST(SctEngine, TimeTransitionCountsSecondsInTheState) {
   EXPECT_NEAR(ticks, 500, 2);
 }
 
+TEST(SctEngine, AHoldTimeIgnoresAJoltShorterThanIt) {
+  State s = state("carry", {translate(2, kZ, 0.1)});
+  Transition touch;
+  touch.to = "placed";
+  touch.metric.kind = MetricKind::kForce;
+  touch.metric.axis = kZ;
+  touch.when = Comparison::kAbove;
+  touch.threshold = -1.0;
+  touch.hold_s = 0.1;
+  s.transitions = {touch};
+  Template t;
+  t.name = "h";
+  t.objects = {"bottle"};
+  t.states = {s, state("placed", {})};
+  t.initial = "carry";
+  t.goal = "placed";
+  Fixture f = make(t);
+  f.world.wrench_W << 0, 0, -4.9, 0, 0, 0;  // the bottle's weight
+  for (int i = 0; i < 50; ++i) f.engine->step(Eigen::Vector3d::Zero(), f.world);
+  f.world.wrench_W[2] = -1.5 + 3.0;  // a 30 ms jolt above the threshold
+  for (int i = 0; i < 30; ++i) ASSERT_EQ(f.engine->step(Eigen::Vector3d::Zero(), f.world).state, 0);
+  f.world.wrench_W[2] = -4.9;
+  ASSERT_EQ(f.engine->step(Eigen::Vector3d::Zero(), f.world).state, 0);
+  f.world.wrench_W[2] = -0.2;  // the table carries the bottle
+  int ticks = 0;
+  while (f.engine->state() == 0 && ticks < 1000) {
+    f.engine->step(Eigen::Vector3d::Zero(), f.world);
+    ++ticks;
+  }
+  EXPECT_EQ(ticks, 101);  // held for 0.1 s, then fired on the next tick
+}
+
 TEST(SctEngine, GripperAndForceMetricsReadTheWorld) {
   State s = state("hold", {translate(2, kZ, 0.1)});
   Transition grasped;

@@ -50,6 +50,56 @@ TEST(CliSctTasks, JacoGraspsTheBottleAndLiftsItWithTheSameTemplate) {
   EXPECT_GT(p[2].get<double>(), 0.25);
 }
 
+const nlohmann::json* object(const nlohmann::json& j, const std::string& name) {
+  for (const auto& o : j["objects"]) {
+    if (o["name"] == name) return &o;
+  }
+  return nullptr;
+}
+
+// Success as in §V-B: the bottle stands upright where it was put, the hand away from it.
+void expect_placed_upright(const nlohmann::json& j) {
+  EXPECT_EQ(j["sct"]["goal_reached"], true) << j["sct"].dump();
+  EXPECT_EQ(j["sct"]["states_visited"], nlohmann::json::array({"approach", "close", "lift", "carry",
+                                                               "release", "away", "done"}));
+  EXPECT_EQ(j["grasped_object"], "");
+  const nlohmann::json* bottle = object(j, "bottle");
+  ASSERT_NE(bottle, nullptr);
+  const auto& p = (*bottle)["pose"]["xyz"];
+  EXPECT_NEAR(p[1].get<double>(), 0.10, 0.03);  // moved 10 cm to the right
+  EXPECT_NEAR(p[2].get<double>(), 0.0, 0.005);  // standing on the table
+  EXPECT_LT((*bottle)["tilt_rad"].get<double>(), 0.1);
+}
+
+TEST(CliSctTasks, PandaPicksUpTheBottleAndPutsItDownUpright) {
+  const auto j = run_task("panda", "pick-and-place", "pick-and-place-panda.keys", 15500);
+  ASSERT_FALSE(j.is_null());
+  expect_placed_upright(j);
+}
+
+TEST(CliSctTasks, JacoPicksUpTheBottleAndPutsItDownUpright) {
+  const auto j = run_task("jaco", "pick-and-place", "pick-and-place-jaco.keys", 13000);
+  ASSERT_FALSE(j.is_null());
+  expect_placed_upright(j);
+}
+
+TEST(CliSctTasks, PandaGraspsThenPoursOverTheMugWithoutTouchingIt) {
+  const auto j = run_task("panda", "grasp,pour", "grasp-pour-panda.keys", 30500);
+  ASSERT_FALSE(j.is_null());
+  EXPECT_EQ(j["sct"]["templates_completed"], nlohmann::json::array({"grasp"}));
+  EXPECT_EQ(j["sct"]["goal_reached"], true) << j["sct"].dump();
+  // Through every phase of Fig. 2: the bottle was tilted past 60 degrees over the mug.
+  EXPECT_EQ(j["sct"]["states_visited"],
+            nlohmann::json::array({"approach", "close", "lift", "lifted", "translate", "tilt",
+                                   "rotate_tip", "retreat", "done"}));
+  EXPECT_EQ(j["grasped_object"], "bottle");
+  const nlohmann::json* mug = object(j, "mug");
+  ASSERT_NE(mug, nullptr);  // not knocked: where the scene put it, upright
+  EXPECT_NEAR((*mug)["pose"]["xyz"][0].get<double>(), 0.50, 0.002);
+  EXPECT_NEAR((*mug)["pose"]["xyz"][1].get<double>(), -0.22, 0.002);
+  EXPECT_LT((*mug)["tilt_rad"].get<double>(), 0.01);
+}
+
 TEST(CliSctTasks, WithoutInputTheTemplateDoesNotMoveTheRobot) {
   const auto r = test::run_scstudio(
       {"run", "--robot", "panda", "--template", "grasp", "--steps", "2000", "--json"});
