@@ -23,7 +23,7 @@ states:
       - {plane: {frame: handle, normal: [-1, 0, 0], offset: 0.0}, name: in front of the handle}
     transitions:
       - to: close
-        when: {distance: {a: tcp, b: handle}, below: 0.012}
+        when: {distance: {a: tcp, b: handle}, below: 0.02}
   close:
     description: The hand closes on the handle.
     on_enter: {gripper: close}

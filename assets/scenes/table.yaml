@@ -136,6 +136,7 @@ objects:
     pose: {xyz: [0.61, -0.48, 0.025]}
     rgba: [0.70, 0.55, 0.40, 1]
     friction: 0.6
+    graspable: true    # by its handle: the hand holds on while pulling
     joint:
       type: prismatic
       parent: cabinet

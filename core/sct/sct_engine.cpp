@@ -733,10 +733,12 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
   t_in_state_s_ += options_.dt_s;
 
   const State& st = t_.states[static_cast<std::size_t>(state_)];
+  const Eigen::Isometry3d H_metric =
+      options_.transitions_on_actual_pose ? orthonormal(world.X_WT) : H_;
   if (!moving_to_) {
     for (std::size_t k = 0; k < st.transitions.size(); ++k) {
       const bool holds =
-          fires(state_, static_cast<int>(k), metric(state_, static_cast<int>(k), H_));
+          fires(state_, static_cast<int>(k), metric(state_, static_cast<int>(k), H_metric));
       held_s_[k] = holds ? held_s_[k] + options_.dt_s : 0.0;
       // hold_s: the condition held for that long without a break (debounce). The
       // tolerance keeps n ticks of dt from missing n * dt by rounding.
@@ -757,7 +759,7 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
     const Transition& tr = now.transitions[k];
     TransitionStatus ts;
     ts.to = tr.to;
-    ts.value = metric(state_, static_cast<int>(k), H_);
+    ts.value = metric(state_, static_cast<int>(k), H_metric);
     const bool back = t_.state_index(tr.to) == came_from_;
     const double h = back ? tr.hysteresis : 0.0;
     ts.threshold = tr.when == Comparison::kBelow ? tr.threshold - h : tr.threshold + h;

@@ -43,6 +43,10 @@ struct EngineOptions {
   double tolerance = 1e-6;
   // Passes of the position projections before giving up (and refusing the step).
   int projection_passes = 4;
+  // Transitions fire on the world as it is: frames that ride with the hand are placed by
+  // the actual TCP pose (a drawer that lags the commanded pull is not open yet). Unit
+  // tests of the mapping alone model a robot that tracks perfectly: false = the target H.
+  bool transitions_on_actual_pose = true;
   // The alignment on entering a state whose manifold the pose is not on yet.
   double align_speed_m_s = 0.1;
   double align_rate_rad_s = 0.5;

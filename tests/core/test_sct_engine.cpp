@@ -56,7 +56,10 @@ struct Fixture {
   WorldState world;
 };
 
+// These tests check the mapping, the projections and the state machine: the robot is
+// taken to track perfectly, so transitions are read at the target pose.
 Fixture make(Template t, EngineOptions options = {}) {
+  options.transitions_on_actual_pose = false;
   Fixture f;
   auto e = SctEngine::create(std::move(t), {"mug", "bottle"}, options);
   if (!e.ok()) throw std::runtime_error(e.error().str());

@@ -100,6 +100,19 @@ TEST(CliSctTasks, PandaGraspsThenPoursOverTheMugWithoutTouchingIt) {
   EXPECT_LT((*mug)["tilt_rad"].get<double>(), 0.01);
 }
 
+TEST(CliSctTasks, PandaOpensTheDrawerByTenCentimetres) {
+  const auto j = run_task("panda", "drawer-open", "drawer-open-panda.keys", 17000);
+  ASSERT_FALSE(j.is_null());
+  EXPECT_EQ(j["sct"]["goal_reached"], true) << j["sct"].dump();
+  EXPECT_EQ(j["sct"]["states_visited"],
+            nlohmann::json::array({"approach", "close", "pull", "opened"}));
+  const nlohmann::json* drawer = object(j, "drawer");
+  ASSERT_NE(drawer, nullptr);
+  // The scene puts it at x = 0.61; it opens towards the robot (-x).
+  EXPECT_LE((*drawer)["pose"]["xyz"][0].get<double>(), 0.61 - 0.10);
+  EXPECT_EQ(j["grasped_object"], "");  // the hand let go at the end
+}
+
 TEST(CliSctTasks, WithoutInputTheTemplateDoesNotMoveTheRobot) {
   const auto r = test::run_scstudio(
       {"run", "--robot", "panda", "--template", "grasp", "--steps", "2000", "--json"});
