@@ -284,7 +284,7 @@ TEST_P(Reach, EveryGraspableObjectOfTheTableScene) {
                              << r.position_error_m << " m)";
   };
   for (const SceneObject& o : table().objects) {
-    if (!o.graspable) continue;
+    if (!o.graspable || o.joint) continue;  // the drawer: by its handle, below
     const Eigen::Vector3d p = o.X_WO.translation();
     if (o.X_WO.translation().y() > 0.35 && o.X_WO.translation().z() > 0.15) {
       reachable(p, R_left, o.name + " (on the shelf, from the open side)");

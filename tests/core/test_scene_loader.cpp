@@ -78,6 +78,7 @@ TEST(TableScene, GraspablesLieOnTheTableWithinReachOfTheShoulder) {
   for (const SceneObject& o : scene->objects) {
     if (!o.graspable) continue;
     ++graspables;
+    if (o.joint) continue;  // the drawer is grasped by its handle, checked below
     const Eigen::Vector3d p = o.X_WO.translation();
     EXPECT_GT(p.x(), 0.2) << o.name << " is in front of the robot";
     EXPECT_GE(p.z(), 0.0) << o.name << " is on or above the table top";
