@@ -83,12 +83,11 @@ TEST(CliSctTasks, JacoPicksUpTheBottleAndPutsItDownUpright) {
   expect_placed_upright(j);
 }
 
-TEST(CliSctTasks, PandaGraspsThenPoursOverTheMugWithoutTouchingIt) {
-  const auto j = run_task("panda", "grasp,pour", "grasp-pour-panda.keys", 30500);
-  ASSERT_FALSE(j.is_null());
+// Success for pouring: through every phase of Fig. 2 (the bottle tilted past 60 degrees
+// over the mug), to the goal, the bottle still in hand, the mug untouched.
+void expect_poured(const nlohmann::json& j) {
   EXPECT_EQ(j["sct"]["templates_completed"], nlohmann::json::array({"grasp"}));
   EXPECT_EQ(j["sct"]["goal_reached"], true) << j["sct"].dump();
-  // Through every phase of Fig. 2: the bottle was tilted past 60 degrees over the mug.
   EXPECT_EQ(j["sct"]["states_visited"],
             nlohmann::json::array({"approach", "close", "lift", "lifted", "translate", "tilt",
                                    "rotate_tip", "retreat", "done"}));
@@ -98,6 +97,18 @@ TEST(CliSctTasks, PandaGraspsThenPoursOverTheMugWithoutTouchingIt) {
   EXPECT_NEAR((*mug)["pose"]["xyz"][0].get<double>(), 0.50, 0.002);
   EXPECT_NEAR((*mug)["pose"]["xyz"][1].get<double>(), -0.22, 0.002);
   EXPECT_LT((*mug)["tilt_rad"].get<double>(), 0.01);
+}
+
+TEST(CliSctTasks, PandaGraspsThenPoursOverTheMugWithoutTouchingIt) {
+  const auto j = run_task("panda", "grasp,pour", "grasp-pour-panda.keys", 30500);
+  ASSERT_FALSE(j.is_null());
+  expect_poured(j);
+}
+
+TEST(CliSctTasks, JacoGraspsThenPoursWithTheSameTemplates) {
+  const auto j = run_task("jaco", "grasp,pour", "grasp-pour-jaco.keys", 35500);
+  ASSERT_FALSE(j.is_null());
+  expect_poured(j);
 }
 
 TEST(CliSctTasks, PandaOpensTheDrawerByTenCentimetres) {
