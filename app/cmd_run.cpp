@@ -217,6 +217,7 @@ int cmd_run(const std::vector<std::string>& argv) {
   std::size_t restored = 0;
   double max_drift_m = 0.0;
   long long motion_ticks = 0;
+  double max_force_N = 0.0, force_window_N = 0.0;
   std::vector<std::string> input_warnings;  // device notices
   const auto t0 = std::chrono::steady_clock::now();
   for (long long i = 0; i < steps; ++i) {
@@ -241,6 +242,13 @@ int cmd_run(const std::vector<std::string>& argv) {
     for (const SimEvent& e : last.events) restored += e.kind == SimEvent::Kind::kStateRestored;
     max_drift_m =
         std::max(max_drift_m, (last.X_WT.translation() - X_WT_start.translation()).norm());
+    // Peak force on the hand, over 10 ms windows: a single-tick contact spike is not the
+    // force the task applies.
+    force_window_N += loop.sim().flange_wrench().head<3>().norm();
+    if ((i + 1) % 10 == 0) {
+      max_force_N = std::max(max_force_N, force_window_N / 10.0);
+      force_window_N = 0.0;
+    }
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -273,6 +281,7 @@ int cmd_run(const std::vector<std::string>& argv) {
     j["joints"] = joints;
     j["end_effector"] = {{"link", robot->spec.tcp_link}, {"pose", pose_json(X_WT)}};
     j["max_tcp_drift_m"] = max_drift_m;
+    j["max_hand_force_N"] = max_force_N;
     j["grasped_object"] = loop.sim().grasped_object_name();
     nlohmann::json objects = nlohmann::json::array();
     for (int i = 0; i < loop.sim().object_count(); ++i) {

@@ -43,9 +43,12 @@ states:
       - {orientation_lock: {frame: world}, name: hand orientation}
     transitions:
       - to: opened
-        when: {axis_distance: {a: cabinet, b: handle, axis: [-1, 0, 0], frame: world}, above: 0.29}
+        when: {axis_distance: {a: cabinet, b: handle, axis: [-1, 0, 0], frame: world}, above: 0.30}
   opened:
-    description: The drawer is open by 10 cm or more.
+    description: The drawer is open by 11 cm (the handle 30 cm in front of the cabinet centre).
     on_enter: {gripper: open}
     mapping:
       axes: []
+robots:
+  # The Jaco's tool frame is the Panda's turned half a turn about the approach axis.
+  jaco: {frames: {pregrasp: {xyz: [-0.08, 0, 0], rpy_deg: [-90, 0, -90]}}}

@@ -111,9 +111,7 @@ TEST(CliSctTasks, JacoGraspsThenPoursWithTheSameTemplates) {
   expect_poured(j);
 }
 
-TEST(CliSctTasks, PandaOpensTheDrawerByTenCentimetres) {
-  const auto j = run_task("panda", "drawer-open", "drawer-open-panda.keys", 17000);
-  ASSERT_FALSE(j.is_null());
+void expect_drawer_open(const nlohmann::json& j) {
   EXPECT_EQ(j["sct"]["goal_reached"], true) << j["sct"].dump();
   EXPECT_EQ(j["sct"]["states_visited"],
             nlohmann::json::array({"approach", "close", "pull", "opened"}));
@@ -122,6 +120,18 @@ TEST(CliSctTasks, PandaOpensTheDrawerByTenCentimetres) {
   // The scene puts it at x = 0.61; it opens towards the robot (-x).
   EXPECT_LE((*drawer)["pose"]["xyz"][0].get<double>(), 0.61 - 0.10);
   EXPECT_EQ(j["grasped_object"], "");  // the hand let go at the end
+}
+
+TEST(CliSctTasks, PandaOpensTheDrawerByTenCentimetres) {
+  const auto j = run_task("panda", "drawer-open", "drawer-open-panda.keys", 17000);
+  ASSERT_FALSE(j.is_null());
+  expect_drawer_open(j);
+}
+
+TEST(CliSctTasks, JacoOpensTheDrawerWithItsOwnHandOrientation) {
+  const auto j = run_task("jaco", "drawer-open", "drawer-open-jaco.keys", 16000);
+  ASSERT_FALSE(j.is_null());
+  expect_drawer_open(j);
 }
 
 TEST(CliSctTasks, WithoutInputTheTemplateDoesNotMoveTheRobot) {
