@@ -24,6 +24,7 @@
 
 #include "core/control/teleop.h"
 #include "core/input/sdl_gamepad.h"
+#include "core/sct/sct_yaml.h"
 #include "ui/camera_input.h"
 #include "ui/input_dock.h"
 #include "ui/keyboard_input.h"
@@ -205,9 +206,10 @@ void MainWindow::create_input() {
 
 void MainWindow::create_docks() {
   log_view_ = new LogView;
-  add_dock("dock.task", tr("Task"),
-           make_pending_panel(tr("The active Shared Control Template, its state and the task "
-                                 "progress will appear here.")));
+  task_dock_ = new TaskDock;
+  connect(task_dock_, &TaskDock::template_chosen, this,
+          [this](int index, const QString& name) { choose_template(index, name); });
+  add_dock("dock.task", tr("Task"), task_dock_);
   add_dock("dock.autonomy", tr("Autonomy"),
            make_pending_panel(tr("Automaton and arbitration settings (autonomy level, "
                                  "blending) will appear here.")));
@@ -536,8 +538,36 @@ std::unique_ptr<RealtimeRunner> MainWindow::make_runner(const Robot& robot, cons
   runner->set_speed(speed_);
   // Every tick steps the input pipeline on the sim thread: a key or button reaches the
   // very tick that polls it. One runner at a time (install_runner joins the old one first).
-  runner->set_command_source(std::make_shared<InputTeleop>(input_));
+  runner->set_command_source(command_source());
   return runner;
+}
+
+std::shared_ptr<CommandSource> MainWindow::command_source() const {
+  if (template_source_) return template_source_;
+  return std::make_shared<InputTeleop>(input_);
+}
+
+void MainWindow::choose_template(int index, const QString& name) {
+  if (index <= 0 || name.isEmpty()) {
+    template_source_.reset();
+    template_index_ = 0;
+    log(LogLevel::kInfo, tr("Template: none (direct teleoperation)"));
+  } else {
+    Expected<sct::Template> t = sct::resolve_template(name.toStdString());
+    if (!t.ok()) {
+      const QString diagnostic = qstr(t.error().str());
+      log(LogLevel::kError, tr("Could not load template %1: %2").arg(name, diagnostic));
+      report_error(tr("Could not load template"), diagnostic);
+      task_dock_->select_template(template_index_);  // the previous choice stays
+      return;
+    }
+    // A fresh source each time: the template starts again in its initial state.
+    template_source_ = std::make_shared<TemplateCommandSource>(std::move(t).value(), input_);
+    template_index_ = index;
+    log(LogLevel::kInfo, tr("Template: %1").arg(name));
+  }
+  task_dock_->set_source(template_source_);
+  if (runner_) runner_->set_command_source(command_source());
 }
 
 void MainWindow::install_runner(std::unique_ptr<RealtimeRunner> runner) {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/control/realtime_runner.h"
+#include "core/control/template_command_source.h"
 #include "core/input/input_mapper.h"
 #include "core/input/input_pipeline.h"
 #include "core/input/input_source.h"
@@ -33,6 +34,7 @@
 #include "ui/camera_controller.h"
 #include "ui/gui_main.h"
 #include "ui/log_view.h"
+#include "ui/task_dock.h"
 
 class QAction;
 class QActionGroup;
@@ -116,6 +118,14 @@ class MainWindow : public QMainWindow {
   // The keyboard as a device (fed by key events on the viewport and the window).
   [[nodiscard]] KeyboardState& keyboard() const { return *keyboard_; }
   [[nodiscard]] InputDock& input_dock() const { return *input_dock_; }
+  [[nodiscard]] TaskDock& task_dock() const { return *task_dock_; }
+  // The running template (null: direct teleoperation).
+  [[nodiscard]] const std::shared_ptr<TemplateCommandSource>& template_source() const {
+    return template_source_;
+  }
+  // What the Task dock's combo does: 0 = none, else a template name or file. A template
+  // that does not load is reported and the previous choice stays.
+  void choose_template(int index, const QString& name);
   // Whether SDL started (gamepads and joysticks are read); false = keyboard only.
   [[nodiscard]] bool gamepads_available() const { return gamepads_ != nullptr; }
 
@@ -169,6 +179,8 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<RealtimeRunner> make_runner(const Robot& robot, const Scene& scene,
                                               QString* error);
   void install_runner(std::unique_ptr<RealtimeRunner> runner);
+  // The command source for a runner: the chosen template, else direct teleoperation.
+  [[nodiscard]] std::shared_ptr<CommandSource> command_source() const;
   void frame_home();
   void set_speed(double speed);
   void change_speed(int direction);
@@ -196,6 +208,9 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<SdlGamepadSource> gamepads_;  // null: SDL did not start
   KeyboardInput* keyboard_input_ = nullptr;
   InputDock* input_dock_ = nullptr;
+  TaskDock* task_dock_ = nullptr;
+  std::shared_ptr<TemplateCommandSource> template_source_;  // null = none
+  int template_index_ = 0;                                  // its Task dock entry
   // Banner texts: per device kind lost, and an experimenter abort.
   std::vector<std::pair<DeviceKind, QString>> lost_devices_;
   QString abort_banner_;

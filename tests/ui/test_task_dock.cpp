@@ -1,0 +1,140 @@
+// The Task dock picks a Shared Control Template for the robot: its states, the current
+// state's transitions and what the robot does; None goes back to direct teleoperation.
+// On a ManualClock, so every tick is one the test asked for.
+#include <QComboBox>
+#include <QFont>
+#include <QLabel>
+#include <QListWidget>
+#include <QTableWidget>
+#include <QTest>
+#include <string>
+
+#include "core/input/bindings.h"
+#include "ui/input_dock.h"
+#include "ui/task_dock.h"
+#include "ui/viewport.h"
+#include "ui_test_support.h"
+
+namespace scs::test {
+namespace {
+
+// W/S = +x/-x: the test's own keys, so the shipped bindings may change.
+Bindings test_keys() {
+  Bindings b;
+  b.name = "Test keys";
+  b.device = DeviceKind::kKeyboard;
+  b.x.resize(3);
+  b.x[0].positive = ControlRef{"W"};
+  b.x[0].negative = ControlRef{"S"};
+  return b;
+}
+
+class TaskDockTest : public UiTest {
+ protected:
+  void SetUp() override {
+    UiTest::SetUp();
+    window_ = &make_window();
+    window_->input_dock().remove_bindings(DeviceKind::kGamepad);
+    window_->input_dock().set_bindings(test_keys(), "");
+    ASSERT_TRUE(window_->load_scene(QStringLiteral("table"))) << window_->log_text().toStdString();
+    ASSERT_TRUE(window_->load_robot(QStringLiteral("panda"))) << window_->log_text().toStdString();
+    sync(*window_);
+    window_->show();
+    window_->activateWindow();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(window_));
+    viewport()->setFocus(Qt::OtherFocusReason);
+    ASSERT_TRUE(viewport()->hasFocus());
+  }
+  QWidget* viewport() const { return window_->viewport().widget(); }
+  ui::TaskDock& dock() const { return window_->task_dock(); }
+  Eigen::Vector3d tcp() const { return window_->runner()->snapshot()->sample.X_WT.translation(); }
+  // As the user does it: the combo's entry, then the signal the window listens to.
+  void choose(const QString& text) {
+    QComboBox* combo = dock().template_combo();
+    const int index = combo->findText(text);
+    ASSERT_GE(index, 0) << text.toStdString();
+    combo->setCurrentIndex(index);
+    Q_EMIT combo->activated(index);
+  }
+  QString current_state() const {
+    const QList<QListWidgetItem*> selected = dock().state_list()->selectedItems();
+    return selected.size() == 1 ? selected.front()->data(Qt::UserRole).toString() : QString();
+  }
+
+  ui::MainWindow* window_ = nullptr;
+};
+
+TEST_F(TaskDockTest, GraspShowsItsStatesAndHoldsStillWithoutInput) {
+  EXPECT_EQ(dock().template_combo()->currentIndex(), 0) << "none at start";
+  run_wall_ms(*window_, 20);
+  choose(QStringLiteral("grasp"));
+  ASSERT_TRUE(errors_.empty()) << errors_.front().text.toStdString();
+  ASSERT_NE(window_->template_source(), nullptr);
+  run_wall_ms(*window_, 20);
+  dock().refresh();
+
+  QListWidget* states = dock().state_list();
+  ASSERT_EQ(states->count(), 4);
+  EXPECT_EQ(current_state(), QStringLiteral("approach"));
+  bool goal_marked = false;
+  for (int i = 0; i < states->count(); ++i) {
+    const QListWidgetItem* item = states->item(i);
+    const bool current = item->data(Qt::UserRole).toString() == QStringLiteral("approach");
+    EXPECT_EQ(item->font().bold(), current) << item->text().toStdString();
+    if (item->data(Qt::UserRole).toString() == QStringLiteral("lifted")) {
+      goal_marked = item->text().contains(QStringLiteral("goal"));
+    }
+  }
+  EXPECT_TRUE(goal_marked);
+
+  QTableWidget* table = dock().transition_table();
+  ASSERT_EQ(table->rowCount(), 1);
+  EXPECT_EQ(table->item(0, 0)->text(), QStringLiteral("close"));
+  bool numeric = false;
+  const double value = table->item(0, 1)->text().toDouble(&numeric);
+  EXPECT_TRUE(numeric) << table->item(0, 1)->text().toStdString();
+  EXPECT_GT(value, 0.012) << "far from the neck at home";
+  EXPECT_EQ(table->item(0, 2)->text(), QStringLiteral("< 0.012"));
+  EXPECT_TRUE(window_->template_source()->status().error.empty())
+      << window_->template_source()->status().error;
+
+  // The arm settles on its first target, then no input, no motion.
+  run_wall_ms(*window_, 500);
+  const Eigen::Vector3d p0 = tcp();
+  run_wall_ms(*window_, 500);
+  EXPECT_LT((tcp() - p0).norm(), 1e-4) << "the robot holds still without input";
+  dock().refresh();
+  EXPECT_EQ(current_state(), QStringLiteral("approach"));
+  EXPECT_FALSE(dock().status_label()->text().isEmpty());
+
+  // None: direct teleoperation again, W moves the TCP in +x.
+  choose(QStringLiteral("None (direct teleoperation)"));
+  EXPECT_EQ(window_->template_source(), nullptr);
+  dock().refresh();
+  EXPECT_EQ(dock().state_list()->count(), 0);
+  EXPECT_EQ(dock().transition_table()->rowCount(), 0);
+  run_wall_ms(*window_, 20);
+  const Eigen::Vector3d p1 = tcp();
+  QTest::keyPress(viewport(), Qt::Key_W);
+  run_wall_ms(*window_, 300);
+  const Eigen::Vector3d p2 = tcp();
+  QTest::keyRelease(viewport(), Qt::Key_W);
+  EXPECT_GT(p2.x() - p1.x(), 0.02) << "0.3 s at 0.15 m/s: some centimetres forward";
+  EXPECT_LT(std::abs(p2.y() - p1.y()), 0.005);
+  EXPECT_LT(std::abs(p2.z() - p1.z()), 0.005);
+}
+
+TEST_F(TaskDockTest, ANewRobotKeepsTheChosenTemplate) {
+  choose(QStringLiteral("grasp"));
+  ASSERT_NE(window_->template_source(), nullptr);
+  ASSERT_TRUE(window_->load_robot(QStringLiteral("panda"))) << window_->log_text().toStdString();
+  sync(*window_);
+  run_wall_ms(*window_, 20);
+  const TaskStatus s = window_->template_source()->status();
+  EXPECT_GT(s.ticks, 0) << "the new runner ticks the template";
+  EXPECT_TRUE(s.error.empty()) << s.error;
+  EXPECT_EQ(dock().template_combo()->currentText(), QStringLiteral("grasp"));
+}
+
+}  // namespace
+}  // namespace scs::test
