@@ -66,6 +66,9 @@ class YamlReader {
   std::string file_;
 };
 
+// Levenshtein distance, for "did you mean" hints on misspelt keys and names.
+[[nodiscard]] std::size_t edit_distance(const std::string& a, const std::string& b);
+
 // URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll).
 [[nodiscard]] Eigen::Matrix3d rpy_to_rotation(const Eigen::Vector3d& rpy);
 

@@ -187,22 +187,6 @@ std::string comma_list(const std::vector<std::string>& names) {
   return out;
 }
 
-// Levenshtein distance, for "did you mean" hints on misspelt names.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // "; did you mean 'bottle'?" for a close candidate, else "".
 std::string did_you_mean(const std::string& name, const std::vector<std::string>& candidates) {
   std::string best;
