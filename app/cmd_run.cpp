@@ -218,6 +218,7 @@ int cmd_run(const std::vector<std::string>& argv) {
   double max_drift_m = 0.0;
   long long motion_ticks = 0;
   double max_force_N = 0.0, force_window_N = 0.0;
+  double max_contact_N = 0.0, contact_window_N = 0.0;
   std::vector<std::string> input_warnings;  // device notices
   const auto t0 = std::chrono::steady_clock::now();
   for (long long i = 0; i < steps; ++i) {
@@ -245,9 +246,11 @@ int cmd_run(const std::vector<std::string>& argv) {
     // Peak force on the hand, over 10 ms windows: a single-tick contact spike is not the
     // force the task applies.
     force_window_N += loop.sim().flange_wrench().head<3>().norm();
+    contact_window_N += loop.sim().contact_force_W().norm();
     if ((i + 1) % 10 == 0) {
       max_force_N = std::max(max_force_N, force_window_N / 10.0);
-      force_window_N = 0.0;
+      max_contact_N = std::max(max_contact_N, contact_window_N / 10.0);
+      force_window_N = contact_window_N = 0.0;
     }
   }
   const double wall_s =
@@ -281,7 +284,8 @@ int cmd_run(const std::vector<std::string>& argv) {
     j["joints"] = joints;
     j["end_effector"] = {{"link", robot->spec.tcp_link}, {"pose", pose_json(X_WT)}};
     j["max_tcp_drift_m"] = max_drift_m;
-    j["max_hand_force_N"] = max_force_N;
+    j["max_hand_force_N"] = max_force_N;       // the wrist sensor: grip and load included
+    j["max_contact_force_N"] = max_contact_N;  // the surroundings on hand and held object
     j["grasped_object"] = loop.sim().grasped_object_name();
     nlohmann::json objects = nlohmann::json::array();
     for (int i = 0; i < loop.sim().object_count(); ++i) {

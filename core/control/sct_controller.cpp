@@ -15,6 +15,7 @@ sct::WorldState world_state(const ControlLoop& loop) {
   const Eigen::Matrix3d R_WF = sim.link_pose(flange).linear();
   w.wrench_W.head<3>() = R_WF * sim.flange_wrench().head<3>();
   w.wrench_W.tail<3>() = R_WF * sim.flange_wrench().tail<3>();
+  w.contact_force_W = sim.contact_force_W();
   w.grasped_object = sim.grasped_object_name();
   return w;
 }

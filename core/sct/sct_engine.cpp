@@ -332,6 +332,7 @@ void SctEngine::reset(const WorldState& world) {
         orthonormal(world.X_WO[static_cast<std::size_t>(i)]);
   }
   H_ = orthonormal(world.X_WT);
+  im.grasped_object = world.grasped_object;  // held already: not a new grasp (chaining)
   came_from_ = -1;
   moving_to_.reset();
   enter(t_.state_index(t_.initial), -1);
@@ -637,6 +638,10 @@ std::optional<Eigen::Isometry3d> SctEngine::frame_pose(const std::string& name,
   return impl_->pose(f, H);
 }
 
+Eigen::Isometry3d SctEngine::controlled_pose(int s, const Eigen::Isometry3d& H) const {
+  return H * impl_->X_TC(impl_->states[static_cast<std::size_t>(s)].controlled);
+}
+
 // --- the tick -----------------------------------------------------------------------------
 
 void SctEngine::capture_locks() {
@@ -688,6 +693,7 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
         orthonormal(world.X_WO[static_cast<std::size_t>(i)]);
   }
   im.wrench_W = world.wrench_W;
+  const bool new_grasp = !world.grasped_object.empty() && im.grasped_object.empty();
   im.grasped_object = world.grasped_object;
   im.grasped_root = -1;
   if (!world.grasped_object.empty()) {
@@ -700,12 +706,21 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
     }
   }
 
+  if (new_grasp && options_.transitions_on_actual_pose) {
+    // The fingers pulled the hand onto the object as they closed: from now on hand and
+    // object are one body, and a target left where the hand was before would make the
+    // arm strain against the grasp. The target restarts from the hand as it is.
+    H_ = project(state_, orthonormal(world.X_WT));
+    capture_locks();
+  }
   StepResult r;
   r.user_silenced = moving_to_.has_value();
   // Safety rule (sct §III, DESIGN.md): without a command nothing moves, automatic motions
   // included. They advance only while a command comes in (its direction is ignored):
   // the user holds any direction, or the automaton, which always commands, is on.
   const bool commanded = !x.isZero(0.0);
+  Eigen::Isometry3d H_next = H_;
+  bool arrived = false;
   if (moving_to_ && !commanded) {
     // Held where it is.
   } else if (moving_to_) {
@@ -720,21 +735,46 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
     const double sr = dR.angle() > max_dr ? max_dr / dR.angle() : 1.0;
     const double f = std::min(sp, sr);
     if (f >= 1.0) {
-      H_ = *moving_to_;
-      moving_to_.reset();
-      capture_locks();  // the orientation the motion arrived at is the one to keep
+      H_next = *moving_to_;
+      arrived = true;
     } else {
-      H_.translation() += f * dp;
-      H_.linear() = Eigen::AngleAxisd(f * dR.angle(), dR.axis()).toRotationMatrix() * H_.linear();
+      H_next.translation() += f * dp;
+      H_next.linear() =
+          Eigen::AngleAxisd(f * dR.angle(), dR.axis()).toRotationMatrix() * H_.linear();
     }
   } else {
-    H_ = phi(state_, x, H_);  // eq. (1)
+    H_next = phi(state_, x, H_);  // eq. (1)
+  }
+  // A blocked hand (pressing on the handle, the table) must not wind up the spring between
+  // target and robot: a step that takes H further from the actual TCP is refused once H
+  // leads by max_lead, and a step into what pushes back on the hand harder than
+  // max_push_force is refused at once. H_{t-1} was on M(s), so eq. (2) still holds;
+  // backing off and sliding along the obstacle are never refused.
+  const Eigen::Isometry3d X_WT_actual = orthonormal(world.X_WT);
+  const auto lead = [&](const Eigen::Isometry3d& H) {
+    return std::pair{(H.translation() - X_WT_actual.translation()).norm(),
+                     Eigen::AngleAxisd(H.linear() * X_WT_actual.linear().transpose()).angle()};
+  };
+  const auto [lead_m, lead_rad] = lead(H_next);
+  const auto [prev_lead_m, prev_lead_rad] = lead(H_);
+  const Eigen::Vector3d& f_W = world.contact_force_W;
+  const bool into_push = f_W.norm() > options_.max_push_force_N &&
+                         (H_next.translation() - H_.translation()).dot(f_W) < 0.0;
+  // (A rotation about the TCP leaves the position lead as it was, up to rounding.)
+  constexpr double kGrowth = 1e-9;
+  r.held_back = into_push || (lead_m > options_.max_lead_m && lead_m > prev_lead_m + kGrowth) ||
+                (lead_rad > options_.max_lead_rad && lead_rad > prev_lead_rad + kGrowth);
+  if (!r.held_back) {
+    H_ = H_next;
+    if (arrived) {
+      moving_to_.reset();
+      capture_locks();  // the orientation the motion arrived at is the one to keep
+    }
   }
   t_in_state_s_ += options_.dt_s;
 
   const State& st = t_.states[static_cast<std::size_t>(state_)];
-  const Eigen::Isometry3d H_metric =
-      options_.transitions_on_actual_pose ? orthonormal(world.X_WT) : H_;
+  const Eigen::Isometry3d H_metric = options_.transitions_on_actual_pose ? X_WT_actual : H_;
   if (!moving_to_) {
     for (std::size_t k = 0; k < st.transitions.size(); ++k) {
       const bool holds =

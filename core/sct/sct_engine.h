@@ -33,7 +33,9 @@ struct WorldState {
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  // actual TCP
   std::vector<Eigen::Isometry3d> X_WO;                     // per object of object_names
   Vector6 wrench_W = Vector6::Zero();  // [force; torque] the environment puts on the hand
-  std::string grasped_object;          // "" if none
+  // Contacts of the surroundings on the hand and the object it holds (no grip, no weight).
+  Eigen::Vector3d contact_force_W = Eigen::Vector3d::Zero();
+  std::string grasped_object;  // "" if none
 };
 
 struct EngineOptions {
@@ -47,6 +49,16 @@ struct EngineOptions {
   // the actual TCP pose (a drawer that lags the commanded pull is not open yet). Unit
   // tests of the mapping alone model a robot that tracks perfectly: false = the target H.
   bool transitions_on_actual_pose = true;
+  // How far the target H may lead the actual TCP: a step beyond is refused, so a blocked
+  // or unreachable target does not wind up. Generous, because a target that keeps moving
+  // is what gets the IK out of a stall (the Jaco lags ~5 cm while it turns at 30 deg/s).
+  // While something pushes back on the hand or the held object harder than
+  // max_push_force_N (WorldState::contact_force_W), no step may go further into it: that
+  // is what bounds contact forces. Unit tests of a perfectly tracking
+  // robot: infinity.
+  double max_lead_m = 0.15;
+  double max_lead_rad = 1.0;
+  double max_push_force_N = 40.0;
   // The alignment on entering a state whose manifold the pose is not on yet.
   double align_speed_m_s = 0.1;
   double align_rate_rad_s = 0.5;
@@ -65,6 +77,7 @@ struct StepResult {
   int state = 0;
   bool entered = false;        // the state changed this tick
   bool user_silenced = false;  // an automatic motion runs: the command x was ignored
+  bool held_back = false;      // the step was refused: the hand lags (blocked by contact)
   GripperAction gripper = GripperAction::kNone;  // on entering a state
   bool goal_reached = false;
   std::vector<TransitionStatus> transitions;  // of the current state, after this tick
@@ -112,6 +125,9 @@ class SctEngine {
   // Pose of a named frame at TCP pose H (for the UI's 3-D cues).
   [[nodiscard]] std::optional<Eigen::Isometry3d> frame_pose(const std::string& name,
                                                             const Eigen::Isometry3d& H) const;
+  // Pose of state s's controlled frame at TCP pose H, as its constraints see it: the TCP
+  // itself while that frame does not ride with the hand (its object is not grasped).
+  [[nodiscard]] Eigen::Isometry3d controlled_pose(int s, const Eigen::Isometry3d& H) const;
 
   // Transitions from `from` to the goal (or `to`), by breadth-first search: (state,
   // transition index) pairs; empty if already there or unreachable.

@@ -291,6 +291,7 @@ struct Simulation::Impl {
   GripperCommand gripper_command = GripperCommand::kNone;
   std::vector<Eigen::Isometry3d> X_WL;
   Vector6d wrench = Vector6d::Zero();
+  Eigen::Vector3d contact_force_W = Eigen::Vector3d::Zero();
   std::vector<SimEvent> events, pending_events;
   bool stepping = false;
   Snapshot snapshot;
@@ -1059,6 +1060,7 @@ struct Simulation::Impl {
     const Eigen::Isometry3d& X_WF = X_WL[static_cast<std::size_t>(flange_link)];
     const Eigen::Vector3d p_WF = X_WF.translation();
     Eigen::Vector3d f_W = Eigen::Vector3d::Zero(), tau_W = Eigen::Vector3d::Zero();
+    contact_force_W.setZero();
     const double inv_dt = 1.0 / options.dt_s;
 
     const int n = dispatcher->getNumManifolds();
@@ -1095,6 +1097,19 @@ struct Simulation::Impl {
         }
       }
 
+      // The hand and what it holds are one body for the surroundings.
+      const bool a_held = a->getUserIndex() == kObjectBody && a->getUserIndex2() == grasped;
+      const bool b_held = b->getUserIndex() == kObjectBody && b->getUserIndex2() == grasped;
+      if ((a_hand || a_held) != (b_hand || b_held)) {
+        const double sign = (a_hand || a_held) ? 1.0 : -1.0;
+        for (int c = 0; c < contacts; ++c) {
+          const btManifoldPoint& pt = manifold->getContactPoint(c);
+          const btVector3 impulse_on_a = pt.m_normalWorldOnB * pt.m_appliedImpulse +
+                                         pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                                         pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+          contact_force_W += sign * inv_dt * to_eigen(impulse_on_a);
+        }
+      }
       if (a_hand == b_hand) continue;  // internal to the hand, or not touching it
       for (int c = 0; c < contacts; ++c) {
         const btManifoldPoint& pt = manifold->getContactPoint(c);
@@ -1453,6 +1468,7 @@ const Eigen::Isometry3d& Simulation::link_pose(int link) const {
   return impl_->X_WL.at(static_cast<std::size_t>(link));
 }
 const Vector6d& Simulation::flange_wrench() const { return impl_->wrench; }
+const Eigen::Vector3d& Simulation::contact_force_W() const { return impl_->contact_force_W; }
 
 const Scene& Simulation::scene() const { return impl_->scene; }
 int Simulation::object_count() const { return static_cast<int>(impl_->objects.size()); }

@@ -129,6 +129,10 @@ class Simulation {
   // [force N; torque Nm about the flange origin], expressed in the flange frame.
   // Contacts with the world, self-contacts with the arm, and a grasped object's load.
   [[nodiscard]] const Vector6d& flange_wrench() const;
+  // What the surroundings push on the hand and on the object it holds with, in W: the
+  // contacts only. Unlike flange_wrench() the grip itself (fingers squeezing the object,
+  // the attachment holding it) and the object's weight are not in it.
+  [[nodiscard]] const Eigen::Vector3d& contact_force_W() const;
 
   // --- scene -----------------------------------------------------------------------
   [[nodiscard]] const Scene& scene() const;

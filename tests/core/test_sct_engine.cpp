@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "core/sct/sct_engine.h"
@@ -60,6 +61,8 @@ struct Fixture {
 // taken to track perfectly, so transitions are read at the target pose.
 Fixture make(Template t, EngineOptions options = {}) {
   options.transitions_on_actual_pose = false;
+  options.max_lead_m = options.max_lead_rad = options.max_push_force_N =
+      std::numeric_limits<double>::infinity();
   Fixture f;
   auto e = SctEngine::create(std::move(t), {"mug", "bottle"}, options);
   if (!e.ok()) throw std::runtime_error(e.error().str());
@@ -389,6 +392,52 @@ TEST(SctEngine, AGraspedObjectFrameIsControlledAndTheTcpFollowsRigidly) {
       1e-9);
   EXPECT_NEAR((e->pose().translation() - Eigen::Vector3d(0.5, 0, 0.45)).norm(), 0.15, 1e-9);
   EXPECT_GT(std::abs(e->pose().translation().x() - 0.5), 0.03);
+}
+
+struct BlockedHand {
+  std::unique_ptr<SctEngine> engine;
+  WorldState world;
+};
+
+// A one-state template driven with the real controller's options, the hand stuck at
+// x = 0.4 m: it never moves, whatever the target does.
+BlockedHand blocked_hand() {
+  BlockedHand b;
+  b.engine = SctEngine::create(one_state(state("free", {translate(0, kX, 0.1)})), {"mug", "bottle"},
+                               EngineOptions{})
+                 .value();
+  b.world.X_WO = {at(0.6, 0.0, 0.0), at(0.5, 0.3, 0.0)};
+  b.world.X_WT = at(0.4, 0.0, 0.3);
+  b.engine->reset(b.world);
+  return b;
+}
+
+TEST(SctEngine, ABlockedHandIsNotPushedFurtherThanTheLeadLimit) {
+  BlockedHand b = blocked_hand();
+  bool held_back = false;
+  for (int i = 0; i < 3000; ++i) {  // 3 s at 0.1 m/s would be 30 cm
+    held_back = b.engine->step(Eigen::Vector3d(1, 0, 0), b.world).held_back;
+  }
+  EXPECT_TRUE(held_back);
+  EXPECT_NEAR(b.engine->pose().translation().x(), 0.4 + EngineOptions{}.max_lead_m, 1e-4);
+  // Backing off is never refused, and once the hand catches up the target moves again.
+  EXPECT_FALSE(b.engine->step(Eigen::Vector3d(-1, 0, 0), b.world).held_back);
+  b.world.X_WT = b.engine->pose();
+  const double x_before = b.engine->pose().translation().x();
+  EXPECT_FALSE(b.engine->step(Eigen::Vector3d(1, 0, 0), b.world).held_back);
+  EXPECT_GT(b.engine->pose().translation().x(), x_before);
+}
+
+TEST(SctEngine, AHandPushingHardOnSomethingIsNotPushedFurther) {
+  BlockedHand b = blocked_hand();
+  for (int i = 0; i < 50; ++i) (void)b.engine->step(Eigen::Vector3d(1, 0, 0), b.world);
+  const double x_contact = b.engine->pose().translation().x();  // 5 mm ahead, under 40 N
+  EXPECT_NEAR(x_contact, 0.405, 1e-9);
+  b.world.contact_force_W = Eigen::Vector3d(-45.0, 0, 0);  // the obstacle pushes back
+  EXPECT_TRUE(b.engine->step(Eigen::Vector3d(1, 0, 0), b.world).held_back);
+  EXPECT_EQ(b.engine->pose().translation().x(), x_contact);
+  EXPECT_FALSE(b.engine->step(Eigen::Vector3d(-1, 0, 0), b.world).held_back);
+  EXPECT_LT(b.engine->pose().translation().x(), x_contact);
 }
 
 TEST(SctEngine, AutoMotionSilencesTheUserUntilTheGoalPose) {

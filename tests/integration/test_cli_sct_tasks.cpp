@@ -111,25 +111,32 @@ TEST(CliSctTasks, JacoGraspsThenPoursWithTheSameTemplates) {
   expect_poured(j);
 }
 
+// The paper's drawer criterion (§V-B): opened, robot forces not exceeding a safety
+// threshold. 40 N is the engine's push limit (EngineOptions::max_push_force_N); the peak
+// is taken over 10 ms windows.
+constexpr double kDrawerSafetyForceN = 40.0;
+
 void expect_drawer_open(const nlohmann::json& j) {
   EXPECT_EQ(j["sct"]["goal_reached"], true) << j["sct"].dump();
   EXPECT_EQ(j["sct"]["states_visited"],
-            nlohmann::json::array({"approach", "close", "pull", "opened"}));
+            nlohmann::json::array({"approach", "reach", "close", "pull", "opened"}));
   const nlohmann::json* drawer = object(j, "drawer");
   ASSERT_NE(drawer, nullptr);
   // The scene puts it at x = 0.61; it opens towards the robot (-x).
   EXPECT_LE((*drawer)["pose"]["xyz"][0].get<double>(), 0.61 - 0.10);
-  EXPECT_EQ(j["grasped_object"], "");  // the hand let go at the end
+  EXPECT_EQ(j["grasped_object"], "drawer");  // still holding the handle
+  EXPECT_LT(j["max_hand_force_N"].get<double>(), kDrawerSafetyForceN);
+  EXPECT_LT(j["max_contact_force_N"].get<double>(), kDrawerSafetyForceN);
 }
 
-TEST(CliSctTasks, PandaOpensTheDrawerByTenCentimetres) {
-  const auto j = run_task("panda", "drawer-open", "drawer-open-panda.keys", 17000);
+TEST(CliSctTasks, PandaOpensTheDrawerByTenCentimetresWithoutExcessiveForce) {
+  const auto j = run_task("panda", "drawer-open", "drawer-open-panda.keys", 18000);
   ASSERT_FALSE(j.is_null());
   expect_drawer_open(j);
 }
 
 TEST(CliSctTasks, JacoOpensTheDrawerWithItsOwnHandOrientation) {
-  const auto j = run_task("jaco", "drawer-open", "drawer-open-jaco.keys", 16000);
+  const auto j = run_task("jaco", "drawer-open", "drawer-open-jaco.keys", 18000);
   ASSERT_FALSE(j.is_null());
   expect_drawer_open(j);
 }
