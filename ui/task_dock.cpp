@@ -1,25 +1,23 @@
 #include "ui/task_dock.h"
 
 #include <QComboBox>
-#include <QFont>
 #include <QFormLayout>
 #include <QHeaderView>
 #include <QLabel>
-#include <QListWidget>
 #include <QSignalBlocker>
+#include <QSplitter>
 #include <QTableWidget>
 #include <QTimer>
 #include <QVBoxLayout>
 
 #include "core/sct/sct_yaml.h"
+#include "ui/fsm_graph_view.h"
 
 namespace scs::ui {
 
 namespace {
 
 constexpr int kRefreshIntervalMs = 100;
-
-QString number(double v) { return QString::number(v, 'g', 4); }
 
 }  // namespace
 
@@ -40,20 +38,27 @@ TaskDock::TaskDock(QWidget* parent) : QWidget(parent) {
   status_->setWordWrap(true);
   layout->addWidget(status_);
 
-  layout->addWidget(new QLabel(tr("States")));
-  states_ = new QListWidget;
-  states_->setObjectName(QStringLiteral("task.states"));
-  states_->setSelectionMode(QAbstractItemView::SingleSelection);
-  layout->addWidget(states_, 1);
-
-  layout->addWidget(new QLabel(tr("Transitions of the current state")));
+  // The graph above the table; the user moves the split.
+  auto* split = new QSplitter(Qt::Vertical);
+  split->setObjectName(QStringLiteral("task.split"));
+  split->setChildrenCollapsible(false);
+  graph_ = new FsmGraphView;
+  split->addWidget(graph_);
+  auto* below = new QWidget;
+  auto* below_layout = new QVBoxLayout(below);
+  below_layout->setContentsMargins(0, 0, 0, 0);
+  below_layout->addWidget(new QLabel(tr("Transitions of the current state")));
   transitions_ = new QTableWidget(0, 4);
   transitions_->setObjectName(QStringLiteral("task.transitions"));
   transitions_->setHorizontalHeaderLabels({tr("To"), tr("Value"), tr("Threshold"), tr("Fires")});
   transitions_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   transitions_->verticalHeader()->setVisible(false);
   transitions_->horizontalHeader()->setStretchLastSection(true);
-  layout->addWidget(transitions_, 1);
+  below_layout->addWidget(transitions_);
+  split->addWidget(below);
+  split->setStretchFactor(0, 2);
+  split->setStretchFactor(1, 1);
+  layout->addWidget(split, 1);
 
   connect(combo_, &QComboBox::activated, this,
           [this](int index) { Q_EMIT template_chosen(index, combo_->itemData(index).toString()); });
@@ -66,7 +71,11 @@ TaskDock::TaskDock(QWidget* parent) : QWidget(parent) {
 
 void TaskDock::set_source(std::shared_ptr<const TemplateCommandSource> source) {
   source_ = std::move(source);
-  shown_states_.clear();
+  if (source_) {
+    graph_->set_template(source_->definition());
+  } else {
+    graph_->clear();
+  }
   refresh();
 }
 
@@ -79,14 +88,12 @@ int TaskDock::selected_index() const { return combo_->currentIndex(); }
 
 void TaskDock::refresh() {
   if (!source_) {
-    if (states_->count() > 0) states_->clear();
-    shown_states_.clear();
     transitions_->setRowCount(0);
     status_->setText(tr("Direct teleoperation: no template."));
     return;
   }
   const TaskStatus s = source_->status();
-  show_states(s);
+  graph_->set_status(s);
   show_transitions(s);
   if (!s.error.empty()) {
     status_->setText(
@@ -104,29 +111,6 @@ void TaskDock::refresh() {
   }
 }
 
-void TaskDock::show_states(const TaskStatus& s) {
-  if (s.states != shown_states_) {
-    states_->clear();
-    for (std::size_t i = 0; i < s.states.size(); ++i) {
-      QString text = QString::fromStdString(s.states[i]);
-      if (static_cast<int>(i) == s.goal) text += QStringLiteral("  ") + tr("(goal)");
-      auto* item = new QListWidgetItem(text, states_);
-      item->setData(Qt::UserRole, QString::fromStdString(s.states[i]));
-    }
-    shown_states_ = s.states;
-  }
-  for (int i = 0; i < states_->count(); ++i) {
-    QListWidgetItem* item = states_->item(i);
-    QFont font = item->font();
-    const bool current = i == s.current;
-    if (font.bold() != current) {
-      font.setBold(current);
-      item->setFont(font);
-    }
-    if (item->isSelected() != current) item->setSelected(current);
-  }
-}
-
 void TaskDock::show_transitions(const TaskStatus& s) {
   const int rows = static_cast<int>(s.transitions.size());
   if (transitions_->rowCount() != rows) transitions_->setRowCount(rows);
@@ -141,10 +125,8 @@ void TaskDock::show_transitions(const TaskStatus& s) {
   for (int r = 0; r < rows; ++r) {
     const sct::TransitionStatus& t = s.transitions[static_cast<std::size_t>(r)];
     set(r, 0, QString::fromStdString(t.to));
-    set(r, 1, number(t.value));
-    const QString op =
-        t.when == sct::Comparison::kBelow ? QStringLiteral("< ") : QStringLiteral("> ");
-    set(r, 2, op + number(t.threshold));
+    set(r, 1, transition_value_text(t));
+    set(r, 2, transition_threshold_text(t));
     set(r, 3, t.fires ? tr("yes") : tr("no"));
   }
 }

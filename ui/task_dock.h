@@ -1,23 +1,23 @@
 #pragma once
 // The "Task" dock: which Shared Control Template runs (or none: direct teleoperation),
-// its states with the current one and the goal, the current state's transitions with
-// their metrics, and what the robot does. Reads TemplateCommandSource::status() on a
-// ~10 Hz timer; the window installs the source the user picks (template_chosen).
+// its state machine as a graph with the current state and the goal (FsmGraphView), the
+// current state's transitions with their metrics, and what the robot does. Reads
+// TemplateCommandSource::status() on a ~10 Hz timer; the window installs the source the user picks
+// (template_chosen).
 #include <QString>
 #include <QWidget>
 #include <memory>
-#include <string>
-#include <vector>
 
 #include "core/control/template_command_source.h"
 
 class QComboBox;
 class QLabel;
-class QListWidget;
 class QTableWidget;
 class QTimer;
 
 namespace scs::ui {
+
+class FsmGraphView;
 
 class TaskDock : public QWidget {
   Q_OBJECT
@@ -33,7 +33,7 @@ class TaskDock : public QWidget {
   void refresh();
 
   [[nodiscard]] QComboBox* template_combo() const { return combo_; }
-  [[nodiscard]] QListWidget* state_list() const { return states_; }
+  [[nodiscard]] FsmGraphView* graph_view() const { return graph_; }
   [[nodiscard]] QTableWidget* transition_table() const { return transitions_; }
   [[nodiscard]] QLabel* status_label() const { return status_; }
   [[nodiscard]] int selected_index() const;
@@ -43,16 +43,14 @@ class TaskDock : public QWidget {
   void template_chosen(int index, const QString& name);
 
  private:
-  void show_states(const TaskStatus& s);
   void show_transitions(const TaskStatus& s);
 
   QComboBox* combo_ = nullptr;
-  QListWidget* states_ = nullptr;
+  FsmGraphView* graph_ = nullptr;
   QTableWidget* transitions_ = nullptr;
   QLabel* status_ = nullptr;
   QTimer* timer_ = nullptr;
   std::shared_ptr<const TemplateCommandSource> source_;
-  std::vector<std::string> shown_states_;  // rebuild the list only on change
 };
 
 }  // namespace scs::ui

@@ -1,15 +1,15 @@
-// The Task dock picks a Shared Control Template for the robot: its states, the current
-// state's transitions and what the robot does; None goes back to direct teleoperation.
+// The Task dock picks a Shared Control Template for the robot: its state machine as a
+// graph, the current state's transitions and what the robot does; None goes back to
+// direct teleoperation.
 // On a ManualClock, so every tick is one the test asked for.
 #include <QComboBox>
-#include <QFont>
 #include <QLabel>
-#include <QListWidget>
 #include <QTableWidget>
 #include <QTest>
 #include <string>
 
 #include "core/input/bindings.h"
+#include "ui/fsm_graph_view.h"
 #include "ui/input_dock.h"
 #include "ui/task_dock.h"
 #include "ui/viewport.h"
@@ -56,9 +56,13 @@ class TaskDockTest : public UiTest {
     combo->setCurrentIndex(index);
     Q_EMIT combo->activated(index);
   }
+  const ui::FsmLayout& graph() const { return dock().graph_view()->graph_layout(); }
+  // The highlighted state of the graph.
   QString current_state() const {
-    const QList<QListWidgetItem*> selected = dock().state_list()->selectedItems();
-    return selected.size() == 1 ? selected.front()->data(Qt::UserRole).toString() : QString();
+    const int s = graph().highlighted;
+    return s >= 0 && s < static_cast<int>(graph().nodes.size())
+               ? graph().nodes[static_cast<std::size_t>(s)].name
+               : QString();
   }
 
   ui::MainWindow* window_ = nullptr;
@@ -73,19 +77,16 @@ TEST_F(TaskDockTest, GraspShowsItsStatesAndHoldsStillWithoutInput) {
   run_wall_ms(*window_, 20);
   dock().refresh();
 
-  QListWidget* states = dock().state_list();
-  ASSERT_EQ(states->count(), 4);
+  ASSERT_EQ(graph().nodes.size(), 4u);
   EXPECT_EQ(current_state(), QStringLiteral("approach"));
-  bool goal_marked = false;
-  for (int i = 0; i < states->count(); ++i) {
-    const QListWidgetItem* item = states->item(i);
-    const bool current = item->data(Qt::UserRole).toString() == QStringLiteral("approach");
-    EXPECT_EQ(item->font().bold(), current) << item->text().toStdString();
-    if (item->data(Qt::UserRole).toString() == QStringLiteral("lifted")) {
-      goal_marked = item->text().contains(QStringLiteral("goal"));
-    }
+  EXPECT_TRUE(dock().graph_view()->isVisible());
+  EXPECT_LT(dock().graph_view()->mapTo(&dock(), QPoint(0, 0)).y(),
+            dock().transition_table()->mapTo(&dock(), QPoint(0, 0)).y())
+      << "the graph above the table";
+  for (const ui::FsmNode& node : graph().nodes) {
+    EXPECT_EQ(node.current, node.name == QStringLiteral("approach")) << node.name.toStdString();
+    EXPECT_EQ(node.goal, node.name == QStringLiteral("lifted")) << node.name.toStdString();
   }
-  EXPECT_TRUE(goal_marked);
 
   QTableWidget* table = dock().transition_table();
   ASSERT_EQ(table->rowCount(), 1);
@@ -95,6 +96,12 @@ TEST_F(TaskDockTest, GraspShowsItsStatesAndHoldsStillWithoutInput) {
   EXPECT_TRUE(numeric) << table->item(0, 1)->text().toStdString();
   EXPECT_GT(value, 0.012) << "far from the neck at home";
   EXPECT_EQ(table->item(0, 2)->text(), QStringLiteral("< 0.012"));
+  // The graph's arrow to close carries the same numbers as the table (one refresh).
+  const ui::FsmEdge* to_close = graph().edge(QStringLiteral("approach"), QStringLiteral("close"));
+  ASSERT_NE(to_close, nullptr);
+  EXPECT_TRUE(to_close->live);
+  EXPECT_EQ(to_close->label, QStringLiteral("distance %1 / %2 m")
+                                 .arg(table->item(0, 1)->text(), table->item(0, 2)->text()));
   EXPECT_TRUE(window_->template_source()->status().error.empty())
       << window_->template_source()->status().error;
 
@@ -111,7 +118,8 @@ TEST_F(TaskDockTest, GraspShowsItsStatesAndHoldsStillWithoutInput) {
   choose(QStringLiteral("None (direct teleoperation)"));
   EXPECT_EQ(window_->template_source(), nullptr);
   dock().refresh();
-  EXPECT_EQ(dock().state_list()->count(), 0);
+  EXPECT_FALSE(dock().graph_view()->has_template());
+  EXPECT_TRUE(graph().nodes.empty());
   EXPECT_EQ(dock().transition_table()->rowCount(), 0);
   run_wall_ms(*window_, 20);
   const Eigen::Vector3d p1 = tcp();
