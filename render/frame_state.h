@@ -6,6 +6,8 @@
 #include <optional>
 #include <vector>
 
+#include "core/common/overlay_shape.h"
+
 namespace scs::render {
 
 struct FrameState {
@@ -14,6 +16,8 @@ struct FrameState {
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  // actual TCP (camera follow)
   std::optional<Eigen::Isometry3d> X_WT_target;            // commanded TCP (ghost)
   std::vector<Eigen::Vector3d> contact_points_W;
+  // Translucent cues in W: the running template's manifold (VisualAids::manifold_cues).
+  std::vector<OverlayShape> overlay;
   double sim_time_s = 0.0;
 };
 
@@ -24,6 +28,7 @@ struct VisualAids {
   bool collision_geometry = false;
   bool contact_points = false;
   bool workspace_bounds = false;
+  bool manifold_cues = true;  // FrameState::overlay
 };
 
 }  // namespace scs::render

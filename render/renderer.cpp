@@ -186,6 +186,46 @@ Eigen::Matrix4f primitive_transform(const Geometry& g) {
   return Eigen::Matrix4f::Identity();
 }
 
+// The unit cone of OverlayShape::kCone: apex at the origin, rim of radius 1 at z = 1,
+// smooth sides (the normal of a ring vertex points away from the axis and the rim), an
+// apex vertex per segment so each facet gets its own normal there. `cap`: a disc closes
+// the rim (arrow heads).
+SubMesh make_unit_cone(int segments, bool cap) {
+  SubMesh m;
+  const float two_pi = 2.0f * std::numbers::pi_v<float>;
+  const float k = std::sqrt(0.5f);
+  auto vertex = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
+    m.vertices.push_back(MeshVertex{{p.x(), p.y(), p.z()}, {n.x(), n.y(), n.z()}});
+  };
+  for (int i = 0; i < segments; ++i) {
+    const float t0 = two_pi * static_cast<float>(i) / static_cast<float>(segments);
+    const float t1 = two_pi * static_cast<float>(i + 1) / static_cast<float>(segments);
+    const float tm = 0.5f * (t0 + t1);
+    const auto base = static_cast<std::uint32_t>(m.vertices.size());
+    vertex(Eigen::Vector3f::Zero(), k * Eigen::Vector3f(std::cos(tm), std::sin(tm), -1.0f));
+    vertex(Eigen::Vector3f(std::cos(t0), std::sin(t0), 1.0f),
+           k * Eigen::Vector3f(std::cos(t0), std::sin(t0), -1.0f));
+    vertex(Eigen::Vector3f(std::cos(t1), std::sin(t1), 1.0f),
+           k * Eigen::Vector3f(std::cos(t1), std::sin(t1), -1.0f));
+    // Counter-clockwise seen from outside (from below the rim, away from the axis).
+    for (std::uint32_t v : {0u, 2u, 1u}) m.indices.push_back(base + v);
+  }
+  if (cap) {
+    const Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
+    const auto centre = static_cast<std::uint32_t>(m.vertices.size());
+    vertex(Eigen::Vector3f(0.0f, 0.0f, 1.0f), n);
+    for (int i = 0; i <= segments; ++i) {
+      const float t = two_pi * static_cast<float>(i) / static_cast<float>(segments);
+      vertex(Eigen::Vector3f(std::cos(t), std::sin(t), 1.0f), n);
+    }
+    for (int i = 0; i < segments; ++i) {
+      const auto a = centre + 1 + static_cast<std::uint32_t>(i);
+      for (std::uint32_t v : {centre, a, a + 1}) m.indices.push_back(v);
+    }
+  }
+  return m;
+}
+
 Eigen::Matrix3f normal_matrix(const Eigen::Matrix4f& M) {
   const Eigen::Matrix3f A = M.block<3, 3>(0, 0);
   const float det = A.determinant();
@@ -440,7 +480,10 @@ struct Renderer::Impl {
           sphere_cpu = make_unit_sphere(), quad_cpu = make_unit_quad();
   // Shadow-caster versions of the round primitives: a silhouette needs few facets.
   SubMesh cylinder_coarse_cpu = make_unit_cylinder(12), sphere_coarse_cpu = make_unit_sphere(10, 6);
-  std::unique_ptr<GpuMesh> box, cylinder, sphere, quad, cylinder_coarse, sphere_coarse;
+  // Overlay cues (OverlayShape::kCone) and arrow heads.
+  SubMesh cone_cpu = make_unit_cone(32, false), cone_capped_cpu = make_unit_cone(24, true);
+  std::unique_ptr<GpuMesh> box, cylinder, sphere, quad, cylinder_coarse, sphere_coarse, cone,
+      cone_capped;
   // Per frame: the robot and the movable objects; rebuilt when static poses change:
   // the static objects. Casters: positions of everything that casts a shadow.
   std::unique_ptr<Batch> dynamic_batch, static_batch;
@@ -512,6 +555,8 @@ struct Renderer::Impl {
     quad.reset();
     cylinder_coarse.reset();
     sphere_coarse.reset();
+    cone.reset();
+    cone_capped.reset();
     dynamic_batch.reset();
     static_batch.reset();
     static_batch_valid = false;
@@ -823,6 +868,8 @@ bool Renderer::initialize(std::string* error) {
   d.quad = d.upload(d.quad_cpu);
   d.cylinder_coarse = d.upload(d.cylinder_coarse_cpu);
   d.sphere_coarse = d.upload(d.sphere_coarse_cpu);
+  d.cone = d.upload(d.cone_cpu);
+  d.cone_capped = d.upload(d.cone_capped_cpu);
   d.dynamic_batch = std::make_unique<Batch>();
   d.static_batch = std::make_unique<Batch>();
   d.gl->glGenVertexArrays(1, &d.caster_vao);
@@ -1349,6 +1396,48 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
         d.sphere.get(),
         scaled(Eigen::Isometry3d(Eigen::Translation3d(p_WS)), Eigen::Vector3d::Constant(d.reach_m)),
         kWorkspaceRgba);
+  }
+  if (aids.manifold_cues) {
+    // Sorted by their middle (p_SM, in metres in S), not S's origin: a cone's is its apex.
+    auto blend_shape = [&](GpuMesh* mesh, const Eigen::Isometry3d& X_WS,
+                           const Eigen::Vector3d& size, const Eigen::Vector3d& p_SM,
+                           const Eigen::Vector4f& rgba) {
+      blend_later(mesh, scaled(X_WS, size), rgba);
+      blended.back().depth = -(view * (X_WS * p_SM).cast<float>().homogeneous()).z();
+    };
+    const Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    for (const OverlayShape& s : frame.overlay) {
+      switch (s.kind) {
+        case OverlayShape::Kind::kCone:
+          blend_shape(d.cone.get(), s.X_WS, s.size, Eigen::Vector3d(0, 0, 0.5 * s.size.z()),
+                      s.rgba);
+          break;
+        case OverlayShape::Kind::kPatch:  // the unit quad is [-1, 1]^2
+          blend_shape(d.quad.get(), s.X_WS,
+                      Eigen::Vector3d(0.5 * s.size.x(), 0.5 * s.size.y(), 1.0), origin, s.rgba);
+          break;
+        case OverlayShape::Kind::kSphere:
+          blend_shape(d.sphere.get(), s.X_WS, s.size, origin, s.rgba);
+          break;
+        case OverlayShape::Kind::kBox:
+          blend_shape(d.box.get(), s.X_WS, s.size, origin, s.rgba);
+          break;
+        case OverlayShape::Kind::kCylinder:
+          blend_shape(d.cylinder.get(), s.X_WS, s.size, origin, s.rgba);
+          break;
+        case OverlayShape::Kind::kArrow: {
+          const double length = s.size.z(), r = s.size.x();
+          const double head = std::min(length / 3.0, 6.0 * r), shaft = length - head;
+          blend_shape(d.cylinder.get(), s.X_WS * Eigen::Translation3d(0, 0, 0.5 * shaft),
+                      Eigen::Vector3d(r, r, shaft), origin, s.rgba);
+          // The cone turned over: apex at the tip, rim (capped) where the shaft ends.
+          blend_shape(d.cone_capped.get(), s.X_WS * Eigen::Translation3d(0, 0, length),
+                      Eigen::Vector3d(2.0 * r, 2.0 * r, -head), Eigen::Vector3d(0, 0, -0.5 * head),
+                      s.rgba);
+          break;
+        }
+      }
+    }
   }
 
   gl.glEnable(GL_BLEND);

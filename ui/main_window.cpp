@@ -365,6 +365,7 @@ void MainWindow::create_view_menu_items(QMenu* view_menu) {
       {"collision_geometry", tr("&Collision Geometry"), &render::VisualAids::collision_geometry},
       {"contact_points", tr("Contact &Points"), &render::VisualAids::contact_points},
       {"workspace_bounds", tr("&Workspace Bounds"), &render::VisualAids::workspace_bounds},
+      {"manifold_cues", tr("&Manifold Cues"), &render::VisualAids::manifold_cues},
   };
   for (const Aid& aid : aids) {
     QAction* a = aids_menu->addAction(aid.text);
@@ -568,6 +569,9 @@ void MainWindow::choose_template(int index, const QString& name) {
   }
   task_dock_->set_source(template_source_);
   if (runner_) runner_->set_command_source(command_source());
+  // The next frame carries the new template's cues (none yet), even while paused.
+  shown_snapshot_.reset();
+  frame_dirty_ = true;
 }
 
 void MainWindow::install_runner(std::unique_ptr<RealtimeRunner> runner) {
@@ -744,6 +748,7 @@ void MainWindow::display_tick() {
     std::shared_ptr<const SimSnapshot> snapshot = runner_->snapshot();
     if (snapshot != shown_snapshot_) {
       frame_ = frame_from_snapshot(*snapshot);
+      if (template_source_) add_task_overlay(template_source_->status(), &*frame_);
       shown_snapshot_ = std::move(snapshot);
       changed = true;
     }

@@ -24,4 +24,8 @@ render::FrameState frame_from_scene(const Scene& scene) {
   return f;
 }
 
+void add_task_overlay(const TaskStatus& task, render::FrameState* frame) {
+  frame->overlay.insert(frame->overlay.end(), task.cues.begin(), task.cues.end());
+}
+
 }  // namespace scs::ui

@@ -2,6 +2,7 @@
 // Core snapshots -> render::FrameState: the one place the sim's types meet the
 // renderer's, so neither layer knows the other.
 #include "core/control/realtime_runner.h"
+#include "core/control/template_command_source.h"
 #include "core/sim/scene.h"
 #include "render/frame_state.h"
 
@@ -10,5 +11,7 @@ namespace scs::ui {
 [[nodiscard]] render::FrameState frame_from_snapshot(const SimSnapshot& snapshot);
 // A scene without a robot (none loaded yet): objects at the poses of the scene file.
 [[nodiscard]] render::FrameState frame_from_scene(const Scene& scene);
+// The running template's manifold cues as the frame's overlay (none while it does not run).
+void add_task_overlay(const TaskStatus& task, render::FrameState* frame);
 
 }  // namespace scs::ui

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "core/sct/manifold_cues.h"
+
 namespace scs {
 
 TemplateCommandSource::TemplateCommandSource(sct::Template t,
@@ -39,17 +41,23 @@ Command TemplateCommandSource::next_command(std::int64_t tick, double t_s,
     status_.goal_reached = false;
     status_.user_silenced = false;
     status_.transitions.clear();
+    status_.cues.clear();
     ++status_.ticks;
     return Command{};  // the robot holds still
   }
   Command cmd = controller_->next_command(tick, t_s, loop);
   const sct::StepResult& r = controller_->last();
+  // A few shapes from a few frame look-ups: under a microsecond, so every tick (outside
+  // the lock: status() readers never wait for it).
+  std::vector<OverlayShape> cues =
+      sct::manifold_cues(controller_->engine(), r.state, r.X_WT_target);
   const std::lock_guard<std::mutex> lock(mutex_);
   status_.error.clear();
   status_.current = r.state;
   status_.goal_reached = r.goal_reached;
   status_.user_silenced = r.user_silenced;
   status_.transitions = r.transitions;
+  status_.cues = std::move(cues);
   ++status_.ticks;
   return cmd;
 }

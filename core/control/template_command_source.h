@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/overlay_shape.h"
 #include "core/control/command_source.h"
 #include "core/control/sct_controller.h"
 #include "core/input/input_pipeline.h"
@@ -25,8 +26,11 @@ struct TaskStatus {
   bool goal_reached = false;
   bool user_silenced = false;  // an automatic motion runs (alignment): input is ignored
   std::vector<sct::TransitionStatus> transitions;  // of the current state
-  std::string error;                               // the controller could not be created
-  std::int64_t ticks = 0;                          // ticks run with this template
+  // The current state's active constraints at H_t, in W (sct/manifold_cues.h): what the
+  // viewport draws as the manifold. Empty while not running.
+  std::vector<OverlayShape> cues;
+  std::string error;       // the controller could not be created
+  std::int64_t ticks = 0;  // ticks run with this template
 };
 
 class TemplateCommandSource final : public CommandSource {
