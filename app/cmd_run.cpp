@@ -34,8 +34,8 @@ constexpr const char* kUsage =
     "  --steps N          physics steps of 1 ms (default 1000; with --input: the recording's)\n"
     "  --seed K           seed for everything random in the run (default 1)\n"
     "  --keys SCRIPT      keyboard input from a script: lines '<time_s> press|release <key>'\n"
-    "  --input FILE       replay a recorded input stream (robot, scene, seed and bindings\n"
-    "                     default to the recording's): the same run, bit for bit\n"
+    "  --input FILE       replay a recorded input stream (robot, scene, seed, bindings and\n"
+    "                     templates default to the recording's): the same run, bit for bit\n"
     "  --bindings X       bindings by shipped name (gamepad, keyboard, one-handed, switch)\n"
     "                     or file; repeatable (default: keyboard for --keys)\n"
     "  --record FILE      save the run's input stream for --input\n"
@@ -152,24 +152,8 @@ int cmd_run(const std::vector<std::string>& argv) {
   }
   if (recording) pipeline->add_source(std::make_shared<InputPlayback>(recording));
   pipeline->set_bindings(bindings);
-  std::shared_ptr<InputRecorder> recorder;
-  if (const auto path = args.value("--record")) {
-    RecordingHeader header;
-    header.dt_s = loop.sim().dt_s();
-    header.robot = robot_arg;
-    header.scene = scene_arg;
-    header.seed = seed;
-    for (const Bindings& b : bindings) header.bindings_yaml.push_back(bindings_to_yaml(b));
-    Expected<std::unique_ptr<InputRecorder>> opened = InputRecorder::open(*path, header);
-    if (!opened) {
-      std::cerr << "error: " << opened.error().str() << "\n";
-      return kExitBadInput;
-    }
-    recorder = std::move(opened.value());
-    pipeline->set_recorder(recorder);
-  }
-  InputTeleop teleop(pipeline);
-  // Templates, loaded (and checked against the scene) before the run starts.
+  // Templates, loaded (and checked against the scene) before the run starts; a replay
+  // without --template runs the ones the recording saved.
   std::vector<sct::Template> templates;
   if (const auto names = args.value("--template")) {
     std::string rest = *names;
@@ -184,7 +168,37 @@ int cmd_run(const std::vector<std::string>& argv) {
       }
       templates.push_back(std::move(t.value()));
     }
+  } else if (recording) {
+    for (std::size_t i = 0; i < recording->header.templates_yaml.size(); ++i) {
+      Expected<sct::Template> t = sct::load_template_string(
+          recording->header.templates_yaml[i],
+          *args.value("--input") + " (recorded template " + std::to_string(i + 1) + ")");
+      if (!t) {
+        std::cerr << "error: " << t.error().str() << "\n";
+        return kExitBadInput;
+      }
+      templates.push_back(std::move(t.value()));
+    }
   }
+  std::shared_ptr<InputRecorder> recorder;
+  if (const auto path = args.value("--record")) {
+    RecordingHeader header;
+    header.dt_s = loop.sim().dt_s();
+    header.robot = robot_arg;
+    header.scene = scene_arg;
+    header.seed = seed;
+    for (const Bindings& b : bindings) header.bindings_yaml.push_back(bindings_to_yaml(b));
+    for (const sct::Template& t : templates)
+      header.templates_yaml.push_back(sct::template_to_yaml(t));
+    Expected<std::unique_ptr<InputRecorder>> opened = InputRecorder::open(*path, header);
+    if (!opened) {
+      std::cerr << "error: " << opened.error().str() << "\n";
+      return kExitBadInput;
+    }
+    recorder = std::move(opened.value());
+    pipeline->set_recorder(recorder);
+  }
+  InputTeleop teleop(pipeline);
   std::unique_ptr<SctController> sct;
   std::size_t next_template = 0;
   auto start_template = [&]() -> bool {

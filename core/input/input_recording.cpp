@@ -121,7 +121,9 @@ Expected<std::unique_ptr<InputRecorder>> InputRecorder::open(const std::string& 
                {"scene", header.scene},
                {"seed", header.seed},
                {"bindings", header.bindings_yaml}};
-  r->out_ << h.dump() << "\n";
+  json with_templates = h;
+  if (!header.templates_yaml.empty()) with_templates["templates"] = header.templates_yaml;
+  r->out_ << with_templates.dump() << "\n";
   r->out_.flush();
   if (!r->out_) return Diagnostic{path, 0, 0, "cannot write input recording", ""};
   return r;
@@ -197,6 +199,13 @@ Expected<InputRecording> load_input_recording(const std::string& path) {
           if (!b.is_array()) throw BadField{"expected a list of YAML texts", "bindings"};
           for (std::size_t i = 0; i < b.size(); ++i) {
             rec.header.bindings_yaml.push_back(text(b[i], "bindings[" + std::to_string(i) + "]"));
+          }
+        }
+        if (j.contains("templates")) {
+          const json& t = j.at("templates");
+          if (!t.is_array()) throw BadField{"expected a list of YAML texts", "templates"};
+          for (std::size_t i = 0; i < t.size(); ++i) {
+            rec.header.templates_yaml.push_back(text(t[i], "templates[" + std::to_string(i) + "]"));
           }
         }
         continue;

@@ -28,7 +28,8 @@ struct RecordingHeader {
   std::string robot;
   std::string scene;
   std::int64_t seed = 1;
-  std::vector<std::string> bindings_yaml;  // the bindings the run used, as YAML text
+  std::vector<std::string> bindings_yaml;   // the bindings the run used, as YAML text
+  std::vector<std::string> templates_yaml;  // the SCTs it ran, in order, as YAML text
 };
 
 class InputRecorder {

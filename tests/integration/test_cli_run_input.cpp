@@ -49,6 +49,34 @@ TEST(CliRunInput, AKeyScriptDrivesTheRobotAndItsRecordingReplaysBitForBit) {
   EXPECT_EQ(replay["input"]["motion_ticks"], original["input"]["motion_ticks"]);
 }
 
+TEST(CliRunInput, ATemplateRunRecordsItsTemplateAndReplaysWithoutIt) {
+  const std::string dir = test::make_temp_dir("cli-input-sct");
+  const std::string keys =
+      std::string(SCS_SOURCE_DIR) + "/tests/integration/scripts/grasp-panda.keys";
+  const auto original = run_json({"--robot", "panda", "--template", "grasp", "--keys", keys,
+                                  "--steps", "11000", "--record", dir + "/grasp.jsonl"});
+  ASSERT_FALSE(original.is_null());
+  ASSERT_EQ(original["sct"]["goal_reached"], true);
+
+  const auto replay = run_json({"--input", dir + "/grasp.jsonl"});
+  ASSERT_FALSE(replay.is_null());
+  EXPECT_EQ(replay["sct"]["template"], "grasp");
+  EXPECT_EQ(replay["sct"]["states_visited"], original["sct"]["states_visited"]);
+  EXPECT_EQ(replay["end_effector"].dump(), original["end_effector"].dump());
+  EXPECT_EQ(replay["grasped_object"], "bottle");
+
+  // A recorded template that no longer loads is bad input naming the recording.
+  std::string text = test::read_file(dir + "/grasp.jsonl");
+  const std::size_t at = text.find("initial: approach");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 17, "initial: nowhere_");
+  test::write_file(dir + "/broken.jsonl", text);
+  const auto r = test::run_scstudio({"run", "--input", dir + "/broken.jsonl", "--json"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr(dir + "/broken.jsonl (recorded template 1)"));
+  EXPECT_THAT(r.err, HasSubstr("nowhere_"));
+}
+
 TEST(CliRunInput, BadInputFilesAreExitCode2WithFileAndLine) {
   const std::string dir = test::make_temp_dir("cli-input-bad");
   test::write_file(dir + "/bad.keys", "0.1 press W\n0.2 squeeze W\n");

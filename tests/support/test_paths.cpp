@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace scs::test {
@@ -29,6 +30,14 @@ void write_file(const std::string& path, const std::string& contents) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error("cannot write " + path);
   out << contents;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream text;  // (istreambuf_iterator trips GCC 12's -Wnull-dereference)
+  text << in.rdbuf();
+  return text.str();
 }
 
 }  // namespace scs::test

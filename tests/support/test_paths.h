@@ -11,5 +11,6 @@ namespace scs::test {
 // A fresh empty directory under the system temp dir, unique per call.
 [[nodiscard]] std::string make_temp_dir(const std::string& prefix);
 void write_file(const std::string& path, const std::string& contents);
+[[nodiscard]] std::string read_file(const std::string& path);  // throws if unreadable
 
 }  // namespace scs::test
