@@ -21,7 +21,8 @@ sct::WorldState world_state(const ControlLoop& loop) {
 }
 
 Expected<std::unique_ptr<SctController>> SctController::create(
-    sct::Template t, const ControlLoop& loop, std::shared_ptr<InputPipeline> pipeline) {
+    sct::Template t, const ControlLoop& loop, std::shared_ptr<InputPipeline> pipeline,
+    SctControllerOptions controller_options) {
   std::vector<std::string> objects;
   for (const SceneObject& o : loop.sim().scene().objects) objects.push_back(o.name);
   sct::EngineOptions options;
@@ -30,17 +31,33 @@ Expected<std::unique_ptr<SctController>> SctController::create(
   Expected<std::unique_ptr<sct::SctEngine>> engine =
       sct::SctEngine::create(std::move(t), objects, options);
   if (!engine) return engine.error();
-  std::unique_ptr<SctController> c(new SctController());
+  std::unique_ptr<SctController> c(new SctController(controller_options));
   c->engine_ = std::move(engine.value());
   c->pipeline_ = std::move(pipeline);
   c->engine_->reset(world_state(loop));
+  c->automaton_.start(*c->engine_);  // the ghost plans from the initial state
   return c;
 }
 
 Command SctController::next_command(std::int64_t tick, double t_s, const ControlLoop& loop) {
   last_input_ = pipeline_ ? pipeline_->step(tick, t_s) : InputCommand{};
-  const Eigen::Vector3d x = x_override_ ? *x_override_ : last_input_.x;
+  // The autonomy button counts on the tick it goes down: switched on, the automaton's
+  // command drives this very tick; switched off, the user's does.
+  if (last_input_.is_pressed(Action::kAutonomyToggle)) set_autonomy(!autonomy_on_);
+  Eigen::Vector3d x = last_input_.x;
+  if (autonomy_on_) {
+    // Alg. 1 on the engine's H_{t-1}; the user's x is silenced (sct §IV).
+    ghost_x_ = automaton_.step(*engine_).x;
+    x = ghost_x_;
+  } else if (ghost_every_ticks_ > 0 && tick % ghost_every_ticks_ == 0) {
+    // The ghost (Fig. 5, grey): what the automaton would issue. Never fed to the engine.
+    ghost_x_ = automaton_.step(*engine_).x;
+  }
+  if (x_override_) x = *x_override_;
+  last_x_ = x;
   last_ = engine_->step(x, world_state(loop));
+  // Task complete: control goes back to the user (§IV-B).
+  if (autonomy_on_ && last_.goal_reached) autonomy_on_ = false;
   Command cmd;
   cmd.X_WT = last_.X_WT_target;
   if (last_.gripper == sct::GripperAction::kClose) cmd.gripper = GripperCommand::kClose;
@@ -49,6 +66,13 @@ Command SctController::next_command(std::int64_t tick, double t_s, const Control
   if (last_input_.is_held(Action::kGripperClose)) cmd.gripper = GripperCommand::kClose;
   if (last_input_.is_held(Action::kGripperOpen)) cmd.gripper = GripperCommand::kOpen;
   return cmd;
+}
+
+void SctController::set_autonomy(bool on) {
+  // Switched on: the plan is queried now and followed without replanning (§IV-B), (mu,
+  // kappa) start afresh (Alg. 1 line 1).
+  if (on && !autonomy_on_) automaton_.start(*engine_);
+  autonomy_on_ = on;
 }
 
 void SctController::idle(double t_s) {

@@ -3,6 +3,14 @@
 // loop): the input command x drives the SCT engine, whose H_t is the TCP target of the
 // tick; the IK and the simulation follow. The gripper obeys the user's buttons and the
 // states' on-enter actions. With no command the target stays put: the robot holds still.
+//
+// Integrated autonomy (sct-integrated-autonomy §IV, Algorithm 1): the autonomy button
+// (Action::kAutonomyToggle) switches the SCIA automaton on and off at any time. When on,
+// the user's x is silenced and the automaton's gamma x* goes through the same engine step
+// (same IMs, ACs, transitions), from the very tick of the press; the press that switches
+// it off gives the user's x back on its own tick; reaching the goal state hands control
+// back. While the user drives, the automaton runs in the background and its would-be
+// command is ghost_x() (Fig. 5's grey arrow); it never feeds the engine then.
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,6 +18,7 @@
 #include "core/common/diagnostic.h"
 #include "core/control/command_source.h"
 #include "core/input/input_pipeline.h"
+#include "core/sct/scia_automaton.h"
 #include "core/sct/sct_engine.h"
 #include "core/sct/sct_template.h"
 
@@ -19,11 +28,21 @@ namespace scs {
 // the grasped object.
 [[nodiscard]] sct::WorldState world_state(const ControlLoop& loop);
 
+struct SctControllerOptions {
+  sct::SciaOptions automaton;
+  // The background (ghost) automaton runs on every this many ticks while the user drives
+  // (0: never; ghost_x() stays zero). One run costs n phi_s + loss evaluations (median
+  // ~80 us at n = 100 on a pour-like state, tests/bench/bench_scia.cpp): 8 % of a 1 kHz
+  // tick, so every tick by default.
+  int ghost_every_ticks = 1;
+};
+
 class SctController final : public CommandSource {
  public:
   // The engine is built for the loop's scene objects and robot id.
   [[nodiscard]] static Expected<std::unique_ptr<SctController>> create(
-      sct::Template t, const ControlLoop& loop, std::shared_ptr<InputPipeline> pipeline);
+      sct::Template t, const ControlLoop& loop, std::shared_ptr<InputPipeline> pipeline,
+      SctControllerOptions options = {});
 
   [[nodiscard]] Command next_command(std::int64_t tick, double t_s,
                                      const ControlLoop& loop) override;
@@ -33,18 +52,38 @@ class SctController final : public CommandSource {
   // user's buttons still count.
   void set_x_override(std::optional<Eigen::Vector3d> x) { x_override_ = x; }
 
+  // Integrated autonomy. Switching on stores the plan from the current state to the goal
+  // and resets (mu, kappa) (Alg. 1 step zero); the automaton's command drives from the
+  // next next_command() on. Off: the user's x drives again.
+  void set_autonomy(bool on);
+  [[nodiscard]] bool autonomy_on() const { return autonomy_on_; }
+  // The automaton's command of the last tick it ran: the would-be command while the user
+  // drives (the ghost), the issued one while it is on. Zero before it first runs.
+  [[nodiscard]] const Eigen::Vector3d& ghost_x() const { return ghost_x_; }
+  // The command that went into the engine on the last tick (user's, automaton's, override).
+  [[nodiscard]] const Eigen::Vector3d& last_x() const { return last_x_; }
+  // kappa, mu, best loss, targeted transition, status of the automaton's last tick.
+  [[nodiscard]] const sct::SciaStep& automaton_step() const { return automaton_.last(); }
+  [[nodiscard]] const sct::SciaAutomaton& automaton() const { return automaton_; }
+
   [[nodiscard]] const sct::SctEngine& engine() const { return *engine_; }
   [[nodiscard]] sct::SctEngine& engine() { return *engine_; }
   [[nodiscard]] const sct::StepResult& last() const { return last_; }
   [[nodiscard]] const InputCommand& last_input() const { return last_input_; }
 
  private:
-  SctController() = default;
+  explicit SctController(const SctControllerOptions& options)
+      : automaton_(options.automaton), ghost_every_ticks_(options.ghost_every_ticks) {}
   std::unique_ptr<sct::SctEngine> engine_;
   std::shared_ptr<InputPipeline> pipeline_;
   std::optional<Eigen::Vector3d> x_override_;
   sct::StepResult last_;
   InputCommand last_input_;
+  sct::SciaAutomaton automaton_;
+  int ghost_every_ticks_ = 1;
+  bool autonomy_on_ = false;
+  Eigen::Vector3d ghost_x_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_x_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace scs

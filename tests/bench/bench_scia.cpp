@@ -1,0 +1,119 @@
+// One SCIA automaton step (sct-integrated-autonomy Algorithm 1 lines 3-13) with n = 100
+// samples on a pour-like state: it runs inside the 1 kHz control tick, so its p99 must
+// stay under 0.5 ms (issue 6; the paper's comparable step took ~30 ms). The median and the
+// p99 of the per-step times are reported as counters (median_us, p99_us).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "core/sct/scia_automaton.h"
+#include "core/sct/sct_engine.h"
+
+namespace scs::sct {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
+// tests/bench/bench_sct.cpp's pour-like state (the bottle's tip controlled, x1 x2 rotate it
+// about its tip, x3 lifts it; max tilt, a cone above the mug, a workspace box), leaving to
+// a goal state once the bottle is tilted past 100 deg.
+Template pour_like() {
+  Template t;
+  t.name = "bench";
+  t.objects = {"mug", "bottle"};
+  t.frames = {{"tip", "bottle", at(0, 0, 0.24), 0}, {"rim", "mug", at(0, 0, 0.1), 0}};
+  State s;
+  s.name = "rotate tip";
+  s.mapping.controlled = "tip";
+  AxisMapping a;
+  a.input = 0;
+  a.kind = MotionKind::kRotate;
+  a.axis = Eigen::Vector3d::UnitX();
+  a.gain = 0.5;
+  s.mapping.axes.push_back(a);
+  a.input = 1;
+  a.axis = Eigen::Vector3d::UnitY();
+  s.mapping.axes.push_back(a);
+  a.input = 2;
+  a.kind = MotionKind::kTranslate;
+  a.axis = Eigen::Vector3d::UnitZ();
+  a.gain = 0.05;
+  s.mapping.axes.push_back(a);
+  s.constraints.push_back(
+      {"max tilt", MaxTilt{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(), 120 * kPi / 180}});
+  s.constraints.push_back({"above mug", Cone{"rim", Eigen::Vector3d::UnitZ(), 40 * kPi / 180}});
+  s.constraints.push_back(
+      {"workspace", Box{"world", Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(1, 0.5, 1)}});
+  Transition tr;
+  tr.to = "poured";
+  tr.metric.kind = MetricKind::kAngle;
+  tr.metric.a = "bottle";
+  tr.metric.b = "world";
+  tr.when = Comparison::kAbove;
+  tr.threshold = 100 * kPi / 180;
+  s.transitions = {tr};
+  State done;
+  done.name = "poured";
+  t.states = {s, done};
+  t.initial = s.name;
+  t.goal = done.name;
+  return t;
+}
+
+void BM_SciaStepPourLikeN100(benchmark::State& state) {
+  EngineOptions options;
+  options.transitions_on_actual_pose = false;
+  auto engine = SctEngine::create(pour_like(), {"mug", "bottle"}, options).value();
+  WorldState w;
+  w.X_WO = {at(0.6, 0, 0), at(0.6, 0, 0.2)};
+  w.X_WT = at(0.6, 0, 0.3);
+  w.grasped_object = "bottle";
+  engine->reset(w);
+  (void)engine->step(Eigen::Vector3d::Zero(), w);  // the grasp offset
+  SciaOptions o;
+  o.n_samples = 100;
+  SciaAutomaton automaton(o);
+  automaton.start(*engine);
+  // The engine advances with the automaton's commands, so kappa and mu evolve as in a run;
+  // restarted before the goal, so every timed step is a full Algorithm 1 tick.
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const SciaStep s = automaton.step(*engine);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(s.x);
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    state.PauseTiming();
+    w.X_WT = engine->pose();
+    const StepResult r = engine->step(s.x, w);
+    if (r.goal_reached || s.status != SciaStatus::kActive) {
+      engine->reset(w);
+      (void)engine->step(Eigen::Vector3d::Zero(), w);
+      automaton.start(*engine);
+    }
+    state.ResumeTiming();
+  }
+  if (!us.empty()) {
+    std::sort(us.begin(), us.end());
+    const auto q = [&](double p) {
+      return us[std::min(us.size() - 1,
+                         static_cast<std::size_t>(p * static_cast<double>(us.size())))];
+    };
+    state.counters["median_us"] = q(0.5);
+    state.counters["p99_us"] = q(0.99);
+    state.counters["max_us"] = us.back();
+  }
+}
+BENCHMARK(BM_SciaStepPourLikeN100)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace scs::sct
