@@ -44,12 +44,6 @@ constexpr const char* kUsage =
     "                     a comma-separated list runs them in turn (grasp,pour), each\n"
     "                     starting when the one before reaches its goal\n";
 
-Expected<Scene> resolve_scene(const std::string& name_or_path) {
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(name_or_path, ec)) return load_scene_file(name_or_path);
-  return load_scene_by_name(name_or_path);
-}
-
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {

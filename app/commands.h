@@ -15,5 +15,6 @@ int cmd_run(const std::vector<std::string>& args);
 int cmd_screenshot(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);
+int cmd_trials(const std::vector<std::string>& args);
 
 }  // namespace scs::app

@@ -20,7 +20,8 @@ constexpr const char* kUsage =
     "  run         run the simulation headless and print a summary\n"
     "  screenshot  render one frame offscreen to an image (needs X: xvfb-run -a)\n"
     "  bench       benchmarks: `bench render` measures the renderer's frame rate\n"
-    "  validate    check Shared Control Template files (every error of every file)\n";
+    "  validate    check Shared Control Template files (every error of every file)\n"
+    "  trials      the automaton's experiments (Table II): random starts, success rates\n";
 
 }  // namespace
 
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
     if (cmd == "screenshot") return scs::app::cmd_screenshot(rest);
     if (cmd == "bench") return scs::app::cmd_bench(rest);
     if (cmd == "validate") return scs::app::cmd_validate(rest);
+    if (cmd == "trials") return scs::app::cmd_trials(rest);
     std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
     return scs::app::kExitBadInput;
   }

@@ -1,5 +1,6 @@
 #include "app/robot_options.h"
 
+#include <filesystem>
 #include <iostream>
 
 namespace scs::app {
@@ -15,6 +16,12 @@ std::optional<UrdfLoadOptions> urdf_options_from(const Args& args, const std::st
     }
   }
   return options;
+}
+
+Expected<Scene> resolve_scene(const std::string& name_or_path) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(name_or_path, ec)) return load_scene_file(name_or_path);
+  return load_scene_by_name(name_or_path);
 }
 
 }  // namespace scs::app

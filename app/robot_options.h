@@ -4,7 +4,9 @@
 #include <string>
 
 #include "app/args.h"
+#include "core/common/diagnostic.h"
 #include "core/robot/urdf_loader.h"
+#include "core/sim/scene.h"
 
 namespace scs::app {
 
@@ -12,5 +14,8 @@ namespace scs::app {
 // "scstudio CMD: ..." to stderr and returns nullopt (the caller exits with 2).
 [[nodiscard]] std::optional<UrdfLoadOptions> urdf_options_from(const Args& args,
                                                                const std::string& cmd);
+
+// A scene file path, else a shipped scene's name.
+[[nodiscard]] Expected<Scene> resolve_scene(const std::string& name_or_path);
 
 }  // namespace scs::app

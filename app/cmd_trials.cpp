@@ -1,0 +1,170 @@
+// `scstudio trials`: the automaton's experiments of sct-integrated-autonomy §V-B.
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/args.h"
+#include "app/commands.h"
+#include "app/robot_options.h"
+#include "core/common/numbers.h"
+#include "core/control/sct_trials.h"
+
+namespace scs::app {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: scstudio trials --task pour|grasp-release|drawer|pick-and-place [--robot R]\n"
+    "                       [--trials N] [--seed K] [--start-box X0,Y0,Z0,X1,Y1,Z1]\n"
+    "                       [--scene NAME|FILE] [--timeout S] [--manipulability] [--json]\n"
+    "\n"
+    "Runs a task again and again with the automaton switched on from the start (sct-\n"
+    "integrated-autonomy §V-B, Table II): the hand starts at a random point of the start\n"
+    "box, the task's object (the mug for pour, the bottle for grasp-release) at a random\n"
+    "place near its scene position. Prints one line per trial and the success rate.\n"
+    "  --task T           pour (grasp the bottle, pour over the mug), grasp-release\n"
+    "                     (pick-and-place, bottle at random), drawer, pick-and-place\n"
+    "  --robot R          a shipped robot id or a URDF file (default: panda)\n"
+    "  --trials N         how many (default 15)\n"
+    "  --seed K           trial i draws from its own stream of seed K (default 1)\n"
+    "  --start-box B      hand start box in the world frame, metres (default: the home\n"
+    "                     TCP +- 8, 8, 4 cm)\n"
+    "  --timeout S        simulated seconds per trial before it counts as failed (60)\n"
+    "  --manipulability   add the robot's manipulability and joint-limit terms to the\n"
+    "                     automaton's loss (beyond the paper)\n"
+    "  --json             trials, successes, and one row per trial\n";
+
+std::optional<Eigen::AlignedBox3d> parse_box(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const std::optional<double> d = parse_double(item);
+    if (!d) return std::nullopt;
+    v.push_back(*d);
+  }
+  if (v.size() != 6) return std::nullopt;
+  const Eigen::Vector3d a(v[0], v[1], v[2]), b(v[3], v[4], v[5]);
+  if ((a.array() > b.array()).any()) return std::nullopt;
+  return Eigen::AlignedBox3d(a, b);
+}
+
+nlohmann::json xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+
+}  // namespace
+
+int cmd_trials(const std::vector<std::string>& argv) {
+  Args args(argv,
+            {"--task", "--robot", "--trials", "--seed", "--start-box", "--scene", "--timeout",
+             "--package-path", "--ee"},
+            {"--json", "--help", "--manipulability"});
+  if (args.has("--help")) {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  TrialOptions options;
+  options.trials = static_cast<int>(args.integer("--trials", 15));
+  options.seed = static_cast<std::uint64_t>(args.integer("--seed", 1));
+  options.manipulability = args.has("--manipulability");
+  if (!args.ok() || !args.positionals().empty()) {
+    std::cerr << "scstudio trials: "
+              << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
+              << "\n"
+              << kUsage;
+    return kExitBadInput;
+  }
+  const std::string task_name = args.value("--task").value_or("");
+  const std::optional<TrialTask> task = trial_task_from_name(task_name);
+  if (!task) {
+    std::cerr << "scstudio trials: --task must be pour, grasp-release, drawer or "
+                 "pick-and-place"
+              << (task_name.empty() ? "" : " (got '" + task_name + "')") << "\n";
+    return kExitBadInput;
+  }
+  options.task = *task;
+  if (options.trials < 1) {
+    std::cerr << "scstudio trials: --trials must be >= 1\n";
+    return kExitBadInput;
+  }
+  if (const auto box = args.value("--start-box")) {
+    options.start_box_W = parse_box(*box);
+    if (!options.start_box_W) {
+      std::cerr << "scstudio trials: --start-box wants X0,Y0,Z0,X1,Y1,Z1 in metres with "
+                   "X0 <= X1, Y0 <= Y1, Z0 <= Z1 (got '"
+                << *box << "')\n";
+      return kExitBadInput;
+    }
+  }
+  if (const auto t = args.value("--timeout")) {
+    const std::optional<double> s = parse_double(*t);
+    if (!s || !(*s > 0.0)) {
+      std::cerr << "scstudio trials: --timeout must be a positive number of seconds\n";
+      return kExitBadInput;
+    }
+    options.timeout_s = *s;
+  }
+  const auto urdf_options = urdf_options_from(args, "trials");
+  if (!urdf_options) return kExitBadInput;
+  auto robot = resolve_robot(args.value("--robot").value_or("panda"), *urdf_options,
+                             args.value("--ee").value_or(""));
+  if (!robot) {
+    std::cerr << "error: " << robot.error().str() << "\n";
+    return kExitBadInput;
+  }
+  auto scene = resolve_scene(args.value("--scene").value_or("table"));
+  if (!scene) {
+    std::cerr << "error: " << scene.error().str() << "\n";
+    return kExitBadInput;
+  }
+
+  const bool json = args.has("--json");
+  // Progress on stderr: a long run shows it is alive; stdout stays the result.
+  const Expected<TrialsReport> report =
+      run_trials(robot.value(), scene.value(), options, [&](int done, int total) {
+        std::cerr << "\rtrial " << done << "/" << total << std::flush;
+        if (done == total) std::cerr << "\n";
+      });
+  if (!report) {
+    std::cerr << "error: " << report.error().str() << "\n";
+    return kExitBadInput;
+  }
+  const TrialsReport& r = report.value();
+  if (json) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const TrialResult& row : r.rows) {
+      rows.push_back({{"trial", row.index},
+                      {"start_xyz", xyz(row.p_WT_start)},
+                      {"object_xyz", xyz(row.p_WO_target)},
+                      {"success", row.success},
+                      {"time_s", row.time_s},
+                      {"failure", row.failure},
+                      {"final_state", row.final_state},
+                      {"max_contact_force_N", row.max_contact_force_N}});
+    }
+    nlohmann::json j{{"task", to_string(r.task)},
+                     {"robot", robot->spec.id},
+                     {"seed", options.seed},
+                     {"manipulability", options.manipulability},
+                     {"trials", static_cast<int>(r.rows.size())},
+                     {"successes", r.successes()},
+                     {"rows", rows}};
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << "task " << to_string(r.task) << " on " << robot->spec.id << ", seed " << options.seed
+            << (options.manipulability ? ", manipulability term on" : "") << "\n";
+  std::cout << " trial   start x     y     z    object x    y   result   time s  reason\n";
+  for (const TrialResult& row : r.rows) {
+    std::cout << std::fixed << std::setprecision(3) << std::setw(6) << row.index << "  "
+              << std::setw(7) << row.p_WT_start.x() << std::setw(7) << row.p_WT_start.y()
+              << std::setw(7) << row.p_WT_start.z() << std::setw(9) << row.p_WO_target.x()
+              << std::setw(7) << row.p_WO_target.y() << "   " << (row.success ? "ok    " : "FAIL  ")
+              << std::setprecision(2) << std::setw(7) << row.time_s << "  " << row.failure << "\n";
+  }
+  const int n = static_cast<int>(r.rows.size());
+  std::cout << "successes: " << r.successes() << "/" << n << " (" << std::setprecision(0)
+            << 100.0 * r.successes() / n << " %)\n";
+  return kExitOk;
+}
+
+}  // namespace scs::app

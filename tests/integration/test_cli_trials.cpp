@@ -1,0 +1,55 @@
+// `scstudio trials`: the automaton's experiments run headless with random starts, as a
+// user runs them for a table of success rates.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "integration/cli_process.h"
+
+namespace scs {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(CliTrials, TwoRunsWithTheSameSeedGiveTheSameRowsAndTheAutomatonFinishesTheTask) {
+  const std::vector<std::string> cmd = {"trials", "--task", "pick-and-place", "--trials", "2",
+                                        "--seed", "3",      "--json"};
+  const auto a = test::run_scstudio(cmd, 600);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j["task"], "pick-and-place");
+  EXPECT_EQ(j["trials"], 2);
+  ASSERT_EQ(j["rows"].size(), 2u);
+  for (const auto& row : j["rows"]) {
+    EXPECT_EQ(row["success"], true) << row.dump();
+    EXPECT_GT(row["time_s"].get<double>(), 0.5);
+  }
+  EXPECT_EQ(j["successes"], 2);
+  // Different random starts for the two trials.
+  EXPECT_NE(j["rows"][0]["start_xyz"], j["rows"][1]["start_xyz"]);
+  EXPECT_THAT(a.err, HasSubstr("trial 2/2"));  // progress, on stderr
+
+  const auto b = test::run_scstudio(cmd, 600);
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(nlohmann::json::parse(b.out)["rows"], j["rows"]);
+}
+
+TEST(CliTrials, BadArgumentsAreExitCode2WithAMessage) {
+  auto r = test::run_scstudio({"trials", "--task", "juggle"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--task must be pour, grasp-release, drawer or pick-and-place "
+                               "(got 'juggle')"));
+  r = test::run_scstudio({"trials", "--task", "pour", "--start-box", "0.1,0.2,0.3"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--start-box wants X0,Y0,Z0,X1,Y1,Z1"));
+  r = test::run_scstudio({"trials", "--task", "pour", "--trials", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--trials must be >= 1"));
+  r = test::run_scstudio({"trials", "--task", "pour", "--scene", "empty-no-such-scene"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("empty-no-such-scene"));
+}
+
+}  // namespace
+}  // namespace scs
