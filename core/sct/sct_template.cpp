@@ -79,7 +79,7 @@ bool RobotOverride::operator==(const RobotOverride& o) const {
 bool Template::operator==(const Template& o) const {
   return name == o.name && description == o.description && objects == o.objects &&
          frames == o.frames && states == o.states && initial == o.initial && goal == o.goal &&
-         overrides == o.overrides;
+         overrides == o.overrides && automaton == o.automaton;
 }
 
 int Template::state_index(const std::string& state_name) const {

@@ -225,6 +225,15 @@ struct RobotOverride {
   bool operator==(const RobotOverride& o) const;
 };
 
+// The automaton's parameters for this template (sct-integrated-autonomy Alg. 1); unset
+// ones keep SciaOptions' defaults.
+struct AutomatonParams {
+  std::optional<int> n_samples;   // n
+  std::optional<double> gamma;    // scale of the issued command, (0, 1]
+  std::optional<double> p_elite;  // elite fraction, (0, 1)
+  bool operator==(const AutomatonParams& o) const = default;
+};
+
 struct Template {
   std::string name;
   std::string description;
@@ -237,7 +246,8 @@ struct Template {
   std::string initial;
   std::string goal;
   std::map<std::string, RobotOverride> overrides;  // by robot id
-  bool operator==(const Template& o) const;        // `source` and `line`s not compared
+  AutomatonParams automaton;
+  bool operator==(const Template& o) const;  // `source` and `line`s not compared
 
   [[nodiscard]] int state_index(const std::string& name) const;  // -1 if none
   [[nodiscard]] const FrameDef* frame(const std::string& name) const;

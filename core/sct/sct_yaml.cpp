@@ -218,7 +218,8 @@ class Parser {
     Template t;
     r_.expect_map(root, "");
     keys(root, "",
-         {"name", "description", "objects", "initial", "goal", "frames", "states", "robots"});
+         {"name", "description", "objects", "initial", "goal", "frames", "states", "robots",
+          "automaton"});
     guarded([&] {
       const Node n = r_.require(root, "name", "");
       t.name = r_.string(n, "name");
@@ -243,6 +244,7 @@ class Parser {
       t.goal = state_ref(goal, "goal", states_ok);
     });
     if (root["robots"]) guarded([&] { robots(root["robots"], t); });
+    if (root["automaton"]) guarded([&] { automaton(root["automaton"], t.automaton); });
 
     // A transition that could not be read would make this check report a consequence.
     if (states_ok && initial_ok && goal_ok && !graph_incomplete_) {
@@ -328,6 +330,42 @@ class Parser {
     const double v = r_.number(node, path);
     if (v < min) r_.fail(node, what + " must be >= " + num(min) + ", got " + node.Scalar(), path);
     return v;
+  }
+
+  // --- the automaton's parameters ----------------------------------------------------------
+
+  void automaton(const Node& node, AutomatonParams& a) {
+    const std::string path = "automaton";
+    r_.expect_map(node, path);
+    keys(node, path, {"samples", "gamma", "elite"});
+    if (const Node n = node["samples"]) {
+      guarded([&] {
+        const double v = r_.number(n, join(path, "samples"));
+        if (v != std::floor(v) || v < 5 || v > 10000) {
+          r_.fail(n, "samples must be a whole number in [5, 10000], got " + n.Scalar(),
+                  join(path, "samples"));
+        }
+        a.n_samples = static_cast<int>(v);
+      });
+    }
+    if (const Node n = node["gamma"]) {
+      guarded([&] {
+        const double v = r_.number(n, join(path, "gamma"));
+        if (!(v > 0.0 && v <= 1.0)) {
+          r_.fail(n, "gamma must be in (0, 1], got " + n.Scalar(), join(path, "gamma"));
+        }
+        a.gamma = v;
+      });
+    }
+    if (const Node n = node["elite"]) {
+      guarded([&] {
+        const double v = r_.number(n, join(path, "elite"));
+        if (!(v > 0.0 && v < 1.0)) {
+          r_.fail(n, "elite must be a fraction in (0, 1), got " + n.Scalar(), join(path, "elite"));
+        }
+        a.p_elite = v;
+      });
+    }
   }
 
   // --- objects and frames ------------------------------------------------------------------
@@ -1450,6 +1488,14 @@ std::string template_to_yaml(const Template& t) {
   out << YAML::Key << "states" << YAML::Value << YAML::BeginMap;
   for (const State& s : t.states) emit_state(out, s);
   out << YAML::EndMap;
+  const AutomatonParams& a = t.automaton;
+  if (a.n_samples || a.gamma || a.p_elite) {
+    out << YAML::Key << "automaton" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    if (a.n_samples) out << YAML::Key << "samples" << YAML::Value << *a.n_samples;
+    if (a.gamma) key_number(out, "gamma", *a.gamma);
+    if (a.p_elite) key_number(out, "elite", *a.p_elite);
+    out << YAML::EndMap;
+  }
   if (!t.overrides.empty()) {
     out << YAML::Key << "robots" << YAML::Value << YAML::BeginMap;
     for (const auto& [id, o] : t.overrides) {

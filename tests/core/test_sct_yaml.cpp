@@ -468,6 +468,14 @@ TEST(SctYaml, EachMistakeIsOneExactErrorWithLineColumnAndKey) {
        "goal"},
       {"initial: translate", "initial: transalte", "transalte",
        "unknown state 'transalte'; did you mean 'translate'?", "initial"},
+      {"initial: translate", "automaton: {samples: 100, gamma: 2.5}\ninitial: translate", "2.5",
+       "gamma must be in (0, 1], got 2.5", "automaton.gamma"},
+      {"initial: translate", "automaton: {samples: 12.5}\ninitial: translate", "12.5",
+       "samples must be a whole number in [5, 10000], got 12.5", "automaton.samples"},
+      {"initial: translate", "automaton: {elite: 1}\ninitial: translate", "1}",
+       "elite must be a fraction in (0, 1), got 1", "automaton.elite"},
+      {"initial: translate", "automaton: {samples: 100, kappa: 3}\ninitial: translate", "kappa",
+       "unknown key 'kappa'", "automaton.kappa"},
       {"goal: retreat\n", "", "name: pour", "missing required key 'goal'", "goal"},
       {"objects: [bottle, mug, table]\n", "", "name: pour", "missing required key 'objects'",
        "objects"},
@@ -601,6 +609,21 @@ TEST(SctYaml, EachMistakeIsOneExactErrorWithLineColumnAndKey) {
 }
 
 TEST(SctYaml, TheBaseOfTheMistakesIsValid) { load_ok(kBase); }
+
+TEST(SctYaml, TheAutomatonsParametersLoadAndRoundTrip) {
+  const Template t =
+      load_ok(replace(kBase, "initial: translate",
+                      "automaton: {samples: 200, gamma: 0.3, elite: 0.1}\ninitial: translate"));
+  EXPECT_EQ(t.automaton.n_samples, 200);
+  EXPECT_EQ(t.automaton.gamma, 0.3);
+  EXPECT_EQ(t.automaton.p_elite, 0.1);
+  EXPECT_EQ(load_ok(template_to_yaml(t)), t);
+  const Template partial =
+      load_ok(replace(kBase, "initial: translate", "automaton: {gamma: 0.3}\ninitial: translate"));
+  EXPECT_FALSE(partial.automaton.n_samples.has_value());  // SciaOptions' default then
+  EXPECT_EQ(load_ok(template_to_yaml(partial)), partial);
+  EXPECT_FALSE(load_ok(kBase).automaton.gamma.has_value());
+}
 
 TEST(SctYaml, SyntaxErrorNamesItsLine) {
   std::vector<Diagnostic> all;
