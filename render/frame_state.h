@@ -18,6 +18,8 @@ struct FrameState {
   std::vector<Eigen::Vector3d> contact_points_W;
   // Translucent cues in W: the running template's manifold (VisualAids::manifold_cues).
   std::vector<OverlayShape> overlay;
+  // The SCIA automaton's command arrows at the TCP (VisualAids::automaton_ghost).
+  std::vector<OverlayShape> automaton_arrows;
   double sim_time_s = 0.0;
 };
 
@@ -28,7 +30,8 @@ struct VisualAids {
   bool collision_geometry = false;
   bool contact_points = false;
   bool workspace_bounds = false;
-  bool manifold_cues = true;  // FrameState::overlay
+  bool manifold_cues = true;    // FrameState::overlay
+  bool automaton_ghost = true;  // FrameState::automaton_arrows
 };
 
 }  // namespace scs::render

@@ -1397,7 +1397,7 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
         scaled(Eigen::Isometry3d(Eigen::Translation3d(p_WS)), Eigen::Vector3d::Constant(d.reach_m)),
         kWorkspaceRgba);
   }
-  if (aids.manifold_cues) {
+  if (aids.manifold_cues || aids.automaton_ghost) {
     // Sorted by their middle (p_SM, in metres in S), not S's origin: a cone's is its apex.
     auto blend_shape = [&](GpuMesh* mesh, const Eigen::Isometry3d& X_WS,
                            const Eigen::Vector3d& size, const Eigen::Vector3d& p_SM,
@@ -1406,7 +1406,7 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
       blended.back().depth = -(view * (X_WS * p_SM).cast<float>().homogeneous()).z();
     };
     const Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-    for (const OverlayShape& s : frame.overlay) {
+    const auto blend_overlay = [&](const OverlayShape& s) {
       switch (s.kind) {
         case OverlayShape::Kind::kCone:
           blend_shape(d.cone.get(), s.X_WS, s.size, Eigen::Vector3d(0, 0, 0.5 * s.size.z()),
@@ -1437,6 +1437,12 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
           break;
         }
       }
+    };
+    if (aids.manifold_cues) {
+      for (const OverlayShape& s : frame.overlay) blend_overlay(s);
+    }
+    if (aids.automaton_ghost) {
+      for (const OverlayShape& s : frame.automaton_arrows) blend_overlay(s);
     }
   }
 

@@ -25,6 +25,7 @@
 #include "core/control/teleop.h"
 #include "core/input/sdl_gamepad.h"
 #include "core/sct/sct_yaml.h"
+#include "ui/automaton_plot_dock.h"
 #include "ui/camera_input.h"
 #include "ui/input_dock.h"
 #include "ui/keyboard_input.h"
@@ -225,6 +226,8 @@ void MainWindow::create_docks() {
   add_dock("dock.editor", tr("Template Editor"),
            make_pending_panel(tr("The SCT YAML editor will appear here.")));
   add_dock("dock.log", tr("Log"), log_view_);
+  automaton_plot_ = new AutomatonPlotDock;
+  add_dock("dock.automaton", tr("Automaton"), automaton_plot_);
   InputDock::Hooks hooks;
   hooks.log = [this](LogLevel level, const QString& text) { log(level, text); };
   hooks.report_error = [this](const QString& title, const QString& text) {
@@ -268,6 +271,7 @@ void MainWindow::reset_layout() {
   tabifyDockWidget(dock("dock.plots"), dock("dock.study"));
   tabifyDockWidget(dock("dock.study"), dock("dock.editor"));
   tabifyDockWidget(dock("dock.editor"), dock("dock.input"));
+  tabifyDockWidget(dock("dock.input"), dock("dock.automaton"));
   addDockWidget(Qt::BottomDockWidgetArea, dock("dock.log"));
   for (QDockWidget* d : std::as_const(docks_)) d->show();
   dock("dock.task")->raise();
@@ -366,6 +370,7 @@ void MainWindow::create_view_menu_items(QMenu* view_menu) {
       {"contact_points", tr("Contact &Points"), &render::VisualAids::contact_points},
       {"workspace_bounds", tr("&Workspace Bounds"), &render::VisualAids::workspace_bounds},
       {"manifold_cues", tr("&Manifold Cues"), &render::VisualAids::manifold_cues},
+      {"automaton_ghost", tr("Automaton &Ghost"), &render::VisualAids::automaton_ghost},
   };
   for (const Aid& aid : aids) {
     QAction* a = aids_menu->addAction(aid.text);
@@ -439,6 +444,25 @@ void MainWindow::create_simulation_menu() {
   slower_action_->setObjectName(QStringLiteral("action.speed.slower"));
   slower_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Minus));
   connect(slower_action_, &QAction::triggered, this, [this] { change_speed(-1); });
+
+  sim_menu->addSeparator();
+  // Ctrl+T: T unmodified is the autonomy button of the shipped keyboard bindings, read by
+  // the input pipeline when the viewport has the focus; this works from any panel.
+  autonomy_action_ = sim_menu->addAction(tr("&Autonomy"));
+  autonomy_action_->setObjectName(QStringLiteral("action.autonomy"));
+  autonomy_action_->setCheckable(true);  // checked = the automaton drives
+  autonomy_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_T));
+  autonomy_action_->setStatusTip(
+      tr("Let the template's automaton drive the robot, or take control back"));
+  autonomy_action_->setEnabled(false);
+  // triggered, not toggled: update_autonomy() sets the check mark from the status without
+  // sending a request.
+  connect(autonomy_action_, &QAction::triggered, this, [this](bool on) {
+    if (!template_source_) return;
+    template_source_->request_autonomy_toggle();
+    log(LogLevel::kInfo,
+        on ? tr("Autonomy on: the automaton drives") : tr("Autonomy off: the user drives"));
+  });
 }
 
 void MainWindow::create_status_bar() {
@@ -462,6 +486,16 @@ void MainWindow::create_status_bar() {
                      "padding: 1px 6px; border-radius: 3px; }"));
   input_banner_->hide();
   statusBar()->insertPermanentWidget(0, input_banner_);
+  automaton_banner_ = new QLabel(tr("Automaton driving"), this);
+  automaton_banner_->setObjectName(QStringLiteral("status.automaton"));
+  automaton_banner_->setToolTip(
+      tr("The template's automaton drives the robot: press the "
+         "autonomy button or Ctrl+T to take control back"));
+  automaton_banner_->setStyleSheet(
+      QStringLiteral("QLabel { color: white; background: #1976d2; font-weight: bold; "
+                     "padding: 1px 6px; border-radius: 3px; }"));
+  automaton_banner_->hide();
+  statusBar()->insertPermanentWidget(1, automaton_banner_);
 }
 
 void MainWindow::update_simulation_actions() {
@@ -568,7 +602,9 @@ void MainWindow::choose_template(int index, const QString& name) {
     log(LogLevel::kInfo, tr("Template: %1").arg(name));
   }
   task_dock_->set_source(template_source_);
+  automaton_plot_->set_source(template_source_);  // a new template, a new plot
   if (runner_) runner_->set_command_source(command_source());
+  update_autonomy();
   // The next frame carries the new template's cues (none yet), even while paused.
   shown_snapshot_.reset();
   frame_dirty_ = true;
@@ -580,6 +616,7 @@ void MainWindow::install_runner(std::unique_ptr<RealtimeRunner> runner) {
   runner_->start();
   shown_snapshot_.reset();
   frame_dirty_ = true;
+  update_autonomy();  // a runner to apply the requests: the action is enabled
 }
 
 bool MainWindow::adopt_robot(Expected<Robot> result, const QString& file) {
@@ -858,6 +895,17 @@ void MainWindow::input_tick() {
   const InputStatus status = input_->status();
   update_input_banner(status.frame);
   input_dock_->update_status(status);
+  update_autonomy();
+}
+
+void MainWindow::update_autonomy() {
+  autonomy_action_->setEnabled(template_source_ != nullptr && runner_ != nullptr);
+  const bool on = template_source_ && template_source_->status().autonomy_on;
+  // A request the sim has not applied yet (paused): the check mark says what was asked.
+  if (!template_source_ || !template_source_->autonomy_toggle_pending()) {
+    autonomy_action_->setChecked(on);
+  }
+  automaton_banner_->setVisible(on);
 }
 
 void MainWindow::handle_input_action(Action action) {

@@ -53,6 +53,7 @@ class SdlGamepadSource;
 
 namespace scs::ui {
 
+class AutomatonPlotDock;
 class InputDock;
 class KeyboardInput;
 class Viewport;
@@ -69,7 +70,7 @@ class MainWindow : public QMainWindow {
       std::function<QString(const QString& caption, const QString& dir, const QString& filter)>;
 
   // Bumped whenever docks are added or renamed, so a stale saved layout is ignored.
-  static constexpr int kLayoutVersion = 2;  // 2: the Input dock
+  static constexpr int kLayoutVersion = 3;  // 2: the Input dock, 3: the Automaton dock
   // The speeds of Simulation > Speed, slowest first.
   static constexpr double kSpeeds[] = {0.25, 0.5, 1.0, 2.0, 4.0};
   static constexpr int kDisplayIntervalMs = 16;  // ~60 Hz
@@ -119,6 +120,10 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] KeyboardState& keyboard() const { return *keyboard_; }
   [[nodiscard]] InputDock& input_dock() const { return *input_dock_; }
   [[nodiscard]] TaskDock& task_dock() const { return *task_dock_; }
+  [[nodiscard]] AutomatonPlotDock& automaton_plot_dock() const { return *automaton_plot_; }
+  // Simulation > Autonomy: checked while the SCIA automaton drives (it reflects the
+  // template's status, also when the autonomy button toggled it).
+  [[nodiscard]] QAction* autonomy_action() const { return autonomy_action_; }
   // The running template (null: direct teleoperation).
   [[nodiscard]] const std::shared_ptr<TemplateCommandSource>& template_source() const {
     return template_source_;
@@ -168,6 +173,8 @@ class MainWindow : public QMainWindow {
   void handle_input_action(Action action);
   void handle_input_notice(const InputNotice& notice);
   void update_input_banner(const InputFrame& frame);
+  // The Autonomy action's check mark and enabled state, the "Automaton driving" banner.
+  void update_autonomy();
   QDockWidget* add_dock(const char* object_name, const QString& title, QWidget* content);
   void open_robot_dialog();
   void open_scene_dialog();
@@ -209,6 +216,7 @@ class MainWindow : public QMainWindow {
   KeyboardInput* keyboard_input_ = nullptr;
   InputDock* input_dock_ = nullptr;
   TaskDock* task_dock_ = nullptr;
+  AutomatonPlotDock* automaton_plot_ = nullptr;
   std::shared_ptr<TemplateCommandSource> template_source_;  // null = none
   int template_index_ = 0;                                  // its Task dock entry
   // Banner texts: per device kind lost, and an experimenter abort.
@@ -240,12 +248,14 @@ class MainWindow : public QMainWindow {
   QAction* follow_action_ = nullptr;
   QAction* faster_action_ = nullptr;
   QAction* slower_action_ = nullptr;
+  QAction* autonomy_action_ = nullptr;
   QActionGroup* speed_group_ = nullptr;
   QMenu* speed_menu_ = nullptr;
   QTimer* display_timer_ = nullptr;
   QTimer* status_timer_ = nullptr;
   QTimer* input_timer_ = nullptr;
   QLabel* input_banner_ = nullptr;
+  QLabel* automaton_banner_ = nullptr;
 };
 
 }  // namespace scs::ui

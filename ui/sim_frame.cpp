@@ -26,6 +26,8 @@ render::FrameState frame_from_scene(const Scene& scene) {
 
 void add_task_overlay(const TaskStatus& task, render::FrameState* frame) {
   frame->overlay.insert(frame->overlay.end(), task.cues.begin(), task.cues.end());
+  frame->automaton_arrows.insert(frame->automaton_arrows.end(), task.arrows.begin(),
+                                 task.arrows.end());
 }
 
 }  // namespace scs::ui

@@ -11,7 +11,8 @@ namespace scs::ui {
 [[nodiscard]] render::FrameState frame_from_snapshot(const SimSnapshot& snapshot);
 // A scene without a robot (none loaded yet): objects at the poses of the scene file.
 [[nodiscard]] render::FrameState frame_from_scene(const Scene& scene);
-// The running template's manifold cues as the frame's overlay (none while it does not run).
+// The running template's manifold cues as the frame's overlay, and the automaton's command
+// arrows as its automaton_arrows (none while it does not run).
 void add_task_overlay(const TaskStatus& task, render::FrameState* frame);
 
 }  // namespace scs::ui

@@ -99,16 +99,38 @@ void TaskDock::refresh() {
     status_->setText(
         tr("Cannot run %1: %2")
             .arg(QString::fromStdString(s.template_name), QString::fromStdString(s.error)));
+  } else if (s.current >= 0 && s.current < static_cast<int>(s.states.size())) {
+    QString text;
+    if (s.goal_reached) {
+      text = tr("Goal reached");
+    } else if (s.user_silenced) {
+      text = tr("Robot aligning: hold any direction");
+    } else {
+      text = tr("State: %1")
+                 .arg(QString::fromStdString(s.states[static_cast<std::size_t>(s.current)]));
+    }
+    status_->setText(text + QLatin1Char('\n') + automaton_text(s));
   } else if (s.goal_reached) {
     status_->setText(tr("Goal reached"));
-  } else if (s.user_silenced) {
-    status_->setText(tr("Robot aligning: hold any direction"));
-  } else if (s.current >= 0 && s.current < static_cast<int>(s.states.size())) {
-    status_->setText(
-        tr("State: %1").arg(QString::fromStdString(s.states[static_cast<std::size_t>(s.current)])));
   } else {
     status_->clear();
   }
+}
+
+QString TaskDock::automaton_text(const TaskStatus& s) {
+  const AutomatonStatus& a = s.automaton;
+  const QString on = s.autonomy_on ? tr("on") : tr("off");
+  // Alg. 1 ran: its kappa, best loss and the transition it aims at (§IV, Fig. 5 centre).
+  if (a.status == sct::SciaStatus::kActive) {
+    QString text = tr("Automaton: %1 (κ %2, loss %3")
+                       .arg(on)
+                       .arg(a.kappa, 0, 'f', 1)
+                       .arg(a.best_loss, 0, 'g', 2);
+    if (!a.target.empty()) text += QStringLiteral(" → ") + QString::fromStdString(a.target);
+    return text + QLatin1Char(')');
+  }
+  if (a.status_text.empty()) return tr("Automaton: %1").arg(on);  // not ticked yet
+  return tr("Automaton: %1 (%2)").arg(on, QString::fromStdString(a.status_text));
 }
 
 void TaskDock::show_transitions(const TaskStatus& s) {

@@ -37,6 +37,8 @@ class TaskDock : public QWidget {
   [[nodiscard]] QTableWidget* transition_table() const { return transitions_; }
   [[nodiscard]] QLabel* status_label() const { return status_; }
   [[nodiscard]] int selected_index() const;
+  // "Automaton: on (κ 12.3, loss 0.04 → lift)": the status label's automaton line.
+  [[nodiscard]] static QString automaton_text(const TaskStatus& s);
 
  Q_SIGNALS:
   // The user picked combo entry `index`; 0 = none (name empty), else a shipped template.
