@@ -217,17 +217,15 @@ void MainWindow::create_docks() {
   add_dock("dock.modes", tr("Control Modes"),
            make_pending_panel(tr("Control modes and DoF mappings (classic or adaptive) will "
                                  "appear here.")));
-  add_dock("dock.plots", tr("Plots"),
-           make_pending_panel(tr("Live plots of inputs, arbitration and task metrics will "
-                                 "appear here.")));
+  // The live plots of the running trial: user and automaton commands, kappa, the loss.
+  automaton_plot_ = new AutomatonPlotDock;
+  add_dock("dock.plots", tr("Plots"), automaton_plot_);
   add_dock("dock.study", tr("Study"),
            make_pending_panel(tr("The study protocol, participant and trial status will "
                                  "appear here.")));
   add_dock("dock.editor", tr("Template Editor"),
            make_pending_panel(tr("The SCT YAML editor will appear here.")));
   add_dock("dock.log", tr("Log"), log_view_);
-  automaton_plot_ = new AutomatonPlotDock;
-  add_dock("dock.automaton", tr("Automaton"), automaton_plot_);
   InputDock::Hooks hooks;
   hooks.log = [this](LogLevel level, const QString& text) { log(level, text); };
   hooks.report_error = [this](const QString& title, const QString& text) {
@@ -271,7 +269,6 @@ void MainWindow::reset_layout() {
   tabifyDockWidget(dock("dock.plots"), dock("dock.study"));
   tabifyDockWidget(dock("dock.study"), dock("dock.editor"));
   tabifyDockWidget(dock("dock.editor"), dock("dock.input"));
-  tabifyDockWidget(dock("dock.input"), dock("dock.automaton"));
   addDockWidget(Qt::BottomDockWidgetArea, dock("dock.log"));
   for (QDockWidget* d : std::as_const(docks_)) d->show();
   dock("dock.task")->raise();

@@ -70,7 +70,7 @@ class MainWindow : public QMainWindow {
       std::function<QString(const QString& caption, const QString& dir, const QString& filter)>;
 
   // Bumped whenever docks are added or renamed, so a stale saved layout is ignored.
-  static constexpr int kLayoutVersion = 3;  // 2: the Input dock, 3: the Automaton dock
+  static constexpr int kLayoutVersion = 3;  // 2: the Input dock, 3: live plots in Plots
   // The speeds of Simulation > Speed, slowest first.
   static constexpr double kSpeeds[] = {0.25, 0.5, 1.0, 2.0, 4.0};
   static constexpr int kDisplayIntervalMs = 16;  // ~60 Hz

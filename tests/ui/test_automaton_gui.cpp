@@ -1,7 +1,7 @@
 // The SCIA automaton in the main window: Simulation > Autonomy switches it on and off and
 // reflects it, the status bar says when it drives, the viewport gets its command arrow
 // (View > Visual Aids > Automaton Ghost), the Task dock names its kappa and loss, and the
-// Automaton dock plots it. On a ManualClock: every tick is one the test asked for.
+// Plots dock plots it. On a ManualClock: every tick is one the test asked for.
 #include <QAction>
 #include <QDockWidget>
 #include <QImage>
@@ -159,10 +159,10 @@ TEST_F(AutomatonGui, TheViewportShowsTheCommandArrowInTheColourOfWhoDrives) {
   EXPECT_TRUE(viewport().last_aids().automaton_ghost);
 }
 
-TEST_F(AutomatonGui, TheAutomatonDockPlotsFourStripsAndClearsOnATemplateChange) {
-  auto* dock = window_->findChild<QDockWidget*>(QStringLiteral("dock.automaton"));
+TEST_F(AutomatonGui, ThePlotsDockPlotsFourStripsAndClearsOnATemplateChange) {
+  auto* dock = window_->findChild<QDockWidget*>(QStringLiteral("dock.plots"));
   ASSERT_NE(dock, nullptr);
-  EXPECT_EQ(dock->windowTitle(), QStringLiteral("Automaton"));
+  EXPECT_EQ(dock->windowTitle(), QStringLiteral("Plots"));
   EXPECT_EQ(dock->widget(), &plot());
   QMenu* view = window_->menuBar()->findChild<QMenu*>(QStringLiteral("menu.view"));
   ASSERT_NE(view, nullptr);
