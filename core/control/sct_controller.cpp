@@ -31,7 +31,14 @@ Expected<std::unique_ptr<SctController>> SctController::create(
   Expected<std::unique_ptr<sct::SctEngine>> engine =
       sct::SctEngine::create(std::move(t), objects, options);
   if (!engine) return engine.error();
+  std::shared_ptr<RobotAwareLoss> robot_loss;
+  if (controller_options.robot_aware_loss) {
+    robot_loss = std::make_shared<RobotAwareLoss>(loop, controller_options.robot_aware);
+    controller_options.automaton.extra_loss = make_extra_loss(robot_loss);
+    controller_options.automaton.extra_loss_weight = 1.0;  // the weights are the loss's own
+  }
   std::unique_ptr<SctController> c(new SctController(controller_options));
+  c->robot_loss_ = std::move(robot_loss);
   c->engine_ = std::move(engine.value());
   c->pipeline_ = std::move(pipeline);
   c->engine_->reset(world_state(loop));
@@ -47,11 +54,11 @@ Command SctController::next_command(std::int64_t tick, double t_s, const Control
   Eigen::Vector3d x = last_input_.x;
   if (autonomy_on_) {
     // Alg. 1 on the engine's H_{t-1}; the user's x is silenced (sct §IV).
-    ghost_x_ = automaton_.step(*engine_).x;
+    ghost_x_ = step_automaton(loop).x;
     x = ghost_x_;
   } else if (ghost_every_ticks_ > 0 && tick % ghost_every_ticks_ == 0) {
     // The ghost (Fig. 5, grey): what the automaton would issue. Never fed to the engine.
-    ghost_x_ = automaton_.step(*engine_).x;
+    ghost_x_ = step_automaton(loop).x;
   }
   if (x_override_) x = *x_override_;
   last_x_ = x;
@@ -66,6 +73,12 @@ Command SctController::next_command(std::int64_t tick, double t_s, const Control
   if (last_input_.is_held(Action::kGripperClose)) cmd.gripper = GripperCommand::kClose;
   if (last_input_.is_held(Action::kGripperOpen)) cmd.gripper = GripperCommand::kOpen;
   return cmd;
+}
+
+sct::SciaStep SctController::step_automaton(const ControlLoop& loop) {
+  // The n candidates of this step share the robot state: J, J^+, grad M once, here.
+  if (robot_loss_) robot_loss_->prepare(loop.joint_command());
+  return automaton_.step(*engine_);
 }
 
 void SctController::set_autonomy(bool on) {

@@ -17,6 +17,7 @@
 
 #include "core/common/diagnostic.h"
 #include "core/control/command_source.h"
+#include "core/control/robot_aware_loss.h"
 #include "core/input/input_pipeline.h"
 #include "core/sct/scia_automaton.h"
 #include "core/sct/sct_engine.h"
@@ -35,6 +36,12 @@ struct SctControllerOptions {
   // ~80 us at n = 100 on a pour-like state, tests/bench/bench_scia.cpp): 8 % of a 1 kHz
   // tick, so every tick by default.
   int ghost_every_ticks = 1;
+  // Beyond the paper (issue 6): the automaton's loss gets the robot's manipulability and
+  // joint-limit terms (core/control/robot_aware_loss.h), refreshed from the loop's joint
+  // command before every automaton step (the ghost's too). Off: the paper's loss exactly
+  // (automaton.extra_loss is left as given).
+  bool robot_aware_loss = false;
+  RobotAwareLossOptions robot_aware;
 };
 
 class SctController final : public CommandSource {
@@ -65,6 +72,8 @@ class SctController final : public CommandSource {
   // kappa, mu, best loss, targeted transition, status of the automaton's last tick.
   [[nodiscard]] const sct::SciaStep& automaton_step() const { return automaton_.last(); }
   [[nodiscard]] const sct::SciaAutomaton& automaton() const { return automaton_; }
+  // The robot-aware loss terms (null when SctControllerOptions::robot_aware_loss is off).
+  [[nodiscard]] const RobotAwareLoss* robot_aware_loss() const { return robot_loss_.get(); }
 
   [[nodiscard]] const sct::SctEngine& engine() const { return *engine_; }
   [[nodiscard]] sct::SctEngine& engine() { return *engine_; }
@@ -74,12 +83,15 @@ class SctController final : public CommandSource {
  private:
   explicit SctController(const SctControllerOptions& options)
       : automaton_(options.automaton), ghost_every_ticks_(options.ghost_every_ticks) {}
+  // One automaton tick on the engine's H_{t-1}, the robot-aware loss refreshed first.
+  sct::SciaStep step_automaton(const ControlLoop& loop);
   std::unique_ptr<sct::SctEngine> engine_;
   std::shared_ptr<InputPipeline> pipeline_;
   std::optional<Eigen::Vector3d> x_override_;
   sct::StepResult last_;
   InputCommand last_input_;
   sct::SciaAutomaton automaton_;
+  std::shared_ptr<RobotAwareLoss> robot_loss_;  // shared with automaton_'s extra_loss
   int ghost_every_ticks_ = 1;
   bool autonomy_on_ = false;
   Eigen::Vector3d ghost_x_ = Eigen::Vector3d::Zero();

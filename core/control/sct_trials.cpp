@@ -189,8 +189,10 @@ Expected<TrialsReport> run_trials(const Robot& robot, const Scene& scene,
     long long tick = 0;
     bool reached = false;
     for (std::size_t k = 0; k < templates.size() && row.failure.empty(); ++k) {
+      SctControllerOptions controller_options;
+      controller_options.robot_aware_loss = options.manipulability;  // beyond the paper
       Expected<std::unique_ptr<SctController>> made =
-          SctController::create(templates[k], loop, nullptr);
+          SctController::create(templates[k], loop, nullptr, controller_options);
       if (!made) return made.error();
       SctController& sct = *made.value();
       sct.set_autonomy(true);

@@ -91,6 +91,22 @@ Eigen::Isometry3d IkSolver::tip_pose(const Eigen::VectorXd& q) const {
   return X_WT;
 }
 
+void IkSolver::jacobian(const Eigen::VectorXd& q, Eigen::Matrix<double, 6, Eigen::Dynamic>* J,
+                        Eigen::Isometry3d* X_WT) const {
+  if (J->cols() != static_cast<Eigen::Index>(chain_.size())) {
+    throw std::invalid_argument("IkSolver::jacobian: J must have one column per chain joint");
+  }
+  Eigen::Isometry3d X;
+  chain_fk_jacobian(q, &X, J);
+  if (X_WT != nullptr) *X_WT = X;
+}
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> IkSolver::jacobian(const Eigen::VectorXd& q) const {
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, static_cast<Eigen::Index>(chain_.size()));
+  jacobian(q, &J);
+  return J;
+}
+
 Eigen::VectorXd IkSolver::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& q_posture, const IkOptions& options) const {
   const auto n = static_cast<Eigen::Index>(chain_.size());

@@ -49,6 +49,11 @@ class IkSolver {
 
   [[nodiscard]] const std::vector<int>& chain_q_indices() const { return chain_q_; }
   [[nodiscard]] Eigen::Isometry3d tip_pose(const Eigen::VectorXd& q) const;
+  // The 6 x n chain Jacobian [v; w] of the tip in W at q (model.dof), columns in
+  // chain_q_indices() order; J must be 6 x chain size (no allocation). Also the tip pose.
+  void jacobian(const Eigen::VectorXd& q, Eigen::Matrix<double, 6, Eigen::Dynamic>* J,
+                Eigen::Isometry3d* X_WT = nullptr) const;
+  [[nodiscard]] Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const Eigen::VectorXd& q) const;
 
  private:
   struct ChainJoint {

@@ -8,8 +8,12 @@
 #include <chrono>
 #include <vector>
 
+#include "core/control/control_loop.h"
+#include "core/control/robot_aware_loss.h"
+#include "core/robot/robot_registry.h"
 #include "core/sct/scia_automaton.h"
 #include "core/sct/sct_engine.h"
+#include "core/sim/scene.h"
 
 namespace scs::sct {
 namespace {
@@ -114,6 +118,71 @@ void BM_SciaStepPourLikeN100(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SciaStepPourLikeN100)->Unit(benchmark::kMicrosecond);
+
+// The same step with the robot-aware loss on (beyond the paper, issue 6): the timed part is
+// what SctController does per tick, prepare(q) (J, J^+, grad M: 2 n + 1 Jacobians) then
+// the n = 100 step, each sample paying the extra term. The Panda's joint command follows
+// the engine's target by one IK step per tick (untimed).
+void BM_SciaStepPourLikeN100RobotAware(benchmark::State& state) {
+  const RobotSpec* spec = RobotRegistry::builtin().find("panda");
+  Expected<Scene> scene = load_scene_by_name("table");
+  if (spec == nullptr || !scene.ok()) {
+    state.SkipWithError("no panda or table scene");
+    return;
+  }
+  auto loop = ControlLoop::create(*spec, scene.value()).value();
+  EngineOptions options;
+  options.transitions_on_actual_pose = false;
+  auto engine = SctEngine::create(pour_like(), {"mug", "bottle"}, options).value();
+  WorldState w;
+  w.X_WO = {at(0.5, 0, 0.1), at(0.5, 0, 0.3)};
+  w.X_WT = at(0.5, 0, 0.4);
+  w.X_WT.linear() = loop->tcp_pose().linear();
+  w.grasped_object = "bottle";
+  const auto restart = [&](SciaAutomaton& a) {
+    engine->reset(w);
+    (void)engine->step(Eigen::Vector3d::Zero(), w);
+    a.start(*engine);
+  };
+  auto loss = std::make_shared<RobotAwareLoss>(*loop);
+  SciaOptions o;
+  o.n_samples = 100;
+  o.extra_loss = make_extra_loss(loss);
+  o.extra_loss_weight = 1.0;
+  SciaAutomaton automaton(o);
+  restart(automaton);
+  Eigen::VectorXd q = loop->ik().solve(engine->pose(), loop->home(), loop->home()).q;
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    loss->prepare(q);
+    const SciaStep s = automaton.step(*engine);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(s.x);
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    state.PauseTiming();
+    w.X_WT = engine->pose();
+    const StepResult r = engine->step(s.x, w);
+    q += loop->ik().step(engine->pose(), q, loop->home());
+    if (r.goal_reached || s.status != SciaStatus::kActive) {
+      restart(automaton);
+      q = loop->ik().solve(engine->pose(), q, loop->home()).q;
+    }
+    state.ResumeTiming();
+  }
+  if (!us.empty()) {
+    std::sort(us.begin(), us.end());
+    const auto q_at = [&](double p) {
+      return us[std::min(us.size() - 1,
+                         static_cast<std::size_t>(p * static_cast<double>(us.size())))];
+    };
+    state.counters["median_us"] = q_at(0.5);
+    state.counters["p99_us"] = q_at(0.99);
+    state.counters["max_us"] = us.back();
+  }
+}
+BENCHMARK(BM_SciaStepPourLikeN100RobotAware)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace scs::sct
