@@ -28,6 +28,11 @@ Expected<std::unique_ptr<SctController>> SctController::create(
   sct::EngineOptions options;
   options.dt_s = loop.sim().dt_s();
   options.robot_id = loop.spec().id;
+  // The template's own automaton parameters (its `automaton:` block) win over the defaults.
+  sct::SciaOptions& scia = controller_options.automaton;
+  if (t.automaton.n_samples) scia.n_samples = *t.automaton.n_samples;
+  if (t.automaton.gamma) scia.gamma = *t.automaton.gamma;
+  if (t.automaton.p_elite) scia.p_elite = *t.automaton.p_elite;
   Expected<std::unique_ptr<sct::SctEngine>> engine =
       sct::SctEngine::create(std::move(t), objects, options);
   if (!engine) return engine.error();

@@ -167,20 +167,37 @@ Expected<TrialsReport> run_trials(const Robot& robot, const Scene& scene,
     const Eigen::AlignedBox3d box = options.start_box_W.value_or(
         Eigen::AlignedBox3d(X_WT_home.translation() - Eigen::Vector3d(0.08, 0.08, 0.04),
                             X_WT_home.translation() + Eigen::Vector3d(0.08, 0.08, 0.04)));
-    Eigen::Isometry3d X_WT_start = X_WT_home;
-    for (int axis = 0; axis < 3; ++axis) {
-      X_WT_start.translation()[axis] =
-          box.min()[axis] + 0.5 * (u(rng) + 1.0) * (box.max()[axis] - box.min()[axis]);
+    // A start where the hand would be in an object (the box may overlap the bottle) is
+    // drawn again: the experimenter would not start a trial there either.
+    const auto touches_an_object = [&] {
+      for (const ContactPoint& c : loop.sim().contacts()) {
+        const bool robot_object =
+            (c.link_a >= 0 && c.object_b >= 0) || (c.link_b >= 0 && c.object_a >= 0);
+        if (robot_object && c.distance_m < 0.0) return true;
+      }
+      return false;
+    };
+    bool placed = false;
+    for (int attempt = 0; attempt < 20 && !placed; ++attempt) {
+      Eigen::Isometry3d X_WT_start = X_WT_home;
+      for (int axis = 0; axis < 3; ++axis) {
+        X_WT_start.translation()[axis] =
+            box.min()[axis] + 0.5 * (u(rng) + 1.0) * (box.max()[axis] - box.min()[axis]);
+      }
+      row.p_WT_start = X_WT_start.translation();
+      const IkResult ik = loop.ik().solve(X_WT_start, loop.home(), loop.home());
+      if (!ik.converged) continue;
+      loop.sim().set_joint_positions(ik.q);
+      loop.reset_target_to_actual();
+      (void)loop.tick(Command{});  // contacts of the new configuration
+      placed = !touches_an_object();
     }
-    row.p_WT_start = X_WT_start.translation();
-    const IkResult ik = loop.ik().solve(X_WT_start, loop.home(), loop.home());
-    if (!ik.converged) {
-      row.failure = "start pose out of reach";
+    if (!placed) {
+      row.failure = "no start in the box clear of objects and within reach";
       report.rows.push_back(row);
       if (progress) progress(i + 1, options.trials);
       continue;
     }
-    loop.sim().set_joint_positions(ik.q);
     loop.reset_target_to_actual();
 
     std::vector<std::string> states_visited;

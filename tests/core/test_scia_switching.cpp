@@ -159,3 +159,24 @@ TEST(SciaSwitching, PandaGraspsTheBottleAutonomouslyAndHandsControlBack) {
 
 }  // namespace
 }  // namespace scs
+
+namespace scs {
+namespace {
+
+TEST(SciaSwitching, ATemplatesAutomatonBlockSetsTheAutomatonsParameters) {
+  const RobotSpec* spec = RobotRegistry::builtin().find("panda");
+  ASSERT_NE(spec, nullptr);
+  auto loop = ControlLoop::create(*spec, table()).value();
+  sct::Template t = sct::resolve_template("grasp").value();
+  const auto defaults = SctController::create(t, *loop, nullptr).value();
+  EXPECT_EQ(defaults->automaton().options().n_samples, sct::SciaOptions{}.n_samples);
+  t.automaton.n_samples = 40;
+  t.automaton.gamma = 0.25;
+  const auto tuned = SctController::create(t, *loop, nullptr).value();
+  EXPECT_EQ(tuned->automaton().options().n_samples, 40);
+  EXPECT_EQ(tuned->automaton().options().gamma, 0.25);
+  EXPECT_EQ(tuned->automaton().options().p_elite, sct::SciaOptions{}.p_elite);  // unset
+}
+
+}  // namespace
+}  // namespace scs
