@@ -8,6 +8,7 @@
 #include <chrono>
 #include <vector>
 
+#include "bench/bench_templates.h"
 #include "core/control/control_loop.h"
 #include "core/control/robot_aware_loss.h"
 #include "core/robot/robot_registry.h"
@@ -18,59 +19,10 @@
 namespace scs::sct {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using bench::at;
+using bench::kPi;
 
-Eigen::Isometry3d at(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
-
-// tests/bench/bench_sct.cpp's pour-like state (the bottle's tip controlled, x1 x2 rotate it
-// about its tip, x3 lifts it; max tilt, a cone above the mug, a workspace box), leaving to
-// a goal state once the bottle is tilted past 100 deg.
-Template pour_like() {
-  Template t;
-  t.name = "bench";
-  t.objects = {"mug", "bottle"};
-  t.frames = {{"tip", "bottle", at(0, 0, 0.24), 0}, {"rim", "mug", at(0, 0, 0.1), 0}};
-  State s;
-  s.name = "rotate tip";
-  s.mapping.controlled = "tip";
-  AxisMapping a;
-  a.input = 0;
-  a.kind = MotionKind::kRotate;
-  a.axis = Eigen::Vector3d::UnitX();
-  a.gain = 0.5;
-  s.mapping.axes.push_back(a);
-  a.input = 1;
-  a.axis = Eigen::Vector3d::UnitY();
-  s.mapping.axes.push_back(a);
-  a.input = 2;
-  a.kind = MotionKind::kTranslate;
-  a.axis = Eigen::Vector3d::UnitZ();
-  a.gain = 0.05;
-  s.mapping.axes.push_back(a);
-  s.constraints.push_back(
-      {"max tilt", MaxTilt{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(), 120 * kPi / 180}});
-  s.constraints.push_back({"above mug", Cone{"rim", Eigen::Vector3d::UnitZ(), 40 * kPi / 180}});
-  s.constraints.push_back(
-      {"workspace", Box{"world", Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(1, 0.5, 1)}});
-  Transition tr;
-  tr.to = "poured";
-  tr.metric.kind = MetricKind::kAngle;
-  tr.metric.a = "bottle";
-  tr.metric.b = "world";
-  tr.when = Comparison::kAbove;
-  tr.threshold = 100 * kPi / 180;
-  s.transitions = {tr};
-  State done;
-  done.name = "poured";
-  t.states = {s, done};
-  t.initial = s.name;
-  t.goal = done.name;
-  return t;
-}
+Template pour_like() { return bench::pour_like(true); }
 
 void BM_SciaStepPourLikeN100(benchmark::State& state) {
   EngineOptions options;

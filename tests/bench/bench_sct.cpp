@@ -4,60 +4,16 @@
 
 #include <random>
 
+#include "bench/bench_templates.h"
 #include "core/sct/sct_engine.h"
 
 namespace scs::sct {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using bench::at;
+using bench::kPi;
 
-Eigen::Isometry3d at(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
-
-// A pour-like state: the bottle's tip is controlled, x1 x2 rotate it about its tip, x3
-// lifts it; a max-tilt, a cone above the mug and a workspace box hold.
-Template pour_like() {
-  Template t;
-  t.name = "bench";
-  t.objects = {"mug", "bottle"};
-  t.frames = {{"tip", "bottle", at(0, 0, 0.24), 0}, {"rim", "mug", at(0, 0, 0.1), 0}};
-  State s;
-  s.name = "rotate tip";
-  s.mapping.controlled = "tip";
-  AxisMapping a;
-  a.input = 0;
-  a.kind = MotionKind::kRotate;
-  a.axis = Eigen::Vector3d::UnitX();
-  a.gain = 0.5;
-  s.mapping.axes.push_back(a);
-  a.input = 1;
-  a.axis = Eigen::Vector3d::UnitY();
-  s.mapping.axes.push_back(a);
-  a.input = 2;
-  a.kind = MotionKind::kTranslate;
-  a.axis = Eigen::Vector3d::UnitZ();
-  a.gain = 0.05;
-  s.mapping.axes.push_back(a);
-  s.constraints.push_back(
-      {"max tilt", MaxTilt{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(), 120 * kPi / 180}});
-  s.constraints.push_back({"above mug", Cone{"rim", Eigen::Vector3d::UnitZ(), 40 * kPi / 180}});
-  s.constraints.push_back(
-      {"workspace", Box{"world", Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(1, 0.5, 1)}});
-  Transition tr;
-  tr.to = "rotate tip";
-  tr.metric.kind = MetricKind::kAngle;
-  tr.metric.a = "bottle";
-  tr.metric.b = "world";
-  tr.when = Comparison::kAbove;
-  tr.threshold = 100 * kPi / 180;
-  s.transitions = {tr};
-  t.states = {s};
-  t.initial = t.goal = s.name;
-  return t;
-}
+Template pour_like() { return bench::pour_like(false); }
 
 void BM_SctPhiPourLikeState(benchmark::State& state) {
   auto engine = SctEngine::create(pour_like(), {"mug", "bottle"}).value();
