@@ -7,23 +7,15 @@
 #include "core/control/control_loop.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
+#include "support/scenes.h"
 
 namespace scs {
 namespace {
 
-const Scene& table() {
-  static const Scene scene = [] {
-    Expected<Scene> s = load_scene_by_name("table");
-    if (!s.ok()) throw std::runtime_error(s.error().str());
-    return std::move(s.value());
-  }();
-  return scene;
-}
-
 std::unique_ptr<ControlLoop> make_loop(const std::string& robot = "panda") {
   const RobotSpec* spec = RobotRegistry::builtin().find(robot);
   if (spec == nullptr) throw std::runtime_error("the registry has no " + robot);
-  Expected<std::unique_ptr<ControlLoop>> loop = ControlLoop::create(*spec, table());
+  Expected<std::unique_ptr<ControlLoop>> loop = ControlLoop::create(*spec, test::table_scene());
   if (!loop.ok()) throw std::runtime_error(loop.error().str());
   return std::move(loop.value());
 }
@@ -283,7 +275,7 @@ TEST_P(Reach, EveryGraspableObjectOfTheTableScene) {
     EXPECT_TRUE(r.converged) << GetParam() << " cannot reach " << what << " (error "
                              << r.position_error_m << " m)";
   };
-  for (const SceneObject& o : table().objects) {
+  for (const SceneObject& o : test::table_scene().objects) {
     if (!o.graspable || o.joint) continue;  // the drawer: by its handle, below
     const Eigen::Vector3d p = o.X_WO.translation();
     if (o.X_WO.translation().y() > 0.35 && o.X_WO.translation().z() > 0.15) {
@@ -292,7 +284,7 @@ TEST_P(Reach, EveryGraspableObjectOfTheTableScene) {
       reachable(p + Eigen::Vector3d(0, 0, 0.05), R_down, o.name + " (from above)");
     }
   }
-  const SceneObject* drawer = table().find("drawer");
+  const SceneObject* drawer = test::table_scene().find("drawer");
   reachable((drawer->X_WO * drawer->frames.at("handle")).translation(), R_forward,
             "the drawer handle");
 }

@@ -11,6 +11,7 @@
 #include "core/control/realtime_runner.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
+#include "support/scenes.h"
 
 namespace scs {
 namespace {
@@ -26,15 +27,6 @@ const Robot& panda() {
   return robot;
 }
 
-const Scene& table() {
-  static const Scene scene = [] {
-    Expected<Scene> s = load_scene_by_name("table");
-    if (!s.ok()) throw std::runtime_error(s.error().str());
-    return std::move(s.value());
-  }();
-  return scene;
-}
-
 Command twist_x(double v) {
   Command c;
   c.twist_W[0] = v;
@@ -45,7 +37,7 @@ class RealtimeRunnerTest : public ::testing::Test {
  protected:
   std::unique_ptr<RealtimeRunner> make(RealtimeRunnerOptions options = {}) {
     Expected<std::unique_ptr<RealtimeRunner>> r =
-        RealtimeRunner::create(panda(), table(), options, clock_);
+        RealtimeRunner::create(panda(), test::table_scene(), options, clock_);
     if (!r.ok()) {
       ADD_FAILURE() << r.error().str();
       return nullptr;
@@ -179,7 +171,8 @@ TEST_F(RealtimeRunnerTest, ResetReturnsToTheInitialState) {
   EXPECT_TRUE(after->sample.X_WT.isApprox(initial->sample.X_WT, 0.0));
   EXPECT_EQ(after->X_WO.size(), initial->X_WO.size());
   for (std::size_t i = 0; i < after->X_WO.size(); ++i) {
-    EXPECT_TRUE(after->X_WO[i].isApprox(initial->X_WO[i], 0.0)) << table().objects[i].name;
+    EXPECT_TRUE(after->X_WO[i].isApprox(initial->X_WO[i], 0.0))
+        << test::table_scene().objects[i].name;
   }
   const RunnerStatus s = runner->status();
   EXPECT_EQ(s.step, 0);
@@ -239,7 +232,7 @@ TEST_P(RealtimeRunnerPacing, SnapshotsAreConsistentAndMatchADirectRun) {
 
   // Reference: the same command ticked directly.
   Expected<std::unique_ptr<ControlLoop>> direct =
-      ControlLoop::create(panda().model, panda().spec, table(), {});
+      ControlLoop::create(panda().model, panda().spec, test::table_scene(), {});
   ASSERT_TRUE(direct.ok()) << direct.error().str();
   struct Ref {
     Eigen::VectorXd q;
@@ -312,7 +305,8 @@ INSTANTIATE_TEST_SUITE_P(Speeds, RealtimeRunnerPacing,
 TEST_F(RealtimeRunnerTest, CreateFailsOnABadRobotAndStopIsIdempotent) {
   Robot broken = panda();
   broken.spec.flange_link = "no_such_link";
-  Expected<std::unique_ptr<RealtimeRunner>> r = RealtimeRunner::create(broken, table(), {}, clock_);
+  Expected<std::unique_ptr<RealtimeRunner>> r =
+      RealtimeRunner::create(broken, test::table_scene(), {}, clock_);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().str().find("flange link 'no_such_link' not found"), std::string::npos)
       << r.error().str();

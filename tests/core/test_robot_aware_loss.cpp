@@ -12,23 +12,15 @@
 #include "core/robot/robot_registry.h"
 #include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
+#include "support/scenes.h"
 
 namespace scs {
 namespace {
 
-const Scene& table() {
-  static const Scene scene = [] {
-    Expected<Scene> s = load_scene_by_name("table");
-    if (!s.ok()) throw std::runtime_error(s.error().str());
-    return std::move(s.value());
-  }();
-  return scene;
-}
-
 std::unique_ptr<ControlLoop> panda_loop() {
   const RobotSpec* spec = RobotRegistry::builtin().find("panda");
   if (spec == nullptr) throw std::runtime_error("no panda");
-  return ControlLoop::create(*spec, table()).value();
+  return ControlLoop::create(*spec, test::table_scene()).value();
 }
 
 // The Panda's arm joints (q indices of the IK chain), home with joint 4 (the elbow) set.

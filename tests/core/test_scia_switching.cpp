@@ -13,18 +13,10 @@
 #include "core/robot/robot_registry.h"
 #include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
+#include "support/scenes.h"
 
 namespace scs {
 namespace {
-
-const Scene& table() {
-  static const Scene scene = [] {
-    Expected<Scene> s = load_scene_by_name("table");
-    if (!s.ok()) throw std::runtime_error(s.error().str());
-    return std::move(s.value());
-  }();
-  return scene;
-}
 
 struct Rig {
   std::unique_ptr<ControlLoop> loop;
@@ -36,7 +28,7 @@ struct Rig {
   explicit Rig(const std::string& keys, const std::string& templ = "grasp") {
     const RobotSpec* spec = RobotRegistry::builtin().find("panda");
     if (spec == nullptr) throw std::runtime_error("no panda");
-    loop = ControlLoop::create(*spec, table()).value();
+    loop = ControlLoop::create(*spec, test::table_scene()).value();
     Expected<KeyScript> script = KeyScript::parse(keys, "test.keys");
     if (!script.ok()) throw std::runtime_error(script.error().str());
     pipeline->add_source(std::make_shared<KeyScript>(std::move(script.value())));
@@ -166,7 +158,7 @@ namespace {
 TEST(SciaSwitching, ATemplatesAutomatonBlockSetsTheAutomatonsParameters) {
   const RobotSpec* spec = RobotRegistry::builtin().find("panda");
   ASSERT_NE(spec, nullptr);
-  auto loop = ControlLoop::create(*spec, table()).value();
+  auto loop = ControlLoop::create(*spec, test::table_scene()).value();
   sct::Template t = sct::resolve_template("grasp").value();
   const auto defaults = SctController::create(t, *loop, nullptr).value();
   EXPECT_EQ(defaults->automaton().options().n_samples, sct::SciaOptions{}.n_samples);

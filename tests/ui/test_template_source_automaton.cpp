@@ -18,18 +18,10 @@
 #include "core/robot/robot_registry.h"
 #include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
+#include "support/scenes.h"
 
 namespace scs::test {
 namespace {
-
-const Scene& table_scene() {
-  static const Scene scene = [] {
-    Expected<Scene> s = load_scene_by_name("table");
-    if (!s.ok()) throw std::runtime_error(s.error().str());
-    return std::move(s.value());
-  }();
-  return scene;
-}
 
 struct Rig {
   std::unique_ptr<ControlLoop> loop;
