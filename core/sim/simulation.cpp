@@ -1070,7 +1070,6 @@ struct Simulation::Impl {
       const btCollisionObject* b = manifold->getBody1();
       const bool a_robot = a->getUserIndex() == kRobotBody;
       const bool b_robot = b->getUserIndex() == kRobotBody;
-      if (!a_robot && !b_robot) continue;
       const RobotBody* ra =
           a_robot ? &bodies[static_cast<std::size_t>(a->getUserIndex2())] : nullptr;
       const RobotBody* rb =
@@ -1078,6 +1077,23 @@ struct Simulation::Impl {
       const bool a_hand = ra != nullptr && ra->in_hand;
       const bool b_hand = rb != nullptr && rb->in_hand;
       const int contacts = manifold->getNumContacts();
+
+      // The hand and what it holds are one body for the surroundings. Checked before the
+      // robot-only filter below: a held bottle touching the cabinet is an object-object
+      // manifold, and it is exactly the collision a user must not miss.
+      const bool a_held = a->getUserIndex() == kObjectBody && a->getUserIndex2() == grasped;
+      const bool b_held = b->getUserIndex() == kObjectBody && b->getUserIndex2() == grasped;
+      if ((a_hand || a_held) != (b_hand || b_held)) {
+        const double sign = (a_hand || a_held) ? 1.0 : -1.0;
+        for (int c = 0; c < contacts; ++c) {
+          const btManifoldPoint& pt = manifold->getContactPoint(c);
+          const btVector3 impulse_on_a = pt.m_normalWorldOnB * pt.m_appliedImpulse +
+                                         pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                                         pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+          contact_force_W += sign * inv_dt * to_eigen(impulse_on_a);
+        }
+      }
+      if (!a_robot && !b_robot) continue;
 
       if (want_grasp) {
         const RobotBody* finger = (ra && ra->finger) ? ra : ((rb && rb->finger) ? rb : nullptr);
@@ -1097,19 +1113,6 @@ struct Simulation::Impl {
         }
       }
 
-      // The hand and what it holds are one body for the surroundings.
-      const bool a_held = a->getUserIndex() == kObjectBody && a->getUserIndex2() == grasped;
-      const bool b_held = b->getUserIndex() == kObjectBody && b->getUserIndex2() == grasped;
-      if ((a_hand || a_held) != (b_hand || b_held)) {
-        const double sign = (a_hand || a_held) ? 1.0 : -1.0;
-        for (int c = 0; c < contacts; ++c) {
-          const btManifoldPoint& pt = manifold->getContactPoint(c);
-          const btVector3 impulse_on_a = pt.m_normalWorldOnB * pt.m_appliedImpulse +
-                                         pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
-                                         pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
-          contact_force_W += sign * inv_dt * to_eigen(impulse_on_a);
-        }
-      }
       if (a_hand == b_hand) continue;  // internal to the hand, or not touching it
       for (int c = 0; c < contacts; ++c) {
         const btManifoldPoint& pt = manifold->getContactPoint(c);

@@ -329,6 +329,35 @@ TEST(Simulation, ClosingOnACubeAttachesItAndLiftingCarriesIt) {
   EXPECT_LT(f_W.head<2>().norm(), 0.15 * weight) << f_W.transpose();
 }
 
+// The surroundings push on the hand *and* what it holds: a held cube pressed onto the
+// table is a contact force, even though no robot link touches anything.
+TEST(Simulation, AHeldCubePressedOntoTheTableIsAContactForce) {
+  Eigen::VectorXd q_grasp;
+  Eigen::Isometry3d X_WT_grasp;
+  auto sim = hand_around_red_cube(&q_grasp, &X_WT_grasp);
+  const int cube = sim->object_index("red_cube");
+  sim->set_gripper_command(GripperCommand::kClose);
+  for (int i = 0; i < 500 && sim->grasped_object() < 0; ++i) sim->step();
+  ASSERT_EQ(sim->grasped_object(), cube);
+
+  Eigen::Isometry3d X_WT_up = X_WT_grasp;
+  X_WT_up.translation().z() += 0.05;
+  const Eigen::VectorXd q_up = panda().ik(X_WT_up, q_grasp);
+  move_joints(*sim, q_grasp, q_up, 0.5);
+  ASSERT_EQ(sim->grasped_object(), cube);
+  EXPECT_LT(sim->contact_force_W().norm(), 0.5) << "held in the air: nothing pushes back";
+
+  // Down to 1 cm below where the cube rests: the cube, not the fingers (their pads end
+  // above the cube's bottom face), is pressed onto the table.
+  Eigen::Isometry3d X_WT_down = X_WT_grasp;
+  X_WT_down.translation().z() -= 0.01;
+  const Eigen::VectorXd q_down = panda().ik(X_WT_down, q_up);
+  move_joints(*sim, q_up, q_down, 0.5);
+  ASSERT_EQ(sim->grasped_object(), cube);
+  EXPECT_GT(sim->contact_force_W().z(), 5.0)
+      << "the table pushes the held cube up: " << sim->contact_force_W().transpose();
+}
+
 TEST(Simulation, ClosingInFreeAirAttachesNothing) {
   auto sim = panda().sim();
   sim->set_gripper_command(GripperCommand::kClose);
