@@ -16,7 +16,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: scstudio trials --task pour|grasp-release|drawer|pick-and-place [--robot R]\n"
     "                       [--trials N] [--seed K] [--start-box X0,Y0,Z0,X1,Y1,Z1]\n"
-    "                       [--scene NAME|FILE] [--timeout S] [--manipulability] [--json]\n"
+    "                       [--scene NAME|FILE] [--timeout S] [--manipulability]\n"
+    "                       [--escape-blocked] [--json]\n"
     "\n"
     "Runs a task again and again with the automaton switched on from the start (sct-\n"
     "integrated-autonomy §V-B, Table II): the hand starts at a random point of the start\n"
@@ -32,6 +33,9 @@ constexpr const char* kUsage =
     "  --timeout S        simulated seconds per trial before it counts as failed (60)\n"
     "  --manipulability   add the robot's manipulability and joint-limit terms to the\n"
     "                     automaton's loss (beyond the paper)\n"
+    "  --escape-blocked   the automaton remembers directions the engine kept refusing\n"
+    "                     (a contact pushing back, a hand that cannot follow) and turns\n"
+    "                     away from them (beyond the paper)\n"
     "  --json             trials, successes, and one row per trial\n";
 
 std::optional<Eigen::AlignedBox3d> parse_box(const std::string& text) {
@@ -57,7 +61,7 @@ int cmd_trials(const std::vector<std::string>& argv) {
   Args args(argv,
             {"--task", "--robot", "--trials", "--seed", "--start-box", "--scene", "--timeout",
              "--package-path", "--ee"},
-            {"--json", "--help", "--manipulability"});
+            {"--json", "--help", "--manipulability", "--escape-blocked"});
   if (args.has("--help")) {
     std::cout << kUsage;
     return kExitOk;
@@ -66,6 +70,7 @@ int cmd_trials(const std::vector<std::string>& argv) {
   options.trials = static_cast<int>(args.integer("--trials", 15));
   options.seed = static_cast<std::uint64_t>(args.integer("--seed", 1));
   options.manipulability = args.has("--manipulability");
+  options.escape_blocked = args.has("--escape-blocked");
   if (!args.ok() || !args.positionals().empty()) {
     std::cerr << "scstudio trials: "
               << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
@@ -145,6 +150,7 @@ int cmd_trials(const std::vector<std::string>& argv) {
                      {"robot", robot->spec.id},
                      {"seed", options.seed},
                      {"manipulability", options.manipulability},
+                     {"escape_blocked", options.escape_blocked},
                      {"trials", static_cast<int>(r.rows.size())},
                      {"successes", r.successes()},
                      {"rows", rows}};
@@ -152,7 +158,8 @@ int cmd_trials(const std::vector<std::string>& argv) {
     return kExitOk;
   }
   std::cout << "task " << to_string(r.task) << " on " << robot->spec.id << ", seed " << options.seed
-            << (options.manipulability ? ", manipulability term on" : "") << "\n";
+            << (options.manipulability ? ", manipulability term on" : "")
+            << (options.escape_blocked ? ", blocked-direction memory on" : "") << "\n";
   std::cout << " trial   start x     y     z    object x    y   result   time s  reason\n";
   for (const TrialResult& row : r.rows) {
     std::cout << std::fixed << std::setprecision(3) << std::setw(6) << row.index << "  "

@@ -42,6 +42,9 @@ Expected<std::unique_ptr<SctController>> SctController::create(
     controller_options.automaton.extra_loss = make_extra_loss(robot_loss);
     controller_options.automaton.extra_loss_weight = 1.0;  // the weights are the loss's own
   }
+  if (controller_options.escape_blocked && !(controller_options.automaton.blocked_penalty > 0.0)) {
+    controller_options.automaton.blocked_penalty = 1.0;
+  }
   std::unique_ptr<SctController> c(new SctController(controller_options));
   c->robot_loss_ = std::move(robot_loss);
   c->engine_ = std::move(engine.value());
@@ -68,6 +71,12 @@ Command SctController::next_command(std::int64_t tick, double t_s, const Control
   if (x_override_) x = *x_override_;
   last_x_ = x;
   last_ = engine_->step(x, world_state(loop));
+  // Beyond the paper: a direction refused for long enough is remembered as blocked.
+  held_back_ticks_ = (autonomy_on_ && last_.held_back) ? held_back_ticks_ + 1 : 0;
+  if (held_back_ticks_ >= blocked_after_ticks_) {
+    automaton_.block_direction(x);
+    held_back_ticks_ = 0;
+  }
   // Task complete: control goes back to the user (§IV-B).
   if (autonomy_on_ && last_.goal_reached) autonomy_on_ = false;
   Command cmd;

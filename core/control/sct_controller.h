@@ -11,6 +11,7 @@
 // it off gives the user's x back on its own tick; reaching the goal state hands control
 // back. While the user drives, the automaton runs in the background and its would-be
 // command is ghost_x() (Fig. 5's grey arrow); it never feeds the engine then.
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,6 +43,12 @@ struct SctControllerOptions {
   // (automaton.extra_loss is left as given).
   bool robot_aware_loss = false;
   RobotAwareLossOptions robot_aware;
+  // Beyond the paper (issue 6): while the automaton drives, a direction the engine keeps
+  // refusing for this many ticks (held back: a contact pushing back, or a hand that cannot
+  // follow its target) is remembered as blocked (SciaOptions::blocked_penalty must be > 0
+  // for it to matter; SctController::create sets it from `escape_blocked`).
+  bool escape_blocked = false;
+  int blocked_after_ticks = 300;  // 0.3 s at 1 kHz: a brief touch is not a wall
 };
 
 class SctController final : public CommandSource {
@@ -82,7 +89,9 @@ class SctController final : public CommandSource {
 
  private:
   explicit SctController(const SctControllerOptions& options)
-      : automaton_(options.automaton), ghost_every_ticks_(options.ghost_every_ticks) {}
+      : automaton_(options.automaton),
+        ghost_every_ticks_(options.ghost_every_ticks),
+        blocked_after_ticks_(std::max(1, options.blocked_after_ticks)) {}
   // One automaton tick on the engine's H_{t-1}, the robot-aware loss refreshed first.
   sct::SciaStep step_automaton(const ControlLoop& loop);
   std::unique_ptr<sct::SctEngine> engine_;
@@ -94,6 +103,8 @@ class SctController final : public CommandSource {
   std::shared_ptr<RobotAwareLoss> robot_loss_;  // shared with automaton_'s extra_loss
   int ghost_every_ticks_ = 1;
   bool autonomy_on_ = false;
+  int blocked_after_ticks_ = 300;
+  int held_back_ticks_ = 0;
   Eigen::Vector3d ghost_x_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_x_ = Eigen::Vector3d::Zero();
 };

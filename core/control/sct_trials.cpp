@@ -35,6 +35,9 @@ TaskSetup setup_for(TrialTask task) {
   return {};
 }
 
+// Bullet reports pairs a little apart too: a start closer than this counts as touching.
+constexpr double kStartClearance_m = 0.002;
+
 double tilt_rad(const Eigen::Isometry3d& X_WO) {
   return std::acos(std::clamp(X_WO.linear()(2, 2), -1.0, 1.0));
 }
@@ -167,13 +170,14 @@ Expected<TrialsReport> run_trials(const Robot& robot, const Scene& scene,
     const Eigen::AlignedBox3d box = options.start_box_W.value_or(
         Eigen::AlignedBox3d(X_WT_home.translation() - Eigen::Vector3d(0.08, 0.08, 0.04),
                             X_WT_home.translation() + Eigen::Vector3d(0.08, 0.08, 0.04)));
-    // A start where the hand would be in an object (the box may overlap the bottle) is
-    // drawn again: the experimenter would not start a trial there either.
+    // A start where the arm would be in or touching an object (the box may overlap the
+    // bottle or reach the shelf) is drawn again: the experimenter would not start a trial
+    // there either, and the first motion would push on it.
     const auto touches_an_object = [&] {
       for (const ContactPoint& c : loop.sim().contacts()) {
         const bool robot_object =
             (c.link_a >= 0 && c.object_b >= 0) || (c.link_b >= 0 && c.object_a >= 0);
-        if (robot_object && c.distance_m < 0.0) return true;
+        if (robot_object && c.distance_m < kStartClearance_m) return true;
       }
       return false;
     };
@@ -208,6 +212,7 @@ Expected<TrialsReport> run_trials(const Robot& robot, const Scene& scene,
     for (std::size_t k = 0; k < templates.size() && row.failure.empty(); ++k) {
       SctControllerOptions controller_options;
       controller_options.robot_aware_loss = options.manipulability;  // beyond the paper
+      controller_options.escape_blocked = options.escape_blocked;
       Expected<std::unique_ptr<SctController>> made =
           SctController::create(templates[k], loop, nullptr, controller_options);
       if (!made) return made.error();

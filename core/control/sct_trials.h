@@ -36,6 +36,8 @@ struct TrialOptions {
   double timeout_s = 60.0;  // per trial, simulated
   // The automaton's loss gets the robot's manipulability term (beyond the paper).
   bool manipulability = false;
+  // The automaton remembers directions the engine kept refusing (beyond the paper).
+  bool escape_blocked = false;
   // The drawer's success criterion: contact force on the hand and held object.
   double max_contact_force_N = 40.0;
 };

@@ -59,6 +59,31 @@ SciaAutomaton::SciaAutomaton(SciaOptions options)
   order_.resize(n);
   elite_.resize(n);
   last_.kappa = last_.kappa_sampled = kappa_;
+  blocked_.reserve(kMaxBlocked);
+  if (!(options_.blocked_penalty >= 0.0)) {
+    bad_option("blocked_penalty must be >= 0", options_.blocked_penalty);
+  }
+}
+
+void SciaAutomaton::block_direction(const Eigen::Vector3d& x) {
+  if (!(options_.blocked_penalty > 0.0) || !(x.norm() > 0.0) || !x.allFinite()) return;
+  const Eigen::Vector3d b = x.normalized();
+  kappa_ = options_.kappa_init;
+  for (Blocked& k : blocked_) {
+    if (k.b.dot(b) > 0.9) {
+      k = {b, options_.blocked_memory_ticks};
+      return;
+    }
+  }
+  if (blocked_.size() == kMaxBlocked) {
+    // The oldest goes: the one with the fewest ticks left.
+    auto oldest = std::min_element(
+        blocked_.begin(), blocked_.end(),
+        [](const Blocked& a, const Blocked& c) { return a.ticks_left < c.ticks_left; });
+    *oldest = {b, options_.blocked_memory_ticks};
+    return;
+  }
+  blocked_.push_back({b, options_.blocked_memory_ticks});
 }
 
 void SciaAutomaton::start(const SctEngine& engine) {
@@ -66,6 +91,7 @@ void SciaAutomaton::start(const SctEngine& engine) {
   plan_ = engine.plan(engine.state());
   started_ = true;
   last_state_ = engine.state();
+  blocked_.clear();
   reset(engine, engine.state(), engine.pose());
 }
 
@@ -169,6 +195,7 @@ SciaStep SciaAutomaton::step(const SctEngine& engine, int s, const Eigen::Isomet
   }
   if (new_state) {
     reset(engine, s, H_prev);
+    blocked_.clear();  // x means another motion under the new state's mapping
     r.reset = true;
   }
 
@@ -177,11 +204,17 @@ SciaStep SciaAutomaton::step(const SctEngine& engine, int s, const Eigen::Isomet
   sample_vmf(mu_, kappa_, rng_, std::span<Eigen::Vector3d>(samples_));
   // Lines 4-7: H_i = phi_s(gamma x_i, H_{t-1}), L_i = D_s^{s+1}(H_i).
   const bool extra = options_.extra_loss && options_.extra_loss_weight != 0.0;
+  // The blocked-direction memory ages by one tick per Alg. 1 run.
+  for (Blocked& m : blocked_) --m.ticks_left;
+  std::erase_if(blocked_, [](const Blocked& m) { return m.ticks_left <= 0; });
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const Eigen::Isometry3d H_i = engine.phi(s, options_.gamma * samples_[i], H_prev);
     double L = engine.loss(s, k, H_i, H_prev);
     if (extra) L += options_.extra_loss_weight * options_.extra_loss(H_i);
+    for (const Blocked& m : blocked_) {
+      L += options_.blocked_penalty * std::max(0.0, samples_[i].dot(m.b));
+    }
     if (std::isnan(L)) L = std::numeric_limits<double>::infinity();  // never the best
     losses_[i] = L;
     lo = std::min(lo, L);

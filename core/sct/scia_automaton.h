@@ -66,6 +66,15 @@ struct SciaOptions {
   // by default (weight 0 or no function): the paper's loss exactly.
   std::function<double(const Eigen::Isometry3d& X_WT)> extra_loss;
   double extra_loss_weight = 0.0;
+  // Beyond the paper (issue 6): a memory of input directions the engine refused. The paper's
+  // loss sees only phi_s, not the world: a tilt into the cabinet, or a pose the arm cannot
+  // follow, scores as well as any other and the automaton pushes on forever (held back by
+  // the engine's leash). With blocked_penalty > 0, each remembered direction b adds
+  // blocked_penalty * max(0, x_i . b) to L_i for blocked_memory_ticks ticks after it was
+  // last refused. The penalty dwarfs a tick's metric change (~1e-4), so blocked candidates
+  // rank last and the elite turns away. 0: the paper's loss exactly.
+  double blocked_penalty = 0.0;
+  int blocked_memory_ticks = 3000;  // 3 s at the 1 kHz loop
 };
 
 enum class SciaStatus {
@@ -101,6 +110,13 @@ class SciaAutomaton {
   void start(const SctEngine& engine);
   // (mu, kappa) = (the initial direction for state s at H, kappa_init).
   void reset(const SctEngine& engine, int s, const Eigen::Isometry3d& H);
+
+  // The engine refused the unit direction x (held back): remembered for
+  // blocked_memory_ticks; kappa restarts at kappa_init so the samples spread to find a way
+  // round. A direction within ~25 deg of a remembered one refreshes it. No effect with
+  // blocked_penalty = 0.
+  void block_direction(const Eigen::Vector3d& x);
+  [[nodiscard]] int blocked_count() const { return static_cast<int>(blocked_.size()); }
 
   // Sets (mu, kappa) directly (kappa clipped): tests, a warm start.
   void set_distribution(const Eigen::Vector3d& mu, double kappa);
@@ -142,6 +158,12 @@ class SciaAutomaton {
   Eigen::Vector3d mu_ = Eigen::Vector3d::UnitZ();  // +x3 until a task gives a direction
   double kappa_ = 3.0;
   SciaStep last_;
+  struct Blocked {
+    Eigen::Vector3d b;
+    int ticks_left;
+  };
+  static constexpr std::size_t kMaxBlocked = 4;
+  std::vector<Blocked> blocked_;  // reserved kMaxBlocked: no allocation per tick
   // Per-tick buffers, sized once (no allocation per tick).
   std::vector<Eigen::Vector3d> samples_;
   std::vector<double> losses_;

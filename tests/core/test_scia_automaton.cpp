@@ -379,6 +379,41 @@ TEST(SciaAutomaton, TheExtraLossHookIsOffByDefaultAndShapesTheCommandWhenOn) {
   EXPECT_LT(on, -0.2) << "off " << off;
 }
 
+// Beyond the paper: a direction the engine refused is avoided for blocked_memory_ticks,
+// then forgotten; with blocked_penalty = 0 (the default) it changes nothing.
+TEST(SciaAutomaton, ABlockedDirectionIsAvoidedUntilItIsForgotten) {
+  const Eigen::Vector3d target(0.5, 0, 0.3);  // straight along +x from the start
+  const auto commands = [&](double penalty) {
+    Toy toy(one_point(target));
+    SciaOptions o;
+    o.blocked_penalty = penalty;
+    o.blocked_memory_ticks = 200;
+    SciaAutomaton automaton(o);
+    std::vector<double> x_along;  // the command's +x component, per tick
+    for (int i = 0; i < 320; ++i) {
+      if (i == 20) automaton.block_direction(Eigen::Vector3d::UnitX());
+      const SciaStep s = automaton.step(*toy.engine);
+      x_along.push_back(s.x.x());
+      toy.step(s.x);
+    }
+    return x_along;
+  };
+  const std::vector<double> off = commands(0.0), on = commands(1.0);
+  const double gamma = SciaOptions{}.gamma;
+  for (int i = 0; i < 320; ++i) {
+    EXPECT_GT(off[static_cast<std::size_t>(i)], 0.4 * gamma) << "penalty 0, tick " << i;
+  }
+  for (int i = 10; i < 20; ++i) EXPECT_GT(on[static_cast<std::size_t>(i)], 0.4 * gamma) << i;
+  // A few ticks to turn away (kappa restarts at 3), then never towards +x while remembered.
+  for (int i = 40; i < 219; ++i) {
+    EXPECT_LT(on[static_cast<std::size_t>(i)], 0.05 * gamma) << "blocked, tick " << i;
+  }
+  // Forgotten after 200 ticks: back towards the target.
+  double late = 0.0;
+  for (int i = 280; i < 320; ++i) late += on[static_cast<std::size_t>(i)] / 40.0;
+  EXPECT_GT(late, 0.4 * gamma);
+}
+
 TEST(SciaAutomaton, RejectsBadOptionsNamingTheValue) {
   SciaOptions o;
   o.gamma = 1.5;
