@@ -13,6 +13,24 @@ find_package(Threads REQUIRED)
 find_package(SDL2 REQUIRED CONFIG)
 # Double precision Bullet: joint positions are compared with Eigen's doubles.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# Image operations of the perception stand-in (core/perception): connected components,
+# rotated minimal bounding box, dilation. Debian's libopencv-imgproc-dev ships neither a
+# CMake config nor a .pc file, so the headers and the two libraries are found by hand.
+find_path(SCS_OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4)
+find_library(SCS_OPENCV_CORE_LIBRARY opencv_core)
+find_library(SCS_OPENCV_IMGPROC_LIBRARY opencv_imgproc)
+if(NOT SCS_OPENCV_INCLUDE_DIR OR NOT SCS_OPENCV_CORE_LIBRARY OR NOT SCS_OPENCV_IMGPROC_LIBRARY)
+  message(FATAL_ERROR "OpenCV imgproc not found (opencv2/imgproc.hpp: ${SCS_OPENCV_INCLUDE_DIR}, "
+                      "opencv_core: ${SCS_OPENCV_CORE_LIBRARY}, opencv_imgproc: "
+                      "${SCS_OPENCV_IMGPROC_LIBRARY}). Install the Debian package "
+                      "libopencv-imgproc-dev (bash tools/setup-debian.sh).")
+endif()
+if(NOT TARGET scs::opencv)
+  add_library(scs::opencv INTERFACE IMPORTED)
+  set_target_properties(scs::opencv PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${SCS_OPENCV_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${SCS_OPENCV_IMGPROC_LIBRARY};${SCS_OPENCV_CORE_LIBRARY}")
+endif()
 
 if(SCS_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Test)

@@ -82,6 +82,31 @@ struct GripperState {
   int grasped_object = -1;
 };
 
+// A ray for Simulation::ray_cast, from p_WA to p_WB (the segment, not a half-line).
+struct Ray {
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_WB = Eigen::Vector3d::UnitZ();
+};
+
+// The first body a ray meets: a scene object (object >= 0) or a robot link (link >= 0,
+// the first link of the body merged over fixed joints, as in ContactPoint).
+struct RayHit {
+  bool hit = false;
+  double fraction = 1.0;                          // along A -> B at the hit point; 1 without a hit
+  double distance_m = 0.0;                        // |hit - p_WA|; the ray's length without a hit
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // hit point (p_WB without a hit)
+  Eigen::Vector3d n_W = Eigen::Vector3d::Zero();  // surface normal at the hit (unit)
+  int object = -1;
+  int link = -1;
+};
+
+struct RayCastOptions {
+  bool hit_robot = true;  // false: rays pass through every robot link
+  // Model links the rays pass through; a link stands for its whole body (the links
+  // merged with it over fixed joints), e.g. the hand a camera is mounted on.
+  std::vector<int> ignored_links;
+};
+
 // Ways to break the state on purpose, to test the explosion guard.
 enum class SimFault { kNanJointPosition, kNanObjectPose, kHugeJointTorque };
 
@@ -150,6 +175,15 @@ class Simulation {
   // A force at the object's frame origin during the next step only.
   void apply_object_force(int object, const Eigen::Vector3d& f_W);
   [[nodiscard]] std::vector<ContactPoint> contacts() const;
+
+  // --- sensing ---------------------------------------------------------------------
+  // Casts every ray against the bodies where they are now (closest hit, Bullet's
+  // narrow-phase ray test; Bullet 3.24 has no batched ray test on btCollisionWorld, so
+  // bounding boxes are computed once per batch). `hits` is resized to rays.size().
+  // Out-of-range links in options.ignored_links are ignored. Changes no state: a run
+  // that casts rays steps exactly as one that does not.
+  void ray_cast(const std::vector<Ray>& rays, std::vector<RayHit>* hits,
+                const RayCastOptions& options = {}) const;
 
   // --- guard -----------------------------------------------------------------------
   [[nodiscard]] const std::vector<SimEvent>& events() const;
