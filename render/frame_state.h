@@ -20,6 +20,9 @@ struct FrameState {
   std::vector<OverlayShape> overlay;
   // The SCIA automaton's command arrows at the TCP (VisualAids::automaton_ghost).
   std::vector<OverlayShape> automaton_arrows;
+  // Adaptive DoF control's arrows at the TCP: the controlled DoF and, when shown, the
+  // suggestion, in distinct colours (core/adaptive_dof/dof_arrows.h, VisualAids::dof_arrows).
+  std::vector<OverlayShape> dof_arrows;
   double sim_time_s = 0.0;
 };
 
@@ -32,6 +35,7 @@ struct VisualAids {
   bool workspace_bounds = false;
   bool manifold_cues = true;    // FrameState::overlay
   bool automaton_ghost = true;  // FrameState::automaton_arrows
+  bool dof_arrows = true;       // FrameState::dof_arrows
 };
 
 }  // namespace scs::render

@@ -1397,7 +1397,7 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
         scaled(Eigen::Isometry3d(Eigen::Translation3d(p_WS)), Eigen::Vector3d::Constant(d.reach_m)),
         kWorkspaceRgba);
   }
-  if (aids.manifold_cues || aids.automaton_ghost) {
+  if (aids.manifold_cues || aids.automaton_ghost || aids.dof_arrows) {
     // Sorted by their middle (p_SM, in metres in S), not S's origin: a cone's is its apex.
     auto blend_shape = [&](GpuMesh* mesh, const Eigen::Isometry3d& X_WS,
                            const Eigen::Vector3d& size, const Eigen::Vector3d& p_SM,
@@ -1443,6 +1443,9 @@ void Renderer::render(const FrameState& frame, const Camera& camera, const Visua
     }
     if (aids.automaton_ghost) {
       for (const OverlayShape& s : frame.automaton_arrows) blend_overlay(s);
+    }
+    if (aids.dof_arrows) {
+      for (const OverlayShape& s : frame.dof_arrows) blend_overlay(s);
     }
   }
 
