@@ -16,5 +16,6 @@ int cmd_screenshot(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);
 int cmd_trials(const std::vector<std::string>& args);
+int cmd_dof_study(const std::vector<std::string>& args);
 
 }  // namespace scs::app

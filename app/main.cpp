@@ -21,7 +21,8 @@ constexpr const char* kUsage =
     "  screenshot  render one frame offscreen to an image (needs X: xvfb-run -a)\n"
     "  bench       benchmarks: `bench render` measures the renderer's frame rate\n"
     "  validate    check Shared Control Template files (every error of every file)\n"
-    "  trials      the automaton's experiments (Table II): random starts, success rates\n";
+    "  trials      the automaton's experiments (Table II): random starts, success rates\n"
+    "  dof-study   the Shelf task with a scripted user, classic vs adaptive DoF control\n";
 
 }  // namespace
 
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
     if (cmd == "bench") return scs::app::cmd_bench(rest);
     if (cmd == "validate") return scs::app::cmd_validate(rest);
     if (cmd == "trials") return scs::app::cmd_trials(rest);
+    if (cmd == "dof-study") return scs::app::cmd_dof_study(rest);
     std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
     return scs::app::kExitBadInput;
   }

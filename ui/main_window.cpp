@@ -27,6 +27,7 @@
 #include "core/sct/sct_yaml.h"
 #include "ui/automaton_plot_dock.h"
 #include "ui/camera_input.h"
+#include "ui/control_modes_dock.h"
 #include "ui/input_dock.h"
 #include "ui/keyboard_input.h"
 #include "ui/sim_frame.h"
@@ -214,9 +215,11 @@ void MainWindow::create_docks() {
   add_dock("dock.autonomy", tr("Autonomy"),
            make_pending_panel(tr("Automaton and arbitration settings (autonomy level, "
                                  "blending) will appear here.")));
-  add_dock("dock.modes", tr("Control Modes"),
-           make_pending_panel(tr("Control modes and DoF mappings (classic or adaptive) will "
-                                 "appear here.")));
+  // Classic cardinal modes or adaptive DoF control, with the smart-glasses panel.
+  control_modes_ = new ControlModesDock;
+  connect(control_modes_, &ControlModesDock::control_chosen, this,
+          [this](int choice) { choose_control(choice); });
+  add_dock("dock.modes", tr("Control Modes"), control_modes_);
   // The live plots of the running trial: user and automaton commands, kappa, the loss.
   automaton_plot_ = new AutomatonPlotDock;
   add_dock("dock.plots", tr("Plots"), automaton_plot_);
@@ -368,6 +371,7 @@ void MainWindow::create_view_menu_items(QMenu* view_menu) {
       {"workspace_bounds", tr("&Workspace Bounds"), &render::VisualAids::workspace_bounds},
       {"manifold_cues", tr("&Manifold Cues"), &render::VisualAids::manifold_cues},
       {"automaton_ghost", tr("Automaton &Ghost"), &render::VisualAids::automaton_ghost},
+      {"dof_arrows", tr("Adaptive &DoF Arrows"), &render::VisualAids::dof_arrows},
   };
   for (const Aid& aid : aids) {
     QAction* a = aids_menu->addAction(aid.text);
@@ -576,10 +580,38 @@ std::unique_ptr<RealtimeRunner> MainWindow::make_runner(const Robot& robot, cons
 
 std::shared_ptr<CommandSource> MainWindow::command_source() const {
   if (template_source_) return template_source_;
+  if (dof_source_) return dof_source_;
   return std::make_shared<InputTeleop>(input_);
 }
 
+void MainWindow::choose_control(int choice) {
+  if (choice == ControlModesDock::kClassic || choice == ControlModesDock::kAdaptive) {
+    const bool adaptive = choice == ControlModesDock::kAdaptive;
+    // A fresh source each time: a new trial, counters from zero.
+    dof_source_ = std::make_shared<DofCommandSource>(
+        adaptive ? adof::DofScheme::kAdaptive : adof::DofScheme::kClassic, input_);
+    if (template_source_) choose_template(0, QString());  // one command source drives
+    log(LogLevel::kInfo, adaptive ? tr("Control: adaptive DoF (accept: Space / pad A, "
+                                       "cardinal fallback: X / pad B)")
+                                  : tr("Control: classic cardinal modes (next mode: Tab / "
+                                       "pad right shoulder)"));
+  } else {
+    dof_source_.reset();
+    log(LogLevel::kInfo, tr("Control: direct teleoperation"));
+  }
+  control_modes_->select(dof_source_ ? choice : ControlModesDock::kDirect);
+  control_modes_->show_status(nullptr);
+  if (runner_) runner_->set_command_source(command_source());
+  shown_snapshot_.reset();
+  frame_dirty_ = true;
+}
+
 void MainWindow::choose_template(int index, const QString& name) {
+  if (index > 0 && !name.isEmpty() && dof_source_) {
+    dof_source_.reset();  // a template replaces the DoF control
+    control_modes_->select(ControlModesDock::kDirect);
+    control_modes_->show_status(nullptr);
+  }
   if (index <= 0 || name.isEmpty()) {
     template_source_.reset();
     template_index_ = 0;
@@ -783,6 +815,11 @@ void MainWindow::display_tick() {
     if (snapshot != shown_snapshot_) {
       frame_ = frame_from_snapshot(*snapshot);
       if (template_source_) add_task_overlay(template_source_->status(), &*frame_);
+      if (dof_source_) {
+        const DofControlStatus status = dof_source_->status();
+        frame_->dof_arrows = status.arrows;
+        control_modes_->show_status(&status);
+      }
       shown_snapshot_ = std::move(snapshot);
       changed = true;
     }

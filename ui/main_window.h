@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/control/dof_command_source.h"
 #include "core/control/realtime_runner.h"
 #include "core/control/template_command_source.h"
 #include "core/input/input_mapper.h"
@@ -54,6 +55,7 @@ class SdlGamepadSource;
 namespace scs::ui {
 
 class AutomatonPlotDock;
+class ControlModesDock;
 class InputDock;
 class KeyboardInput;
 class Viewport;
@@ -128,6 +130,13 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const std::shared_ptr<TemplateCommandSource>& template_source() const {
     return template_source_;
   }
+  [[nodiscard]] ControlModesDock& control_modes_dock() const { return *control_modes_; }
+  // The running DoF control (null: direct teleoperation or a template).
+  [[nodiscard]] const std::shared_ptr<DofCommandSource>& dof_source() const { return dof_source_; }
+  // What the Control Modes dock's combo does (ControlModesDock::Choice): direct, classic or
+  // adaptive DoF control. A DoF scheme replaces a running template, and a template the
+  // DoF scheme: one command source drives.
+  void choose_control(int choice);
   // What the Task dock's combo does: 0 = none, else a template name or file. A template
   // that does not load is reported and the previous choice stays.
   void choose_template(int index, const QString& name);
@@ -218,7 +227,9 @@ class MainWindow : public QMainWindow {
   TaskDock* task_dock_ = nullptr;
   AutomatonPlotDock* automaton_plot_ = nullptr;
   std::shared_ptr<TemplateCommandSource> template_source_;  // null = none
-  int template_index_ = 0;                                  // its Task dock entry
+  ControlModesDock* control_modes_ = nullptr;
+  std::shared_ptr<DofCommandSource> dof_source_;  // null = none
+  int template_index_ = 0;                        // its Task dock entry
   // Banner texts: per device kind lost, and an experimenter abort.
   std::vector<std::pair<DeviceKind, QString>> lost_devices_;
   QString abort_banner_;

@@ -190,7 +190,7 @@ const DofSuggestion& HeuristicBehaviorMixture::update(const DofSituation& situat
   for (const auto& b : behaviors_) b->evaluate(situation, sets_);  // Fig. 2: Z -> Q_b
   suggestion_.moments = mixture_moments(sets_, scale_);            // eqs. (8), (9), (14)
   tracker_.update(suggestion_.moments.S, suggestion_.moments.E_M, scale_);
-  suggestion_.dofs = tracker_.slots();
+  suggestion_.dofs = tracker_.axis_slots();
   for (int j = 0; j < suggestion_.m; ++j) suggestion_.columns_E[j] = suggestion_.dofs[j].axis_E;
   suggestion_.leading = tracker_.leading_slot();
   return suggestion_;

@@ -61,7 +61,9 @@ class DofAxisTracker {
   void update(const MotionCov& S, const Motion& E_M, const Motion& scale);
   void reset() { have_previous_ = false; }
   [[nodiscard]] int dof_count() const { return m_; }
-  [[nodiscard]] const std::array<SuggestedDof, kMaxSuggestedDofs>& slots() const { return slots_; }
+  [[nodiscard]] const std::array<SuggestedDof, kMaxSuggestedDofs>& axis_slots() const {
+    return slots_;
+  }
   // The slot holding the leading eigenvector (eq. (14)'s first DoF).
   [[nodiscard]] int leading_slot() const;
 

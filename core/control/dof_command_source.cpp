@@ -1,0 +1,72 @@
+#include "core/control/dof_command_source.h"
+
+#include <utility>
+
+#include "core/adaptive_dof/dof_arrows.h"
+#include "core/control/control_loop.h"
+
+namespace scs {
+
+DofCommandSource::DofCommandSource(adof::DofScheme scheme, std::shared_ptr<InputPipeline> pipeline)
+    : scheme_(scheme), pipeline_(std::move(pipeline)) {
+  status_.scheme = scheme;
+}
+
+Command DofCommandSource::next_command(std::int64_t tick, double t_s, const ControlLoop& loop) {
+  const double sim_t_s = loop.sim().time_s();
+  const bool restarted = sim_t_s < last_sim_t_s_;
+  last_sim_t_s_ = sim_t_s;
+  if (loop_ != &loop || restarted) {
+    // First tick, or the runner was reset: a new loop, a new trial.
+    loop_ = &loop;
+    controller_.reset();
+    error_.clear();
+    ticks_ = 0;
+    AdaptiveDofControllerOptions options;
+    options.scheme = scheme_;
+    Expected<std::unique_ptr<AdaptiveDofController>> made =
+        AdaptiveDofController::create(loop, pipeline_, options);
+    if (made) {
+      controller_ = std::move(made.value());
+    } else {
+      error_ = made.error().str();
+    }
+  }
+  if (!controller_) {
+    if (pipeline_) (void)pipeline_->step(tick, t_s);  // devices stay live; the robot holds
+    const std::lock_guard<std::mutex> lock(mutex_);
+    status_.error = error_;
+    status_.modes.reset();
+    return Command{};
+  }
+  const Command cmd = controller_->next_command(tick, t_s, loop);
+  if (ticks_++ % kRefreshEveryTicks == 0) {
+    const adof::DofModeController& modes = controller_->modes();
+    std::vector<OverlayShape> arrows = adof::dof_arrows(
+        modes.controlled().columns(),
+        modes.suggestion_shown() ? modes.suggestion().columns() : std::span<const adof::Motion>{},
+        loop.tcp_pose());
+    const GripperState gripper = loop.sim().gripper_state();
+    const std::lock_guard<std::mutex> lock(mutex_);
+    status_.modes = modes;
+    status_.gripper_opening = gripper.opening;
+    status_.holding = gripper.grasped_object >= 0;
+    status_.targets = static_cast<int>(controller_->situation().targets.size());
+    status_.close_pixels = controller_->situation().close_pixels;
+    status_.arrows = std::move(arrows);
+    status_.error.clear();
+    status_.ticks = ticks_;
+  }
+  return cmd;
+}
+
+void DofCommandSource::idle(double t_s) {
+  if (pipeline_) pipeline_->poll_idle(t_s);
+}
+
+DofControlStatus DofCommandSource::status() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return status_;
+}
+
+}  // namespace scs
