@@ -48,9 +48,13 @@ void GraspBehavior::evaluate(const DofSituation& situation, SigmaPointSets& out)
 UprightError upright_error(const DofSituation& situation, const RotateUprightSettings& s) {
   // Where E's x should point (up or down), in E. The shortest rotation taking E's x onto it
   // has its axis in E's yz-plane: a pitch (y) and a roll (z) part, no yaw, as eq. (24) says.
-  const Eigen::Vector3d target_E =
-      (s.x_E_along_vertical >= 0 ? 1.0 : -1.0) * vertical_in_E(situation);
-  const Eigen::Vector3d x_E = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d target_E = vertical_in_E(situation);
+  Eigen::Vector3d x_E = Eigen::Vector3d::UnitX();  // the hand's "up" axis
+  if (situation.up_E && situation.up_E->norm() > 0.0) {
+    x_E = situation.up_E->normalized();
+  } else if (s.x_E_along_vertical < 0) {
+    target_E = -target_E;
+  }
   const Eigen::Vector3d axis = x_E.cross(target_E);  // (0, -t_z, t_y)
   const double sin_angle = axis.norm();
   const double angle = std::atan2(sin_angle, x_E.dot(target_E));
@@ -61,16 +65,17 @@ UprightError upright_error(const DofSituation& situation, const RotateUprightSet
     correction = Eigen::Vector3d(0.0, angle, 0.0);  // upside down: pitch over
   }
   // The tilt is minus the correction (eq. (24) rotates by -(r, p)).
-  return UprightError{-correction.z(), -correction.y()};
+  return UprightError{-correction.z(), -correction.y(), correction};
 }
 
 void RotateUprightBehavior::evaluate(const DofSituation& situation, SigmaPointSets& out) const {
   const UprightError e = upright_error(situation, s_);
-  Motion q = Motion::Zero();  // eq. (24): -(Rot(roll) r + Rot(pitch) p)
-  q[kRoll] = -e.roll_rad;
-  q[kPitch] = -e.pitch_rad;
+  // eq. (24): -(Rot(roll) r + Rot(pitch) p), omega = |r| + |p|. With the paper's reference
+  // the correction has no x (yaw) part, so this is the equation as printed; with up_E the
+  // two tilt components are those perpendicular to the hand's up axis.
+  const Motion q = make_motion(Eigen::Vector3d::Zero(), e.correction_E);
   out.add(BehaviorKind::kRotateUpright, SigmaPart::kWhole, -1,
-          s_.weight_per_rad * (std::abs(e.roll_rad) + std::abs(e.pitch_rad)), {q});
+          s_.weight_per_rad * e.correction_E.lpNorm<1>(), {q});
 }
 
 void LiftoffBehavior::evaluate(const DofSituation& situation, SigmaPointSets& out) const {

@@ -51,6 +51,11 @@ class GraspBehavior final : public Behavior {
 struct UprightError {
   double roll_rad = 0.0;
   double pitch_rad = 0.0;
+  // The rotation (axis * angle, in E) that brings the hand upright; with the paper's
+  // reference (E's x) it is (0, -pitch, -roll). With DofSituation::up_E it is
+  // perpendicular to up_E (no rotation about the hand's own up axis), and roll_rad /
+  // pitch_rad are its E z and y parts.
+  Eigen::Vector3d correction_E = Eigen::Vector3d::Zero();
 };
 [[nodiscard]] UprightError upright_error(const DofSituation& situation,
                                          const RotateUprightSettings& s);

@@ -33,7 +33,12 @@ struct DofSituation {
   double t_since_grasp_s = 0.0;           // t_g: time since grasping
   int close_pixels = 0;                   // px: close depth pixels between the fingers
   std::optional<Eigen::Isometry3d> X_WH;  // the Home pose, if the scene has one
-  std::vector<DofTarget> targets;         // remembered objects
+  // The direction in E that points up when the hand is upright (Rotate Upright, eq. 24).
+  // Unset: the paper's hand, E's x along RotateUprightSettings::x_E_along_vertical. A hand
+  // whose tool z points down at home (the shipped Panda and Jaco) sets it from its home
+  // pose (-z), so "upright" is the way the hand is held at home.
+  std::optional<Eigen::Vector3d> up_E;
+  std::vector<DofTarget> targets;  // remembered objects
 };
 
 enum class BehaviorKind : int {

@@ -53,6 +53,9 @@ AdaptiveDofController::AdaptiveDofController(AdaptiveDofControllerOptions option
       modes_(options_.scheme, adof::default_cardinal_modes(), mode_settings(options_.settings)) {
   situation_.X_WH = X_WH;
   situation_.X_WB = X_WB;
+  // Upright is the way the hand is held at home (its tool z points down on the shipped
+  // robots, not forward as on the paper's hand): the E direction that was up there.
+  situation_.up_E = X_WH.linear().transpose() * situation_.vertical_W;
 }
 
 void AdaptiveDofController::reset() {

@@ -140,6 +140,26 @@ TEST(AdaptiveDofBehaviors, RotateUprightUndoesRollAndPitchButNotYaw) {
   EXPECT_NEAR(out.point(out.sets()[0], 0)[kYaw], 0.0, kTol);
 }
 
+// The shipped robots hold the hand tool-down at home: with up_E = -z (E's z points down),
+// upright is that pose, a tilt about E's x or y is undone, a turn about the vertical is not.
+TEST(AdaptiveDofBehaviors, RotateUprightWithAToolDownHandUndoesItsTilt) {
+  const RotateUprightBehavior b(RotateUprightSettings{0.5, 1});
+  DofSituation s;
+  s.up_E = Eigen::Vector3d(0, 0, -1);
+  s.X_WE.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).matrix();  // z down
+  SigmaPointSets out = evaluate(b, s);
+  expect_motion(out.point(out.sets()[0], 0), Motion::Zero());
+  EXPECT_EQ(out.sets()[0].weight, 0.0) << "tool-down is upright for this hand";
+  const Eigen::Matrix3d down = s.X_WE.linear();
+  s.X_WE.linear() = down * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).matrix();
+  out = evaluate(b, s);
+  expect_motion(out.point(out.sets()[0], 0), m(0, 0, 0, -0.3, 0, 0));
+  EXPECT_NEAR(out.sets()[0].weight, 0.5 * 0.3, kTol);
+  s.X_WE.linear() = down * Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitZ()).matrix();
+  out = evaluate(b, s);
+  expect_motion(out.point(out.sets()[0], 0), Motion::Zero());  // about its own up axis
+}
+
 TEST(AdaptiveDofBehaviors, LiftoffLiftsAndRetreatsTowardsTheBaseWhileHolding) {
   const LiftoffBehavior b(LiftoffSettings{0.05, 3.0, 0.15, 1.0});
   DofSituation s;

@@ -12,9 +12,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-nlohmann::json study(const std::string& control) {
+nlohmann::json study(const std::string& control, const std::string& robot = "panda") {
   const auto r =
-      test::run_scstudio({"dof-study", "--control", control, "--robot", "panda", "--json"}, 900);
+      test::run_scstudio({"dof-study", "--control", control, "--robot", robot, "--json"}, 900);
   EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
   return nlohmann::json::parse(r.out);
 }
@@ -35,6 +35,18 @@ TEST(CliDofStudy, BothConditionsPutTheCanIntoTheBasketAndCountTheirGestures) {
   EXPECT_EQ(classic["time_adaptive_s"], 0.0);
   EXPECT_GT(adaptive["accepts"].get<int>(), 0);
   EXPECT_GT(adaptive["time_adaptive_s"].get<double>(), 1.0);
+}
+
+// On the paper's robot the adaptive condition needs fewer mode switches and fewer UI
+// selection gestures than the cardinal modes, and less time (Figs. 6-7).
+TEST(CliDofStudy, OnTheJacoAdaptiveControlNeedsFewerSwitchesAndGesturesThanClassic) {
+  const nlohmann::json classic = study("classic", "jaco");
+  const nlohmann::json adaptive = study("adaptive", "jaco");
+  ASSERT_EQ(classic["success"], true) << classic.dump(2);
+  ASSERT_EQ(adaptive["success"], true) << adaptive.dump(2);
+  EXPECT_LT(adaptive["mode_switches"].get<int>(), classic["mode_switches"].get<int>());
+  EXPECT_LT(adaptive["selection_gestures"].get<int>(), classic["selection_gestures"].get<int>());
+  EXPECT_LT(adaptive["time_s"].get<double>(), classic["time_s"].get<double>());
 }
 
 TEST(CliDofStudy, BadArgumentsAreExitCode2WithAMessage) {
