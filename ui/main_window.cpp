@@ -447,6 +447,28 @@ void MainWindow::create_simulation_menu() {
   connect(slower_action_, &QAction::triggered, this, [this] { change_speed(-1); });
 
   sim_menu->addSeparator();
+  // The DoF control scheme (the Control Modes dock's combo), on function keys: letters and
+  // Ctrl+digits are taken by teleoperation and the camera presets.
+  QMenu* control_menu = sim_menu->addMenu(tr("&Control"));
+  control_menu->setObjectName(QStringLiteral("menu.simulation.control"));
+  control_group_ = new QActionGroup(this);
+  const struct {
+    const char* name;
+    const char* text;
+    int key;
+  } schemes[] = {{"direct", "&Direct Teleoperation", Qt::Key_F7},
+                 {"classic", "&Classic Cardinal Modes", Qt::Key_F8},
+                 {"adaptive", "&Adaptive DoF", Qt::Key_F9}};
+  for (int i = 0; i < 3; ++i) {
+    QAction* a = control_menu->addAction(tr(schemes[i].text));
+    a->setObjectName(QStringLiteral("action.control.") + QString::fromLatin1(schemes[i].name));
+    a->setCheckable(true);
+    a->setChecked(i == 0);
+    a->setShortcut(QKeySequence(schemes[i].key));
+    control_group_->addAction(a);
+    connect(a, &QAction::triggered, this, [this, i] { choose_control(i); });
+  }
+  sim_menu->addSeparator();
   // Ctrl+T: T unmodified is the autonomy button of the shipped keyboard bindings, read by
   // the input pipeline when the viewport has the focus; this works from any panel.
   autonomy_action_ = sim_menu->addAction(tr("&Autonomy"));
@@ -599,7 +621,9 @@ void MainWindow::choose_control(int choice) {
     dof_source_.reset();
     log(LogLevel::kInfo, tr("Control: direct teleoperation"));
   }
-  control_modes_->select(dof_source_ ? choice : ControlModesDock::kDirect);
+  const int shown = dof_source_ ? choice : ControlModesDock::kDirect;
+  control_modes_->select(shown);
+  if (control_group_ != nullptr) control_group_->actions().at(shown)->setChecked(true);
   control_modes_->show_status(nullptr);
   if (runner_) runner_->set_command_source(command_source());
   shown_snapshot_.reset();
@@ -610,6 +634,7 @@ void MainWindow::choose_template(int index, const QString& name) {
   if (index > 0 && !name.isEmpty() && dof_source_) {
     dof_source_.reset();  // a template replaces the DoF control
     control_modes_->select(ControlModesDock::kDirect);
+    if (control_group_ != nullptr) control_group_->actions().at(0)->setChecked(true);
     control_modes_->show_status(nullptr);
   }
   if (index <= 0 || name.isEmpty()) {

@@ -228,6 +228,7 @@ class MainWindow : public QMainWindow {
   AutomatonPlotDock* automaton_plot_ = nullptr;
   std::shared_ptr<TemplateCommandSource> template_source_;  // null = none
   ControlModesDock* control_modes_ = nullptr;
+  QActionGroup* control_group_ = nullptr;         // Simulation > Control: direct, classic, adaptive
   std::shared_ptr<DofCommandSource> dof_source_;  // null = none
   int template_index_ = 0;                        // its Task dock entry
   // Banner texts: per device kind lost, and an experimenter abort.

@@ -3,6 +3,7 @@
 // reads follow the user's gestures.
 #include <gtest/gtest.h>
 
+#include <QAction>
 #include <QLabel>
 
 #include "ui/control_modes_dock.h"
@@ -65,6 +66,22 @@ TEST_F(ControlModesGui, ClassicModesCycleWithTabAndCountGesturesAndSwitches) {
 
   window_->choose_control(ui::ControlModesDock::kDirect);
   EXPECT_EQ(window_->dof_source(), nullptr);
+}
+
+TEST_F(ControlModesGui, TheControlMenuChoosesTheSchemeWithFunctionKeysAndFollowsTheDock) {
+  QAction* adaptive = window_->findChild<QAction*>(QStringLiteral("action.control.adaptive"));
+  QAction* direct = window_->findChild<QAction*>(QStringLiteral("action.control.direct"));
+  ASSERT_NE(adaptive, nullptr);
+  ASSERT_NE(direct, nullptr);
+  EXPECT_EQ(adaptive->shortcut(), QKeySequence(Qt::Key_F9));
+  EXPECT_TRUE(direct->isChecked());
+  adaptive->trigger();
+  ASSERT_NE(window_->dof_source(), nullptr);
+  EXPECT_EQ(window_->dof_source()->scheme(), adof::DofScheme::kAdaptive);
+  EXPECT_EQ(window_->control_modes_dock().choice(), ui::ControlModesDock::kAdaptive);
+  window_->choose_control(ui::ControlModesDock::kDirect);  // from the dock
+  EXPECT_TRUE(direct->isChecked());
+  EXPECT_FALSE(adaptive->isChecked());
 }
 
 TEST_F(ControlModesGui, AdaptiveFallbackAndAcceptAreCountedAndAWindowTemplateReplacesIt) {
