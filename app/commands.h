@@ -17,5 +17,7 @@ int cmd_bench(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);
 int cmd_trials(const std::vector<std::string>& args);
 int cmd_dof_study(const std::vector<std::string>& args);
+int cmd_train_agent(const std::vector<std::string>& args);
+int cmd_arbitration_study(const std::vector<std::string>& args);
 
 }  // namespace scs::app

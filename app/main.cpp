@@ -22,7 +22,9 @@ constexpr const char* kUsage =
     "  bench       benchmarks: `bench render` measures the renderer's frame rate\n"
     "  validate    check Shared Control Template files (every error of every file)\n"
     "  trials      the automaton's experiments (Table II): random starts, success rates\n"
-    "  dof-study   the Shelf task with a scripted user, classic vs adaptive DoF control\n";
+    "  dof-study   the Shelf task with a scripted user, classic vs adaptive DoF control\n"
+    "  train-agent train the reach task's deep Q-network (arbitration study) and save it\n"
+    "  arbitration-study  reach and grasp with scripted users, arbitration methods compared\n";
 
 }  // namespace
 
@@ -42,6 +44,8 @@ int main(int argc, char** argv) {
     if (cmd == "validate") return scs::app::cmd_validate(rest);
     if (cmd == "trials") return scs::app::cmd_trials(rest);
     if (cmd == "dof-study") return scs::app::cmd_dof_study(rest);
+    if (cmd == "train-agent") return scs::app::cmd_train_agent(rest);
+    if (cmd == "arbitration-study") return scs::app::cmd_arbitration_study(rest);
     std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
     return scs::app::kExitBadInput;
   }

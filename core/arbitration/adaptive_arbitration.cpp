@@ -68,6 +68,7 @@ ArbitrationStep Arbitrator::step(const ArbitrationInput& in) {
   }
   out.a_E = blend(out.beta, a_H, a_R);  // eq. (1), line 16
   out.p_WS_next = task_.step(in.p_WS, out.a_E);
+  out.assisted = (out.p_WS_next - task_.step(in.p_WS, a_H)).norm() > 1e-9;
   return out;
 }
 

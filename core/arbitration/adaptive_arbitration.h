@@ -100,7 +100,11 @@ struct ArbitrationStep {
   double e_x = 1.0;      // Algorithm 1 (computed for every method, used by kAdaptive)
   bool correct = false;  // a_H brings s closer to g*
   Eigen::Vector3d a_E = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p_WS_next = Eigen::Vector3d::Zero();           // f(s_t, a_E)
+  Eigen::Vector3d p_WS_next = Eigen::Vector3d::Zero();  // f(s_t, a_E)
+  // The step differs from the user's own, f(s_t, a_H): the assistance changed the motion.
+  // Not the paper's measure (that is beta != 1, Fig. 7): a beta < 1 that blends a_H with an
+  // agreeing a_R changes nothing.
+  bool assisted = false;
   [[nodiscard]] bool intervened() const { return beta != 1.0; }  // Fig. 7
 };
 

@@ -23,14 +23,24 @@ Expected<std::unique_ptr<ArbitrationController>> ArbitrationController::create(
   if (options.goals.empty()) return Diagnostic{"", 0, 0, "the reach task needs a goal object", ""};
   std::vector<std::string> order = options.goals;
   if (options.shuffle_goals) shuffle_seeded(order, settings.seed);
+  if (options.trials > 0 && options.trials < static_cast<int>(order.size())) {
+    order.resize(static_cast<std::size_t>(options.trials));
+  }
+  if (options.first_trial < 0 || options.first_trial >= static_cast<int>(order.size())) {
+    return Diagnostic{"", 0, 0,
+                      "trial " + std::to_string(options.first_trial + 1) + " of a run of " +
+                          std::to_string(order.size()) + " goals does not exist",
+                      ""};
+  }
   std::vector<int> objects;
   for (const std::string& name : order) {
     const int i = loop.sim().object_index(name);
     if (i < 0) {
-      return Diagnostic{"", 0, 0,
-                        "the reach task's goal '" + name +
-                            "' is not in this scene (the table "
-                            "scene has red_cube, green_cube, blue_cube and yellow_cube)",
+      const Scene& scene = loop.sim().scene();
+      return Diagnostic{scene.source_file, 0, 0,
+                        "the reach task's goal '" + name + "' is not in scene '" + scene.name +
+                            "' (the table scene has red_cube, green_cube, blue_cube and "
+                            "yellow_cube)",
                         ""};
     }
     objects.push_back(i);
@@ -47,7 +57,14 @@ ArbitrationController::ArbitrationController(const ControlLoop& loop,
                                              std::vector<std::string> order,
                                              std::vector<int> goal_objects)
     : options_(options),
-      arbitrator_(settings, options.method),
+      arbitrator_(
+          [&] {
+            // Each trial its own annealer stream (the goal order keeps settings.seed).
+            arb::ArbitrationSettings s = settings;
+            s.seed = settings.seed + static_cast<std::uint64_t>(options.first_trial);
+            return s;
+          }(),
+          options.method),
       agent_(std::move(agent)),
       goal_order_(std::move(order)),
       goal_objects_(std::move(goal_objects)) {
@@ -55,29 +72,20 @@ ArbitrationController::ArbitrationController(const ControlLoop& loop,
   R_WT_ = X_WT.linear();
   p_WS_ = arbitrator_.task().clip(X_WT.translation());
   queue_.reserve(static_cast<std::size_t>(std::max(1, options_.max_queued_presses)));
-  start_trial(loop.sim().time_s());
+  trial_ = options.first_trial;
+  trial_record_.goal = current_goal();
+  trial_record_.method = arbitrator_.method();
+  trial_record_.start_s = loop.sim().time_s();
+  trial_record_.trajectory_W.push_back(p_WS_);
+  arrived_s_ = trial_record_.start_s;
 }
 
 std::string ArbitrationController::current_goal() const {
-  return trial_ < static_cast<int>(goal_order_.size())
-             ? goal_order_[static_cast<std::size_t>(trial_)]
-             : std::string();
+  return goal_order_[static_cast<std::size_t>(trial_)];
 }
 
 Eigen::Vector3d ArbitrationController::goal_W(const ControlLoop& loop) const {
-  const int t = std::min(trial_, static_cast<int>(goal_objects_.size()) - 1);
-  return loop.sim().object_pose(goal_objects_[static_cast<std::size_t>(t)]).translation();
-}
-
-void ArbitrationController::start_trial(double t_s) {
-  ArbitrationTrial trial;
-  trial.goal = current_goal();
-  trial.method = arbitrator_.method();
-  trial.start_s = t_s;
-  trial.trajectory_W.push_back(p_WS_);
-  trials_.push_back(std::move(trial));
-  arrived_s_ = t_s;
-  phase_ = Phase::kWaiting;
+  return loop.sim().object_pose(goal_objects_[static_cast<std::size_t>(trial_)]).translation();
 }
 
 void ArbitrationController::start_step(DiscreteAction a_H, double tau_s, const ControlLoop& loop) {
@@ -89,10 +97,11 @@ void ArbitrationController::start_step(DiscreteAction a_H, double tau_s, const C
   in.tau_s = tau_s;
   ArbitrationStepRecord record;
   record.result = arbitrator_.step(in);
-  ArbitrationTrial& trial = trials_.back();
+  ArbitrationTrial& trial = trial_record_;
   trial.method = arbitrator_.method();  // the method of the trial's last step
   ++trial.steps;
   if (record.result.intervened()) ++trial.intervened;
+  if (record.result.assisted) ++trial.assisted;
   record.trial = trial_;
   record.step = trial.steps;
   record.t_s = loop.sim().time_s();
@@ -111,24 +120,17 @@ Command ArbitrationController::next_command(const InputCommand& input, const Con
   Command cmd;
   if (input.is_held(Action::kGripperClose)) cmd.gripper = GripperCommand::kClose;
   if (input.is_held(Action::kGripperOpen)) cmd.gripper = GripperCommand::kOpen;
-  if (phase_ == Phase::kFinished) return cmd;
+  if (phase_ == Phase::kTrialDone || phase_ == Phase::kFinished) return cmd;
 
-  const int grasped = loop.sim().grasped_object();
-  ArbitrationTrial& trial = trials_.back();
-  if (phase_ == Phase::kReleasing) {
-    if (grasped >= 0) return cmd;
-    p_WS_ = arbitrator_.task().clip(loop.tcp_pose().translation());
-    start_trial(t);
-    return cmd;
-  }
+  ArbitrationTrial& trial = trial_record_;
   const Eigen::Vector3d p_WG = goal_W(loop);
   if (trial.reached_s < 0.0 && arbitrator_.task().reached(p_WS_, p_WG)) trial.reached_s = t;
-  if (grasped == goal_objects_[static_cast<std::size_t>(trial_)]) {
+  if (loop.sim().grasped_object() == goal_objects_[static_cast<std::size_t>(trial_)]) {
     // The goal is in the hand: the trial is complete (§V-B 1, "reaching and grasping").
     trial.end_s = t;
-    ++trial_;
     queue_.clear();
-    phase_ = trial_ < static_cast<int>(goal_order_.size()) ? Phase::kReleasing : Phase::kFinished;
+    phase_ =
+        trial_ + 1 < static_cast<int>(goal_order_.size()) ? Phase::kTrialDone : Phase::kFinished;
     return cmd;
   }
 

@@ -11,9 +11,12 @@
 //            the step ends when the hand is there, or after step_timeout_s (blocked: s_t is
 //            then where the hand is).
 //
-// A trial per goal object, in an order shuffled from the settings' seed (recorded): it ends
-// when the goal is grasped; the next starts when the hand lets go. Metrics per trial:
-// completion time, steps, intervention (steps with beta != 1, Fig. 7), the trajectory.
+// One controller runs one trial: the goal object `first_trial` of an order shuffled from
+// the settings' seed (recorded; §V-A "a random order"). The trial ends when the goal is
+// grasped. The next trial starts from a fresh scene (robot at home, cubes in place; the
+// runner's reset in the app, a new loop in the headless study), as each of the paper's
+// runs starts afresh, so that a hand left at table height does not sweep the other cubes.
+// Metrics: completion time, steps, intervention (steps with beta != 1, Fig. 7), trajectory.
 //
 // Safety: without a press the command is zero: the robot does not move.
 #include <Eigen/Core>
@@ -36,6 +39,8 @@ struct ArbitrationControllerOptions {
   // The four coloured cuboids of Fig. 2 in the table scene.
   std::vector<std::string> goals = {"red_cube", "green_cube", "blue_cube", "yellow_cube"};
   bool shuffle_goals = true;   // the order from settings.seed (§V-A: "a random order")
+  int trials = 0;              // the first this many goals of the order; 0: all
+  int first_trial = 0;         // the trial (index into the order) this controller runs
   int max_queued_presses = 2;  // presses made while moving that are kept
   double arrive_tolerance_m = 0.003;
 };
@@ -59,18 +64,24 @@ struct ArbitrationTrial {
   double reached_s = -1.0;  // first within goal tolerance, -1 if not yet
   double end_s = -1.0;      // grasped, -1 if not yet
   int steps = 0;
-  int intervened = 0;                         // steps with beta != 1
+  int intervened = 0;  // steps with beta != 1
+  int assisted = 0;    // steps that went elsewhere than the user's action alone would have
   std::vector<Eigen::Vector3d> trajectory_W;  // s_0, s_1, ... (the states of the steps)
   [[nodiscard]] bool done() const { return end_s >= 0.0; }
   [[nodiscard]] double completion_time_s() const { return done() ? end_s - start_s : -1.0; }
   [[nodiscard]] double intervention_fraction() const {
     return steps > 0 ? static_cast<double>(intervened) / steps : 0.0;
   }
+  [[nodiscard]] double assisted_fraction() const {
+    return steps > 0 ? static_cast<double>(assisted) / steps : 0.0;
+  }
 };
 
 class ArbitrationController {
  public:
-  enum class Phase { kWaiting, kMoving, kReleasing, kFinished };
+  // kTrialDone: the goal is grasped and more trials remain (reset the scene for the next);
+  // kFinished: it was the last.
+  enum class Phase { kWaiting, kMoving, kTrialDone, kFinished, kReleasing = kTrialDone };
 
   // `agent` may be null: the greedy policy. Fails if a goal object is not in the scene.
   [[nodiscard]] static Expected<std::unique_ptr<ArbitrationController>> create(
@@ -91,7 +102,8 @@ class ArbitrationController {
   [[nodiscard]] std::string current_goal() const;                         // empty when finished
   [[nodiscard]] Eigen::Vector3d goal_W(const ControlLoop& loop) const;    // g*, the goal's centre
   [[nodiscard]] const Eigen::Vector3d& state_W() const { return p_WS_; }  // s_t
-  [[nodiscard]] const std::vector<ArbitrationTrial>& trials() const { return trials_; }
+  [[nodiscard]] const ArbitrationTrial& trial() const { return trial_record_; }
+  [[nodiscard]] std::vector<ArbitrationTrial> trials() const { return {trial_record_}; }
   [[nodiscard]] const std::vector<ArbitrationStepRecord>& steps() const { return steps_; }
   [[nodiscard]] const arb::ReachAgent& agent() const { return *agent_; }
   [[nodiscard]] const arb::Arbitrator& arbitrator() const { return arbitrator_; }
@@ -102,7 +114,6 @@ class ArbitrationController {
                         const ArbitrationControllerOptions& options,
                         std::shared_ptr<const arb::ReachAgent> agent,
                         std::vector<std::string> order, std::vector<int> goal_objects);
-  void start_trial(double t_s);
   void start_step(DiscreteAction a_H, double tau_s, const ControlLoop& loop);
 
   ArbitrationControllerOptions options_;
@@ -118,7 +129,7 @@ class ArbitrationController {
   double arrived_s_ = 0.0;                               // when the hand reached s_t
   double move_start_s_ = 0.0;
   std::vector<DiscreteAction> queue_;  // presses made while moving
-  std::vector<ArbitrationTrial> trials_;
+  ArbitrationTrial trial_record_;
   std::vector<ArbitrationStepRecord> steps_;
 };
 

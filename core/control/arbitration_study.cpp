@@ -1,0 +1,269 @@
+#include "core/control/arbitration_study.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/control/control_loop.h"
+
+namespace scs {
+
+ScriptedUserProfile beginner_profile() {
+  ScriptedUserProfile p;
+  p.name = "beginner";
+  p.fast_probability = 0.3;
+  p.fast_min_s = 0.04;
+  p.fast_max_s = 0.09;
+  p.slow_min_s = 0.2;
+  p.slow_max_s = 0.9;
+  p.wrong_probability = 0.35;
+  p.best_axis = false;
+  return p;
+}
+
+ScriptedUserProfile expert_profile() {
+  ScriptedUserProfile p;
+  p.name = "expert";
+  p.fast_probability = 0.9;
+  p.fast_min_s = 0.02;
+  p.fast_max_s = 0.08;
+  p.slow_min_s = 0.12;
+  p.slow_max_s = 0.35;
+  p.wrong_probability = 0.05;
+  p.best_axis = true;
+  return p;
+}
+
+std::optional<ScriptedUserProfile> scripted_profile_from_name(const std::string& n) {
+  if (n == "beginner") return beginner_profile();
+  if (n == "expert") return expert_profile();
+  return std::nullopt;
+}
+
+ScriptedUser::ScriptedUser(ScriptedUserProfile profile, const arb::ReachTask& task,
+                           std::uint64_t seed)
+    : profile_(std::move(profile)), task_(task), best_(task), rng_(seed) {}
+
+ScriptedUser::Press ScriptedUser::next(const Eigen::Vector3d& p_WS, const Eigen::Vector3d& p_WG) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Press press;
+  const bool fast = unit(rng_) < profile_.fast_probability;
+  press.delay_s =
+      fast ? profile_.fast_min_s + unit(rng_) * (profile_.fast_max_s - profile_.fast_min_s)
+           : profile_.slow_min_s + unit(rng_) * (profile_.slow_max_s - profile_.slow_min_s);
+  const bool wrong = unit(rng_) < profile_.wrong_probability;
+  std::vector<DiscreteAction> pool;
+  for (DiscreteAction a : arb::kAllDiscreteActions) {
+    if (task_.is_correct(p_WS, p_WG, a) != wrong) pool.push_back(a);
+  }
+  if (!wrong && profile_.best_axis) {
+    press.action = best_.act(p_WS, p_WG);
+  } else if (!pool.empty()) {
+    press.action = pool[static_cast<std::size_t>(rng_() % pool.size())];
+  } else {
+    press.action = best_.act(p_WS, p_WG);
+  }
+  return press;
+}
+
+int ArbitrationStudyResult::total_steps() const {
+  int n = 0;
+  for (const ArbitrationTrial& t : trials) n += t.steps;
+  return n;
+}
+
+int ArbitrationStudyResult::total_intervened() const {
+  int n = 0;
+  for (const ArbitrationTrial& t : trials) n += t.intervened;
+  return n;
+}
+
+double ArbitrationStudyResult::intervention_fraction() const {
+  const int n = total_steps();
+  return n > 0 ? static_cast<double>(total_intervened()) / n : 0.0;
+}
+
+double ArbitrationStudyResult::assisted_fraction() const {
+  int n = 0;
+  for (const ArbitrationTrial& t : trials) n += t.assisted;
+  const int total = total_steps();
+  return total > 0 ? static_cast<double>(n) / total : 0.0;
+}
+
+double ArbitrationStudyResult::completion_time_s() const {
+  double s = 0.0;
+  for (const ArbitrationTrial& t : trials) s += std::max(0.0, t.completion_time_s());
+  return s;
+}
+
+Expected<ArbitrationStudyResult> run_arbitration_study(
+    const Robot& robot, const Scene& scene, const ArbitrationStudyOptions& options,
+    std::shared_ptr<const arb::ReachAgent> agent) {
+  ArbitrationStudyResult result;
+  result.method = arb::arbitration_method_name(options.method);
+  result.user = options.user.name;
+  std::optional<ScriptedUser> user;
+  double t_offset_s = 0.0;  // each trial's loop starts at 0; the run's clock goes on
+  for (int k = 0;; ++k) {
+    // A fresh scene per trial (the controller's header says why).
+    Expected<std::unique_ptr<ControlLoop>> created =
+        ControlLoop::create(robot.model, robot.spec, scene, ControlLoopOptions{});
+    if (!created) return created.error();
+    ControlLoop& loop = *created.value();
+    ArbitrationControllerOptions controller_options = options.controller;
+    controller_options.method = options.method;
+    controller_options.first_trial = k;
+    Expected<std::unique_ptr<ArbitrationController>> made =
+        ArbitrationController::create(loop, options.settings, controller_options, agent);
+    if (!made) return made.error();
+    ArbitrationController& controller = *made.value();
+    if (!user) user.emplace(options.user, controller.arbitrator().task(), options.user_seed);
+    result.agent = controller.agent().name();
+
+    const Simulation& sim = loop.sim();
+    const long long max_ticks = std::llround(options.timeout_s / sim.dt_s());
+    double press_at_s = -1.0;  // the planned press, -1 while none is planned
+    ScriptedUser::Press press;
+    double closing_since_s = -1.0;
+    using Phase = ArbitrationController::Phase;
+    for (long long tick = 0; tick < max_ticks; ++tick) {
+      const double t = sim.time_s();
+      const Phase phase = controller.phase();
+      if (phase == Phase::kTrialDone || phase == Phase::kFinished) break;
+      InputCommand input;
+      input.tick = tick;
+      input.device_connected = true;
+      const Eigen::Vector3d p_WS = controller.state_W();
+      const Eigen::Vector3d p_WG = controller.goal_W(loop);
+      if (phase == Phase::kWaiting && controller.arbitrator().task().reached(p_WS, p_WG)) {
+        // There: close the hand until the grasp registers; after a while without one,
+        // open again and get closer.
+        if (closing_since_s < 0.0) closing_since_s = t;
+        if (t - closing_since_s < options.grasp_wait_s) {
+          input.held.set(static_cast<std::size_t>(Action::kGripperClose));
+          press_at_s = -1.0;
+        } else {
+          input.held.set(static_cast<std::size_t>(Action::kGripperOpen));
+          if (t - closing_since_s > options.grasp_wait_s + 0.5) closing_since_s = -1.0;
+        }
+      } else if (phase == Phase::kWaiting) {
+        closing_since_s = -1.0;
+        if (press_at_s < 0.0) {
+          press = user->next(p_WS, p_WG);
+          press_at_s = t + press.delay_s;
+        }
+        if (t >= press_at_s) {
+          input.discrete_pressed = press.action;
+          input.discrete_held.set(static_cast<std::size_t>(press.action));
+          press_at_s = -1.0;
+        }
+      }
+      const Command cmd = controller.next_command(input, loop);
+      const SampleRecord sample = loop.tick(cmd);
+      for (const SimEvent& e : sample.events) {
+        if (e.kind == SimEvent::Kind::kStateRestored) result.failure = "physics blew up";
+      }
+      if (!result.failure.empty()) break;
+      if (controller.trial().steps > options.max_steps_per_trial) {
+        result.failure = "more than " + std::to_string(options.max_steps_per_trial) +
+                         " steps for '" + controller.current_goal() + "'";
+        break;
+      }
+    }
+    ArbitrationTrial trial = controller.trial();
+    const bool done = trial.done();
+    trial.start_s += t_offset_s;
+    if (trial.reached_s >= 0.0) trial.reached_s += t_offset_s;
+    if (trial.end_s >= 0.0) trial.end_s += t_offset_s;
+    t_offset_s += sim.time_s();
+    result.trials.push_back(std::move(trial));
+    for (ArbitrationStepRecord record : controller.steps()) {
+      record.t_s += t_offset_s - sim.time_s();
+      result.steps.push_back(record);
+    }
+    if (result.failure.empty() && !done) {
+      result.failure = "timeout reaching '" + controller.current_goal() + "'";
+    }
+    if (!result.failure.empty() || controller.phase() == ArbitrationController::Phase::kFinished) {
+      break;
+    }
+  }
+  result.time_s = t_offset_s;
+  result.success = result.failure.empty();
+  return result;
+}
+
+Expected<KinematicReachSetup> kinematic_reach_setup(const Robot& robot, const Scene& scene,
+                                                    const ArbitrationStudyOptions& options) {
+  Expected<std::unique_ptr<ControlLoop>> created =
+      ControlLoop::create(robot.model, robot.spec, scene, ControlLoopOptions{});
+  if (!created) return created.error();
+  const ControlLoop& loop = *created.value();
+  ArbitrationControllerOptions controller_options = options.controller;
+  controller_options.first_trial = 0;
+  Expected<std::unique_ptr<ArbitrationController>> made =
+      ArbitrationController::create(loop, options.settings, controller_options, nullptr);
+  if (!made) return made.error();
+  KinematicReachSetup setup;
+  setup.p_WS0 = made.value()->state_W();
+  setup.goal_names = made.value()->goal_order();
+  for (const std::string& name : setup.goal_names) {
+    setup.goals_W.push_back(loop.sim().object_pose(loop.sim().object_index(name)).translation());
+  }
+  return setup;
+}
+
+ArbitrationStudyResult run_kinematic_arbitration_study(const std::vector<Eigen::Vector3d>& goals_W,
+                                                       const Eigen::Vector3d& p_WS0,
+                                                       const ArbitrationStudyOptions& options,
+                                                       const arb::ReachAgent& agent) {
+  arb::Arbitrator arbitrator(options.settings, options.method);
+  const arb::ReachTask& task = arbitrator.task();
+  ScriptedUser user(options.user, task, options.user_seed);
+  ArbitrationStudyResult result;
+  result.method = arb::arbitration_method_name(options.method);
+  result.user = options.user.name;
+  result.agent = agent.name();
+  const double step_time_s = task.settings().step_m / task.settings().step_speed_m_s;
+  double t = 0.0;
+  for (std::size_t g = 0; g < goals_W.size(); ++g) {
+    Eigen::Vector3d p_WS = task.clip(p_WS0);  // each trial from home, as in the simulation
+    ArbitrationTrial trial;
+    trial.goal = "goal " + std::to_string(g + 1);
+    trial.method = options.method;
+    trial.start_s = t;
+    trial.trajectory_W.push_back(p_WS);
+    const Eigen::Vector3d& p_WG = goals_W[g];
+    while (!task.reached(p_WS, p_WG) && trial.steps < options.max_steps_per_trial) {
+      const ScriptedUser::Press press = user.next(p_WS, p_WG);
+      t += press.delay_s;
+      ArbitrationStepRecord record;
+      record.trial = static_cast<int>(g);
+      record.step = ++trial.steps;
+      record.t_s = t;
+      record.tau_s = press.delay_s;
+      record.a_H = press.action;
+      record.a_R = agent.act(p_WS, p_WG);
+      record.p_WS = p_WS;
+      record.result = arbitrator.step({p_WS, p_WG, record.a_H, record.a_R, record.tau_s});
+      if (record.result.intervened()) ++trial.intervened;
+      if (record.result.assisted) ++trial.assisted;
+      p_WS = record.result.p_WS_next;
+      trial.trajectory_W.push_back(p_WS);
+      result.steps.push_back(record);
+      t += step_time_s;
+    }
+    if (task.reached(p_WS, p_WG)) {
+      trial.reached_s = t;
+      trial.end_s = t;
+    } else if (result.failure.empty()) {
+      result.failure =
+          "more than " + std::to_string(options.max_steps_per_trial) + " steps for " + trial.goal;
+    }
+    result.trials.push_back(std::move(trial));
+  }
+  result.time_s = t;
+  result.success = result.failure.empty();
+  return result;
+}
+
+}  // namespace scs

@@ -1,0 +1,111 @@
+#pragma once
+// The reach-and-grasp study of adaptive-arbitration-expertise §V, run headless with scripted
+// users instead of participants: the same user stream under each arbitration method, for
+// the metrics of Figs. 5-7 (completion time, steps, intervention %).
+//
+// A scripted user sees the hand and the goal and presses one discrete action per step,
+// after a response delay drawn from its profile (Alg. 1's tau); with its profile's
+// probability the press is wrong (one that does not bring the hand closer). Its correct
+// presses are the best axis (expert) or any axis that helps (beginner). Within the goal
+// tolerance it closes the gripper; when that does not grasp, it opens and tries again.
+//
+// Two ways to run: through the whole pipeline (ArbitrationController on the control loop
+// and the Bullet simulation, the integration test), or on the reach task's transition alone
+// (kinematic: thousands of runs a second, for statistics over seeds).
+// Deterministic given the seeds.
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/arbitration/adaptive_arbitration.h"
+#include "core/arbitration/reach_agent.h"
+#include "core/common/diagnostic.h"
+#include "core/control/arbitration_controller.h"
+#include "core/robot/robot_registry.h"
+#include "core/sim/scene.h"
+
+namespace scs {
+
+struct ScriptedUserProfile {
+  std::string name;
+  double fast_probability = 0.9;  // a press comes within the fast delays, else the slow ones
+  double fast_min_s = 0.02, fast_max_s = 0.08;
+  double slow_min_s = 0.15, slow_max_s = 0.6;
+  double wrong_probability = 0.05;
+  bool best_axis = true;  // correct presses: the best axis (else any that helps)
+};
+
+// Presses wrong and slow actions often, picks any axis that helps.
+[[nodiscard]] ScriptedUserProfile beginner_profile();
+// Quick, mostly right, the best axis.
+[[nodiscard]] ScriptedUserProfile expert_profile();
+[[nodiscard]] std::optional<ScriptedUserProfile> scripted_profile_from_name(const std::string& n);
+
+class ScriptedUser {
+ public:
+  ScriptedUser(ScriptedUserProfile profile, const arb::ReachTask& task, std::uint64_t seed);
+  struct Press {
+    DiscreteAction action = DiscreteAction::kPlusX;
+    double delay_s = 0.0;
+  };
+  // The next press for the hand at p_WS and the goal at p_WG.
+  [[nodiscard]] Press next(const Eigen::Vector3d& p_WS, const Eigen::Vector3d& p_WG);
+  [[nodiscard]] const ScriptedUserProfile& profile() const { return profile_; }
+
+ private:
+  ScriptedUserProfile profile_;
+  arb::ReachTask task_;
+  arb::GreedyReachAgent best_;
+  std::mt19937_64 rng_;
+};
+
+struct ArbitrationStudyOptions {
+  arb::ArbitrationMethod method = arb::ArbitrationMethod::kAdaptive;
+  ScriptedUserProfile user = expert_profile();
+  std::uint64_t user_seed = 1;
+  arb::ArbitrationSettings settings;  // its seed shuffles the goals and seeds the annealer
+  ArbitrationControllerOptions controller;
+  int max_steps_per_trial = 400;
+  double timeout_s = 300.0;   // simulated, per trial
+  double grasp_wait_s = 1.5;  // at the goal, the user holds "close" this long for a grasp
+};
+
+struct ArbitrationStudyResult {
+  bool success = false;
+  std::string failure;  // empty on success
+  std::string method, user, agent;
+  std::vector<ArbitrationTrial> trials;
+  std::vector<ArbitrationStepRecord> steps;
+  double time_s = 0.0;  // simulated
+  [[nodiscard]] int total_steps() const;
+  [[nodiscard]] int total_intervened() const;
+  [[nodiscard]] double intervention_fraction() const;  // steps with beta != 1 (Fig. 7)
+  [[nodiscard]] double assisted_fraction() const;      // steps the assistance changed
+  [[nodiscard]] double completion_time_s() const;      // sum over trials
+};
+
+// The whole pipeline: table scene, robot, Bullet, ArbitrationController.
+[[nodiscard]] Expected<ArbitrationStudyResult> run_arbitration_study(
+    const Robot& robot, const Scene& scene, const ArbitrationStudyOptions& options,
+    std::shared_ptr<const arb::ReachAgent> agent);
+
+// The kinematic runs' start and goals: the robot's home TCP and the goal objects' centres
+// in the controller's (shuffled) order, from the same scene and robot.
+struct KinematicReachSetup {
+  Eigen::Vector3d p_WS0 = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> goals_W;
+  std::vector<std::string> goal_names;
+};
+[[nodiscard]] Expected<KinematicReachSetup> kinematic_reach_setup(
+    const Robot& robot, const Scene& scene, const ArbitrationStudyOptions& options);
+
+// The reach task alone: from p_WS0 to each goal in turn (a trial ends when the goal is
+// reached; the hand closes and opens instantly). Time = the user's delays + step_m /
+// step_speed per step.
+[[nodiscard]] ArbitrationStudyResult run_kinematic_arbitration_study(
+    const std::vector<Eigen::Vector3d>& goals_W, const Eigen::Vector3d& p_WS0,
+    const ArbitrationStudyOptions& options, const arb::ReachAgent& agent);
+
+}  // namespace scs
