@@ -41,7 +41,10 @@ void ControlModesDock::show_status(const DofControlStatus* status) {
     panel_->set_state(render::HudState{});
     counters_->setText(status != nullptr && !status->error.empty()
                            ? tr("Cannot run: %1").arg(QString::fromStdString(status->error))
-                           : tr("Direct teleoperation: no DoF modes."));
+                       : combo_->currentIndex() == kDirect
+                           ? tr("Direct teleoperation: no DoF modes.")
+                           : tr("No DoF modes: another control scheme drives (Simulation > "
+                                "Control)."));
     return;
   }
   panel_->set_state(render::hud_state(*status->modes, status->gripper_opening, status->holding));

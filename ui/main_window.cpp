@@ -22,9 +22,12 @@
 #include <cmath>
 #include <utility>
 
+#include "core/arbitration/agent_factory.h"
+#include "core/arbitration/arbitration_settings.h"
 #include "core/control/teleop.h"
 #include "core/input/sdl_gamepad.h"
 #include "core/sct/sct_yaml.h"
+#include "ui/arbitration_dock.h"
 #include "ui/automaton_plot_dock.h"
 #include "ui/camera_input.h"
 #include "ui/control_modes_dock.h"
@@ -213,13 +216,25 @@ void MainWindow::create_docks() {
           [this](int index, const QString& name) { choose_template(index, name); });
   add_dock("dock.task", tr("Task"), task_dock_);
   add_dock("dock.autonomy", tr("Autonomy"),
-           make_pending_panel(tr("Automaton and arbitration settings (autonomy level, "
-                                 "blending) will appear here.")));
+           make_pending_panel(tr("Automaton settings (autonomy level) will appear here.")));
   // Classic cardinal modes or adaptive DoF control, with the smart-glasses panel.
   control_modes_ = new ControlModesDock;
   connect(control_modes_, &ControlModesDock::control_chosen, this,
           [this](int choice) { choose_control(choice); });
   add_dock("dock.modes", tr("Control Modes"), control_modes_);
+  // The reach-and-grasp task with adaptive arbitration: method, goal, beta/e_x, trials.
+  arbitration_dock_ = new ArbitrationDock;
+  connect(arbitration_dock_, &ArbitrationDock::run_toggled, this, [this](bool on) {
+    choose_control(on ? kArbitrationControl : ControlModesDock::kDirect);
+  });
+  connect(arbitration_dock_, &ArbitrationDock::method_chosen, this, [this](int m) {
+    if (!arbitration_source_) return;  // remembered by the selector for the next start
+    const auto method = static_cast<arb::ArbitrationMethod>(m);
+    arbitration_source_->set_method(method);
+    log(LogLevel::kInfo, tr("Arbitration method: %1 (from the next step)")
+                             .arg(QString::fromUtf8(arb::arbitration_method_label(method))));
+  });
+  add_dock("dock.arbitration", tr("Arbitration"), arbitration_dock_);
   // The live plots of the running trial: user and automaton commands, kappa, the loss.
   automaton_plot_ = new AutomatonPlotDock;
   add_dock("dock.plots", tr("Plots"), automaton_plot_);
@@ -268,6 +283,7 @@ void MainWindow::reset_layout() {
   addDockWidget(Qt::LeftDockWidgetArea, dock("dock.task"));
   tabifyDockWidget(dock("dock.task"), dock("dock.autonomy"));
   tabifyDockWidget(dock("dock.autonomy"), dock("dock.modes"));
+  tabifyDockWidget(dock("dock.modes"), dock("dock.arbitration"));
   addDockWidget(Qt::RightDockWidgetArea, dock("dock.plots"));
   tabifyDockWidget(dock("dock.plots"), dock("dock.study"));
   tabifyDockWidget(dock("dock.study"), dock("dock.editor"));
@@ -447,8 +463,9 @@ void MainWindow::create_simulation_menu() {
   connect(slower_action_, &QAction::triggered, this, [this] { change_speed(-1); });
 
   sim_menu->addSeparator();
-  // The DoF control scheme (the Control Modes dock's combo), on function keys: letters and
-  // Ctrl+digits are taken by teleoperation and the camera presets.
+  // The control scheme (the Control Modes dock's combo, or the Arbitration dock's run
+  // button), on function keys: letters and Ctrl+digits are taken by teleoperation and the
+  // camera presets.
   QMenu* control_menu = sim_menu->addMenu(tr("&Control"));
   control_menu->setObjectName(QStringLiteral("menu.simulation.control"));
   control_group_ = new QActionGroup(this);
@@ -458,8 +475,10 @@ void MainWindow::create_simulation_menu() {
     int key;
   } schemes[] = {{"direct", "&Direct Teleoperation", Qt::Key_F7},
                  {"classic", "&Classic Cardinal Modes", Qt::Key_F8},
-                 {"adaptive", "&Adaptive DoF", Qt::Key_F9}};
-  for (int i = 0; i < 3; ++i) {
+                 {"adaptive", "&Adaptive DoF", Qt::Key_F9},
+                 {"arbitration", "A&rbitration (Reach and Grasp)", Qt::Key_F10}};
+  static_assert(static_cast<int>(std::size(schemes)) == kArbitrationControl + 1);
+  for (int i = 0; i < static_cast<int>(std::size(schemes)); ++i) {
     QAction* a = control_menu->addAction(tr(schemes[i].text));
     a->setObjectName(QStringLiteral("action.control.") + QString::fromLatin1(schemes[i].name));
     a->setCheckable(true);
@@ -603,15 +622,44 @@ std::unique_ptr<RealtimeRunner> MainWindow::make_runner(const Robot& robot, cons
 std::shared_ptr<CommandSource> MainWindow::command_source() const {
   if (template_source_) return template_source_;
   if (dof_source_) return dof_source_;
+  if (arbitration_source_) return arbitration_source_;
   return std::make_shared<InputTeleop>(input_);
 }
 
 void MainWindow::choose_control(int choice) {
-  if (choice == ControlModesDock::kClassic || choice == ControlModesDock::kAdaptive) {
+  if (choice == kArbitrationControl) {
+    Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings();
+    if (settings.ok()) {
+      // A fresh source each time: a new run from the first goal. The agent a_R is the
+      // shipped DQN (§IV-B); if its weights cannot be used, the greedy policy, and the log
+      // says why.
+      Expected<std::shared_ptr<const arb::ReachAgent>> agent =
+          arb::make_reach_agent("dqn", settings->task);
+      if (!agent.ok()) {
+        log(LogLevel::kWarning, tr("The DQN agent could not be loaded, using the greedy policy: %1")
+                                    .arg(qstr(agent.error().str())));
+      }
+      arbitration_source_ = std::make_shared<ArbitrationCommandSource>(
+          input_, std::move(settings).value(), arbitration_dock_->method(),
+          agent.ok() ? std::move(agent).value() : nullptr);
+      dof_source_.reset();
+      if (template_source_) choose_template(0, QString());  // one command source drives
+      log(LogLevel::kInfo,
+          tr("Control: arbitration, reach and grasp (%1, seed %2; W/S, A/D, R/F one step, C "
+             "grasps, O lets go)")
+              .arg(QString::fromUtf8(arb::arbitration_method_label(arbitration_dock_->method())))
+              .arg(arbitration_source_->settings().seed));
+    } else {
+      const QString diagnostic = qstr(settings.error().str());
+      log(LogLevel::kError, tr("Could not start arbitration: %1").arg(diagnostic));
+      report_error(tr("Could not start arbitration"), diagnostic);  // the scheme before stays
+    }
+  } else if (choice == ControlModesDock::kClassic || choice == ControlModesDock::kAdaptive) {
     const bool adaptive = choice == ControlModesDock::kAdaptive;
     // A fresh source each time: a new trial, counters from zero.
     dof_source_ = std::make_shared<DofCommandSource>(
         adaptive ? adof::DofScheme::kAdaptive : adof::DofScheme::kClassic, input_);
+    arbitration_source_.reset();
     if (template_source_) choose_template(0, QString());  // one command source drives
     log(LogLevel::kInfo, adaptive ? tr("Control: adaptive DoF (accept: Space / pad A, "
                                        "cardinal fallback: X / pad B)")
@@ -619,23 +667,33 @@ void MainWindow::choose_control(int choice) {
                                        "pad right shoulder)"));
   } else {
     dof_source_.reset();
+    arbitration_source_.reset();
     log(LogLevel::kInfo, tr("Control: direct teleoperation"));
   }
-  const int shown = dof_source_ ? choice : ControlModesDock::kDirect;
-  control_modes_->select(shown);
+  int shown = ControlModesDock::kDirect;
+  if (arbitration_source_) {
+    shown = kArbitrationControl;
+  } else if (dof_source_) {
+    shown = dof_source_->scheme() == adof::DofScheme::kAdaptive ? ControlModesDock::kAdaptive
+                                                                : ControlModesDock::kClassic;
+  }
+  control_modes_->select(shown == kArbitrationControl ? -1 : shown);  // none of its three
   if (control_group_ != nullptr) control_group_->actions().at(shown)->setChecked(true);
   control_modes_->show_status(nullptr);
+  arbitration_dock_->set_source(arbitration_source_);
   if (runner_) runner_->set_command_source(command_source());
   shown_snapshot_.reset();
   frame_dirty_ = true;
 }
 
 void MainWindow::choose_template(int index, const QString& name) {
-  if (index > 0 && !name.isEmpty() && dof_source_) {
-    dof_source_.reset();  // a template replaces the DoF control
+  if (index > 0 && !name.isEmpty() && (dof_source_ || arbitration_source_)) {
+    dof_source_.reset();  // a template replaces the DoF control or the arbitration
+    arbitration_source_.reset();
     control_modes_->select(ControlModesDock::kDirect);
     if (control_group_ != nullptr) control_group_->actions().at(0)->setChecked(true);
     control_modes_->show_status(nullptr);
+    arbitration_dock_->set_source(nullptr);
   }
   if (index <= 0 || name.isEmpty()) {
     template_source_.reset();
@@ -955,6 +1013,12 @@ void MainWindow::input_tick() {
   update_input_banner(status.frame);
   input_dock_->update_status(status);
   update_autonomy();
+  // The reach task's trials each start from a fresh scene: the user opened the gripper on
+  // a grasped goal.
+  if (arbitration_source_ && runner_ && arbitration_source_->take_next_trial_request()) {
+    runner_->reset();
+    log(LogLevel::kInfo, tr("Arbitration: the scene is reset for the next trial"));
+  }
 }
 
 void MainWindow::update_autonomy() {

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/control/arbitration_command_source.h"
 #include "core/control/dof_command_source.h"
 #include "core/control/realtime_runner.h"
 #include "core/control/template_command_source.h"
@@ -54,6 +55,7 @@ class SdlGamepadSource;
 
 namespace scs::ui {
 
+class ArbitrationDock;
 class AutomatonPlotDock;
 class ControlModesDock;
 class InputDock;
@@ -72,7 +74,8 @@ class MainWindow : public QMainWindow {
       std::function<QString(const QString& caption, const QString& dir, const QString& filter)>;
 
   // Bumped whenever docks are added or renamed, so a stale saved layout is ignored.
-  static constexpr int kLayoutVersion = 3;  // 2: the Input dock, 3: live plots in Plots
+  // 2: the Input dock, 3: live plots in Plots, 4: the Arbitration dock
+  static constexpr int kLayoutVersion = 4;
   // The speeds of Simulation > Speed, slowest first.
   static constexpr double kSpeeds[] = {0.25, 0.5, 1.0, 2.0, 4.0};
   static constexpr int kDisplayIntervalMs = 16;  // ~60 Hz
@@ -133,10 +136,18 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] ControlModesDock& control_modes_dock() const { return *control_modes_; }
   // The running DoF control (null: direct teleoperation or a template).
   [[nodiscard]] const std::shared_ptr<DofCommandSource>& dof_source() const { return dof_source_; }
+  // Simulation > Control's fourth scheme, after ControlModesDock::Choice's three.
+  static constexpr int kArbitrationControl = 3;
   // What the Control Modes dock's combo does (ControlModesDock::Choice): direct, classic or
-  // adaptive DoF control. A DoF scheme replaces a running template, and a template the
-  // DoF scheme: one command source drives.
+  // adaptive DoF control; or kArbitrationControl, the reach-and-grasp task with the
+  // Arbitration dock's method. A scheme replaces a running template, and a template the
+  // scheme: one command source drives.
   void choose_control(int choice);
+  [[nodiscard]] ArbitrationDock& arbitration_dock() const { return *arbitration_dock_; }
+  // The running reach-and-grasp task (null: another control scheme).
+  [[nodiscard]] const std::shared_ptr<ArbitrationCommandSource>& arbitration_source() const {
+    return arbitration_source_;
+  }
   // What the Task dock's combo does: 0 = none, else a template name or file. A template
   // that does not load is reported and the previous choice stays.
   void choose_template(int index, const QString& name);
@@ -228,9 +239,11 @@ class MainWindow : public QMainWindow {
   AutomatonPlotDock* automaton_plot_ = nullptr;
   std::shared_ptr<TemplateCommandSource> template_source_;  // null = none
   ControlModesDock* control_modes_ = nullptr;
-  QActionGroup* control_group_ = nullptr;         // Simulation > Control: direct, classic, adaptive
+  QActionGroup* control_group_ = nullptr;  // Simulation > Control: direct, classic, adaptive, arb.
   std::shared_ptr<DofCommandSource> dof_source_;  // null = none
-  int template_index_ = 0;                        // its Task dock entry
+  ArbitrationDock* arbitration_dock_ = nullptr;
+  std::shared_ptr<ArbitrationCommandSource> arbitration_source_;  // null = none
+  int template_index_ = 0;                                        // its Task dock entry
   // Banner texts: per device kind lost, and an experimenter abort.
   std::vector<std::pair<DeviceKind, QString>> lost_devices_;
   QString abort_banner_;

@@ -81,7 +81,7 @@ class ArbitrationController {
  public:
   // kTrialDone: the goal is grasped and more trials remain (reset the scene for the next);
   // kFinished: it was the last.
-  enum class Phase { kWaiting, kMoving, kTrialDone, kFinished, kReleasing = kTrialDone };
+  enum class Phase { kWaiting, kMoving, kTrialDone, kFinished };
 
   // `agent` may be null: the greedy policy. Fails if a goal object is not in the scene.
   [[nodiscard]] static Expected<std::unique_ptr<ArbitrationController>> create(
@@ -103,7 +103,6 @@ class ArbitrationController {
   [[nodiscard]] Eigen::Vector3d goal_W(const ControlLoop& loop) const;    // g*, the goal's centre
   [[nodiscard]] const Eigen::Vector3d& state_W() const { return p_WS_; }  // s_t
   [[nodiscard]] const ArbitrationTrial& trial() const { return trial_record_; }
-  [[nodiscard]] std::vector<ArbitrationTrial> trials() const { return {trial_record_}; }
   [[nodiscard]] const std::vector<ArbitrationStepRecord>& steps() const { return steps_; }
   [[nodiscard]] const arb::ReachAgent& agent() const { return *agent_; }
   [[nodiscard]] const arb::Arbitrator& arbitrator() const { return arbitrator_; }
