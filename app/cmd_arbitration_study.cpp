@@ -130,29 +130,14 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
   options.user = *user;
   options.settings = *settings;
   options.controller.trials = static_cast<int>(goals);
-  Scene scene_value;
-  std::optional<Robot> robot_value;
-  {
-    const auto urdf_options = urdf_options_from(args, "arbitration-study");
-    if (!urdf_options) return kExitBadInput;
-    auto robot = resolve_robot(args.value("--robot").value_or("panda"), *urdf_options,
-                               args.value("--ee").value_or(""));
-    if (!robot) {
-      std::cerr << "error: " << robot.error().str() << "\n";
-      return kExitBadInput;
-    }
-    auto scene = resolve_scene(args.value("--scene").value_or("table"));
-    if (!scene) {
-      std::cerr << "error: " << scene.error().str() << "\n";
-      return kExitBadInput;
-    }
-    robot_value = std::move(robot.value());
-    scene_value = std::move(scene.value());
-  }
+  const std::optional<RobotAndScene> world =
+      robot_and_scene_from(args, "arbitration-study", "panda", "table");
+  if (!world) return kExitBadInput;
   std::optional<KinematicReachSetup> kinematic;
   if (args.has("--kinematic")) {
     // The same start and goals (in the same shuffled order) as the simulated runs.
-    Expected<KinematicReachSetup> setup = kinematic_reach_setup(*robot_value, scene_value, options);
+    Expected<KinematicReachSetup> setup =
+        kinematic_reach_setup(world->robot, world->scene, options);
     if (!setup) {
       std::cerr << "error: " << describe(setup.error()) << "\n";
       return kExitBadInput;
@@ -207,7 +192,7 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
     }
     options.user_seed = static_cast<std::uint64_t>(user_seed);
     const Expected<ArbitrationStudyResult> result =
-        run_arbitration_study(*robot_value, scene_value, options, *agent);
+        run_arbitration_study(world->robot, world->scene, options, *agent);
     if (!result) {
       std::cerr << "error: " << describe(result.error()) << "\n";
       return kExitBadInput;

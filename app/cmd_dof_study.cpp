@@ -77,20 +77,11 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
     }
     options.timeout_s = *s;
   }
-  const auto urdf_options = urdf_options_from(args, "dof-study");
-  if (!urdf_options) return kExitBadInput;
-  auto robot = resolve_robot(args.value("--robot").value_or("jaco"), *urdf_options,
-                             args.value("--ee").value_or(""));
-  if (!robot) {
-    std::cerr << "error: " << robot.error().str() << "\n";
-    return kExitBadInput;
-  }
-  auto scene = resolve_scene(args.value("--scene").value_or("shelf"));
-  if (!scene) {
-    std::cerr << "error: " << scene.error().str() << "\n";
-    return kExitBadInput;
-  }
-  const Expected<DofStudyResult> r = run_dof_study(robot.value(), scene.value(), options);
+  std::optional<RobotAndScene> world = robot_and_scene_from(args, "dof-study", "jaco", "shelf");
+  if (!world) return kExitBadInput;
+  const Robot& robot = world->robot;
+  const Scene& scene = world->scene;
+  const Expected<DofStudyResult> r = run_dof_study(robot, scene, options);
   if (!r) {
     std::cerr << "error: " << r.error().str() << "\n";
     return kExitBadInput;
@@ -98,7 +89,7 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
   const adof::DofModeCounters& c = r->counters;
   if (args.has("--json")) {
     nlohmann::json j{{"control", control},
-                     {"robot", robot->spec.id},
+                     {"robot", robot.spec.id},
                      {"success", r->success},
                      {"failure", r->failure},
                      {"time_s", r->time_s},
@@ -113,7 +104,7 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
     std::cout << j.dump(2) << "\n";
   } else {
     for (const std::string& line : r->log) std::cout << "  " << line << "\n";
-    std::cout << std::fixed << std::setprecision(1) << control << " on " << robot->spec.id << ": "
+    std::cout << std::fixed << std::setprecision(1) << control << " on " << robot.spec.id << ": "
               << (r->success ? "done" : "FAILED (" + r->failure + ")") << " in " << r->time_s
               << " s, mode switches " << c.mode_switches << ", selection gestures "
               << c.selection_gestures << "\n";

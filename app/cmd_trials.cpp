@@ -108,27 +108,17 @@ int cmd_trials(const std::vector<std::string>& argv) {
     }
     options.timeout_s = *s;
   }
-  const auto urdf_options = urdf_options_from(args, "trials");
-  if (!urdf_options) return kExitBadInput;
-  auto robot = resolve_robot(args.value("--robot").value_or("panda"), *urdf_options,
-                             args.value("--ee").value_or(""));
-  if (!robot) {
-    std::cerr << "error: " << robot.error().str() << "\n";
-    return kExitBadInput;
-  }
-  auto scene = resolve_scene(args.value("--scene").value_or("table"));
-  if (!scene) {
-    std::cerr << "error: " << scene.error().str() << "\n";
-    return kExitBadInput;
-  }
+  std::optional<RobotAndScene> world = robot_and_scene_from(args, "trials", "panda", "table");
+  if (!world) return kExitBadInput;
+  const Robot& robot = world->robot;
+  const Scene& scene = world->scene;
 
   const bool json = args.has("--json");
   // Progress on stderr: a long run shows it is alive; stdout stays the result.
-  const Expected<TrialsReport> report =
-      run_trials(robot.value(), scene.value(), options, [&](int done, int total) {
-        std::cerr << "\rtrial " << done << "/" << total << std::flush;
-        if (done == total) std::cerr << "\n";
-      });
+  const Expected<TrialsReport> report = run_trials(robot, scene, options, [&](int done, int total) {
+    std::cerr << "\rtrial " << done << "/" << total << std::flush;
+    if (done == total) std::cerr << "\n";
+  });
   if (!report) {
     std::cerr << "error: " << report.error().str() << "\n";
     return kExitBadInput;
@@ -147,7 +137,7 @@ int cmd_trials(const std::vector<std::string>& argv) {
                       {"max_contact_force_N", row.max_contact_force_N}});
     }
     nlohmann::json j{{"task", to_string(r.task)},
-                     {"robot", robot->spec.id},
+                     {"robot", robot.spec.id},
                      {"seed", options.seed},
                      {"manipulability", options.manipulability},
                      {"escape_blocked", options.escape_blocked},
@@ -157,7 +147,7 @@ int cmd_trials(const std::vector<std::string>& argv) {
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::cout << "task " << to_string(r.task) << " on " << robot->spec.id << ", seed " << options.seed
+  std::cout << "task " << to_string(r.task) << " on " << robot.spec.id << ", seed " << options.seed
             << (options.manipulability ? ", manipulability term on" : "")
             << (options.escape_blocked ? ", blocked-direction memory on" : "") << "\n";
   std::cout << " trial   start x     y     z    object x    y   result   time s  reason\n";

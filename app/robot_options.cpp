@@ -24,4 +24,23 @@ Expected<Scene> resolve_scene(const std::string& name_or_path) {
   return load_scene_by_name(name_or_path);
 }
 
+std::optional<RobotAndScene> robot_and_scene_from(const Args& args, const std::string& cmd,
+                                                  const std::string& default_robot,
+                                                  const std::string& default_scene) {
+  const auto urdf_options = urdf_options_from(args, cmd);
+  if (!urdf_options) return std::nullopt;
+  Expected<Robot> robot = resolve_robot(args.value("--robot").value_or(default_robot),
+                                        *urdf_options, args.value("--ee").value_or(""));
+  if (!robot) {
+    std::cerr << "error: " << robot.error().str() << "\n";
+    return std::nullopt;
+  }
+  Expected<Scene> scene = resolve_scene(args.value("--scene").value_or(default_scene));
+  if (!scene) {
+    std::cerr << "error: " << scene.error().str() << "\n";
+    return std::nullopt;
+  }
+  return RobotAndScene{std::move(robot.value()), std::move(scene.value())};
+}
+
 }  // namespace scs::app

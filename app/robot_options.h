@@ -5,6 +5,7 @@
 
 #include "app/args.h"
 #include "core/common/diagnostic.h"
+#include "core/robot/robot_registry.h"
 #include "core/robot/urdf_loader.h"
 #include "core/sim/scene.h"
 
@@ -17,5 +18,16 @@ namespace scs::app {
 
 // A scene file path, else a shipped scene's name.
 [[nodiscard]] Expected<Scene> resolve_scene(const std::string& name_or_path);
+
+struct RobotAndScene {
+  Robot robot;
+  Scene scene;
+};
+// --robot (else `default_robot`), --ee, --package-path and --scene (else `default_scene`).
+// On a problem prints it to stderr and returns nullopt (the caller exits with 2).
+[[nodiscard]] std::optional<RobotAndScene> robot_and_scene_from(const Args& args,
+                                                                const std::string& cmd,
+                                                                const std::string& default_robot,
+                                                                const std::string& default_scene);
 
 }  // namespace scs::app

@@ -29,25 +29,28 @@ class Parser {
       }
       s.dof_count = static_cast<int>(v);
     }
-    if (const Node n = section(root, "metric", {"rotation_length_m", "gripper_length_m"})) {
-      positive(n, "metric", "rotation_length_m", s.metric.rotation_length_m);
-      positive(n, "metric", "gripper_length_m", s.metric.gripper_length_m);
+    if (const Node n =
+            r_.optional_section(root, "metric", {"rotation_length_m", "gripper_length_m"})) {
+      r_.read_positive(n, "metric", "rotation_length_m", s.metric.rotation_length_m);
+      r_.read_positive(n, "metric", "gripper_length_m", s.metric.gripper_length_m);
     }
-    if (const Node n = section(root, "continuity", {"min_overlap"})) {
-      fraction(n, "continuity", "min_overlap", s.continuity.min_overlap);
+    if (const Node n = r_.optional_section(root, "continuity", {"min_overlap"})) {
+      r_.read_fraction(n, "continuity", "min_overlap", s.continuity.min_overlap);
     }
-    if (const Node n = section(root, "look_around", {"weight"})) {
-      non_negative(n, "look_around", "weight", s.look_around.weight);
+    if (const Node n = r_.optional_section(root, "look_around", {"weight"})) {
+      r_.read_non_negative(n, "look_around", "weight", s.look_around.weight);
     }
-    if (const Node n = section(root, "forward", {"weight"})) {
-      non_negative(n, "forward", "weight", s.forward.weight);
+    if (const Node n = r_.optional_section(root, "forward", {"weight"})) {
+      r_.read_non_negative(n, "forward", "weight", s.forward.weight);
     }
-    if (const Node n = section(root, "grasp", {"close_weight_per_pixel", "open_weight_per_s_m"})) {
-      non_negative(n, "grasp", "close_weight_per_pixel", s.grasp.close_weight_per_pixel);
-      non_negative(n, "grasp", "open_weight_per_s_m", s.grasp.open_weight_per_s_m);
+    if (const Node n =
+            r_.optional_section(root, "grasp", {"close_weight_per_pixel", "open_weight_per_s_m"})) {
+      r_.read_non_negative(n, "grasp", "close_weight_per_pixel", s.grasp.close_weight_per_pixel);
+      r_.read_non_negative(n, "grasp", "open_weight_per_s_m", s.grasp.open_weight_per_s_m);
     }
-    if (const Node n = section(root, "rotate_upright", {"weight_per_rad", "x_E_along_vertical"})) {
-      non_negative(n, "rotate_upright", "weight_per_rad", s.rotate_upright.weight_per_rad);
+    if (const Node n =
+            r_.optional_section(root, "rotate_upright", {"weight_per_rad", "x_E_along_vertical"})) {
+      r_.read_non_negative(n, "rotate_upright", "weight_per_rad", s.rotate_upright.weight_per_rad);
       if (const Node v = n["x_E_along_vertical"]) {
         const std::string path = "rotate_upright.x_E_along_vertical";
         const double x = r_.number(v, path);
@@ -55,68 +58,35 @@ class Parser {
         s.rotate_upright.x_E_along_vertical = static_cast<int>(x);
       }
     }
-    if (const Node n =
-            section(root, "liftoff", {"weight", "decay_time_s", "decay_distance_m", "base_gain"})) {
-      non_negative(n, "liftoff", "weight", s.liftoff.weight);
-      positive(n, "liftoff", "decay_time_s", s.liftoff.decay_time_s);
-      positive(n, "liftoff", "decay_distance_m", s.liftoff.decay_distance_m);
-      non_negative(n, "liftoff", "base_gain", s.liftoff.base_gain);
+    if (const Node n = r_.optional_section(
+            root, "liftoff", {"weight", "decay_time_s", "decay_distance_m", "base_gain"})) {
+      r_.read_non_negative(n, "liftoff", "weight", s.liftoff.weight);
+      r_.read_positive(n, "liftoff", "decay_time_s", s.liftoff.decay_time_s);
+      r_.read_positive(n, "liftoff", "decay_distance_m", s.liftoff.decay_distance_m);
+      r_.read_non_negative(n, "liftoff", "base_gain", s.liftoff.base_gain);
     }
-    if (const Node n = section(root, "approach_object",
-                               {"reach_m", "rho_deg", "f_rho", "forget_time_s", "weight_scale"})) {
+    if (const Node n =
+            r_.optional_section(root, "approach_object",
+                                {"reach_m", "rho_deg", "f_rho", "forget_time_s", "weight_scale"})) {
       ApproachObjectSettings& a = s.approach_object;
-      positive(n, "approach_object", "reach_m", a.reach_m);
+      r_.read_positive(n, "approach_object", "reach_m", a.reach_m);
       if (const Node v = n["rho_deg"]) {
         const std::string path = "approach_object.rho_deg";
         const double deg = r_.number(v, path);
         if (deg < 0.0 || deg > 180.0) r_.fail(v, "rho_deg must lie in [0, 180]", path);
         a.rho_rad = deg * kRadPerDeg;  // the same expression as the default: equal bits
       }
-      fraction(n, "approach_object", "f_rho", a.f_rho);
-      positive(n, "approach_object", "forget_time_s", a.forget_time_s);
-      non_negative(n, "approach_object", "weight_scale", a.weight_scale);
+      r_.read_fraction(n, "approach_object", "f_rho", a.f_rho);
+      r_.read_positive(n, "approach_object", "forget_time_s", a.forget_time_s);
+      r_.read_non_negative(n, "approach_object", "weight_scale", a.weight_scale);
     }
-    if (const Node n = section(root, "approach_home", {"weight_scale"})) {
-      non_negative(n, "approach_home", "weight_scale", s.approach_home.weight_scale);
+    if (const Node n = r_.optional_section(root, "approach_home", {"weight_scale"})) {
+      r_.read_non_negative(n, "approach_home", "weight_scale", s.approach_home.weight_scale);
     }
     return s;
   }
 
  private:
-  // The map under `key`, its keys checked; an undefined node when absent.
-  Node section(const Node& root, const char* key, std::initializer_list<const char*> allowed) {
-    const Node n = root[key];
-    if (!n) return n;
-    r_.expect_map(n, key);
-    r_.check_keys(n, key, allowed);
-    return n;
-  }
-
-  void positive(const Node& map, const char* section, const char* key, double& out) {
-    if (const Node v = map[key]) {
-      const std::string path = YamlReader::join(section, key);
-      out = r_.positive(v, path, key);
-    }
-  }
-
-  void non_negative(const Node& map, const char* section, const char* key, double& out) {
-    if (const Node v = map[key]) {
-      const std::string path = YamlReader::join(section, key);
-      out = r_.number(v, path);
-      if (out < 0.0) r_.fail(v, std::string(key) + " must be >= 0, got " + v.Scalar(), path);
-    }
-  }
-
-  void fraction(const Node& map, const char* section, const char* key, double& out) {
-    if (const Node v = map[key]) {
-      const std::string path = YamlReader::join(section, key);
-      out = r_.number(v, path);
-      if (out < 0.0 || out > 1.0) {
-        r_.fail(v, std::string(key) + " must lie in [0, 1], got " + v.Scalar(), path);
-      }
-    }
-  }
-
   YamlReader r_;
 };
 

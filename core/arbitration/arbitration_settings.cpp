@@ -26,17 +26,17 @@ class Parser {
       }
       s.seed = static_cast<std::uint64_t>(v);
     }
-    if (const Node n = section(root, "expertise",
-                               {"response_threshold_s", "high", "medium", "low", "very_low"})) {
+    if (const Node n = r_.optional_section(
+            root, "expertise", {"response_threshold_s", "high", "medium", "low", "very_low"})) {
       ExpertiseSettings& e = s.expertise;
-      positive(n, "expertise", "response_threshold_s", e.response_threshold_s);
-      fraction(n, "expertise", "high", e.high);
-      fraction(n, "expertise", "medium", e.medium);
-      fraction(n, "expertise", "low", e.low);
-      fraction(n, "expertise", "very_low", e.very_low);
+      r_.read_positive(n, "expertise", "response_threshold_s", e.response_threshold_s);
+      r_.read_fraction(n, "expertise", "high", e.high);
+      r_.read_fraction(n, "expertise", "medium", e.medium);
+      r_.read_fraction(n, "expertise", "low", e.low);
+      r_.read_fraction(n, "expertise", "very_low", e.very_low);
     }
-    if (const Node n = section(root, "annealing",
-                               {"iterations", "initial_temperature_m", "cooling", "step_size"})) {
+    if (const Node n = r_.optional_section(
+            root, "annealing", {"iterations", "initial_temperature_m", "cooling", "step_size"})) {
       AnnealingSettings& a = s.annealing;
       if (const Node v = n["iterations"]) {
         const double it = r_.number(v, "annealing.iterations");
@@ -45,27 +45,27 @@ class Parser {
         }
         a.iterations = static_cast<int>(it);
       }
-      positive(n, "annealing", "initial_temperature_m", a.initial_temperature_m);
+      r_.read_positive(n, "annealing", "initial_temperature_m", a.initial_temperature_m);
       if (const Node v = n["cooling"]) {
         a.cooling = r_.number(v, "annealing.cooling");
         if (!(a.cooling > 0.0 && a.cooling <= 1.0)) {
           r_.fail(v, "cooling must lie in (0, 1], got " + v.Scalar(), "annealing.cooling");
         }
       }
-      positive(n, "annealing", "step_size", a.step_size);
+      r_.read_positive(n, "annealing", "step_size", a.step_size);
     }
-    if (const Node n = section(root, "task",
-                               {"step_m", "goal_tolerance_m", "workspace_min", "workspace_max",
-                                "step_speed_m_s", "step_timeout_s"})) {
+    if (const Node n = r_.optional_section(root, "task",
+                                           {"step_m", "goal_tolerance_m", "workspace_min",
+                                            "workspace_max", "step_speed_m_s", "step_timeout_s"})) {
       ReachTaskSettings& t = s.task;
-      positive(n, "task", "step_m", t.step_m);
-      positive(n, "task", "goal_tolerance_m", t.goal_tolerance_m);
+      r_.read_positive(n, "task", "step_m", t.step_m);
+      r_.read_positive(n, "task", "goal_tolerance_m", t.goal_tolerance_m);
       if (const Node v = n["workspace_min"])
         t.workspace_min_W = r_.vector3(v, "task.workspace_min");
       if (const Node v = n["workspace_max"])
         t.workspace_max_W = r_.vector3(v, "task.workspace_max");
-      positive(n, "task", "step_speed_m_s", t.step_speed_m_s);
-      positive(n, "task", "step_timeout_s", t.step_timeout_s);
+      r_.read_positive(n, "task", "step_speed_m_s", t.step_speed_m_s);
+      r_.read_positive(n, "task", "step_timeout_s", t.step_timeout_s);
       if (!(t.workspace_min_W.array() < t.workspace_max_W.array()).all()) {
         r_.fail(n, "workspace_min must be below workspace_max in x, y and z", "task");
       }
@@ -81,28 +81,6 @@ class Parser {
   }
 
  private:
-  Node section(const Node& root, const char* key, std::initializer_list<const char*> allowed) {
-    const Node n = root[key];
-    if (!n) return n;
-    r_.expect_map(n, key);
-    r_.check_keys(n, key, allowed);
-    return n;
-  }
-
-  void positive(const Node& map, const char* section, const char* key, double& out) {
-    if (const Node v = map[key]) out = r_.positive(v, YamlReader::join(section, key), key);
-  }
-
-  void fraction(const Node& map, const char* section, const char* key, double& out) {
-    if (const Node v = map[key]) {
-      const std::string path = YamlReader::join(section, key);
-      out = r_.number(v, path);
-      if (out < 0.0 || out > 1.0) {
-        r_.fail(v, std::string(key) + " must lie in [0, 1], got " + v.Scalar(), path);
-      }
-    }
-  }
-
   YamlReader r_;
 };
 

@@ -121,6 +121,40 @@ void YamlReader::check_keys(const YAML::Node& map, const std::string& path,
   if (!errors.empty()) throw YamlError{std::move(errors.front())};
 }
 
+YAML::Node YamlReader::optional_section(const YAML::Node& root, const char* key,
+                                        std::initializer_list<const char*> allowed) const {
+  const YAML::Node n = root[key];
+  if (!n) return n;
+  expect_map(n, key);
+  check_keys(n, key, allowed);
+  return n;
+}
+
+void YamlReader::read_positive(const YAML::Node& map, const std::string& section, const char* key,
+                               double& out) const {
+  if (const YAML::Node v = map[key]) out = positive(v, join(section, key), key);
+}
+
+void YamlReader::read_non_negative(const YAML::Node& map, const std::string& section,
+                                   const char* key, double& out) const {
+  if (const YAML::Node v = map[key]) {
+    const std::string path = join(section, key);
+    out = number(v, path);
+    if (out < 0.0) fail(v, std::string(key) + " must be >= 0, got " + v.Scalar(), path);
+  }
+}
+
+void YamlReader::read_fraction(const YAML::Node& map, const std::string& section, const char* key,
+                               double& out) const {
+  if (const YAML::Node v = map[key]) {
+    const std::string path = join(section, key);
+    out = number(v, path);
+    if (out < 0.0 || out > 1.0) {
+      fail(v, std::string(key) + " must lie in [0, 1], got " + v.Scalar(), path);
+    }
+  }
+}
+
 YAML::Node YamlReader::require(const YAML::Node& map, const char* key,
                                const std::string& path) const {
   const YAML::Node node = map[key];

@@ -41,6 +41,17 @@ class YamlReader {
                                                    bool any_name = false) const;
   [[nodiscard]] YAML::Node require(const YAML::Node& map, const char* key,
                                    const std::string& path) const;
+  // Settings files, where every section and key is optional: the map under root[key]
+  // with its keys checked (an undefined node when absent), and map[key] read into `out`
+  // when present, checked to be > 0, >= 0 or in [0, 1] (messages name section.key).
+  [[nodiscard]] YAML::Node optional_section(const YAML::Node& root, const char* key,
+                                            std::initializer_list<const char*> allowed) const;
+  void read_positive(const YAML::Node& map, const std::string& section, const char* key,
+                     double& out) const;
+  void read_non_negative(const YAML::Node& map, const std::string& section, const char* key,
+                         double& out) const;
+  void read_fraction(const YAML::Node& map, const std::string& section, const char* key,
+                     double& out) const;
 
   [[nodiscard]] std::string string(const YAML::Node& node, const std::string& path) const;
   // A plain scalar that parses completely as a finite number ("0.5" in quotes does not).

@@ -63,7 +63,6 @@ void ArbitrationCommandSource::start_trial(const ControlLoop& loop, arb::Arbitra
   controller_.reset();
   error_.clear();
   ticks_ = 0;
-  step_methods_.clear();
   published_steps_ = 0;
   trial_recorded_ = false;
   ArbitrationControllerOptions options = options_;
@@ -106,7 +105,6 @@ Command ArbitrationCommandSource::next_command(std::int64_t tick, double t_s,
   const Phase phase_before = controller_->phase();
   const Command cmd = controller_->next_command(input, loop);
   const std::size_t n_steps = controller_->steps().size();
-  while (step_methods_.size() < n_steps) step_methods_.push_back(controller_->method());
   if (controller_->trial().done() && !trial_recorded_) {
     const ArbitrationTrial& t = controller_->trial();
     finished_.push_back(
@@ -151,13 +149,13 @@ void ArbitrationCommandSource::publish(const ControlLoop& loop) {
     v.alpha = r.result.alpha;
     v.e_x = r.result.e_x;
     v.correct = r.result.correct;
-    v.method = step_methods_.back();
+    v.method = r.method;
     s.last_step = v;
     s.series_trial = c.current_trial();
     s.series.reserve(steps.size());
     for (std::size_t i = 0; i < steps.size(); ++i) {
       s.series.push_back(
-          {steps[i].step, steps[i].result.beta, steps[i].result.e_x, step_methods_[i]});
+          {steps[i].step, steps[i].result.beta, steps[i].result.e_x, steps[i].method});
     }
     if (s.trial_done) {
       previous_series_trial_ = s.series_trial;

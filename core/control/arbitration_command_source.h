@@ -126,8 +126,7 @@ class ArbitrationCommandSource final : public CommandSource {
   double last_sim_t_s_ = 0.0;
   std::string error_;
   std::int64_t ticks_ = 0;
-  int trial_ = 0;                                     // the trial the controller runs
-  std::vector<arb::ArbitrationMethod> step_methods_;  // per controller_->steps() entry
+  int trial_ = 0;  // the trial the controller runs
   std::size_t published_steps_ = 0;
   bool trial_recorded_ = false;                 // the controller's done trial is in finished_
   std::vector<ArbitrationTrialView> finished_;  // across resets

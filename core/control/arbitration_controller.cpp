@@ -108,6 +108,7 @@ void ArbitrationController::start_step(DiscreteAction a_H, double tau_s, const C
   record.tau_s = tau_s;
   record.a_H = a_H;
   record.a_R = in.a_R;
+  record.method = arbitrator_.method();
   record.p_WS = p_WS_;
   p_WS_next_ = record.result.p_WS_next;
   steps_.push_back(record);

@@ -53,6 +53,7 @@ struct ArbitrationStepRecord {
   double tau_s = 0.0;  // response time (Alg. 1)
   DiscreteAction a_H = DiscreteAction::kPlusX;
   DiscreteAction a_R = DiscreteAction::kPlusX;
+  arb::ArbitrationMethod method = arb::ArbitrationMethod::kAdaptive;  // that gave `result`
   arb::ArbitrationStep result;
   Eigen::Vector3d p_WS = Eigen::Vector3d::Zero();  // s_t
 };

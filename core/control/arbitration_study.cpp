@@ -243,6 +243,7 @@ ArbitrationStudyResult run_kinematic_arbitration_study(const std::vector<Eigen::
       record.tau_s = press.delay_s;
       record.a_H = press.action;
       record.a_R = agent.act(p_WS, p_WG);
+      record.method = options.method;
       record.p_WS = p_WS;
       record.result = arbitrator.step({p_WS, p_WG, record.a_H, record.a_R, record.tau_s});
       if (record.result.intervened()) ++trial.intervened;

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "bench/bench_stats.h"
 #include "core/arbitration/adaptive_arbitration.h"
 #include "core/arbitration/agent_factory.h"
 #include "core/arbitration/reach_agent.h"
@@ -43,18 +44,6 @@ Inputs random_inputs(const ArbitrationSettings& settings, const ReachAgent& agen
   return inputs;
 }
 
-void report(benchmark::State& state, std::vector<double>& us) {
-  if (us.empty()) return;
-  std::sort(us.begin(), us.end());
-  const auto q = [&](double p) {
-    return us[std::min(us.size() - 1,
-                       static_cast<std::size_t>(p * static_cast<double>(us.size())))];
-  };
-  state.counters["median_us"] = q(0.5);
-  state.counters["p99_us"] = q(0.99);
-  state.counters["max_us"] = us.back();
-}
-
 void BM_ArbitrationStep(benchmark::State& state) {
   const auto method = static_cast<ArbitrationMethod>(state.range(0));
   const ArbitrationSettings settings = load_shipped_arbitration_settings().value();
@@ -73,7 +62,7 @@ void BM_ArbitrationStep(benchmark::State& state) {
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
   }
   state.SetLabel(arbitration_method_name(method));
-  report(state, us);
+  bench::report_latency(state, us);
 }
 BENCHMARK(BM_ArbitrationStep)
     ->Arg(static_cast<int>(ArbitrationMethod::kAdaptive))

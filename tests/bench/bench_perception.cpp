@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "bench/bench_stats.h"
 #include "core/control/control_loop.h"
 #include "core/perception/perception.h"
 #include "core/robot/robot_registry.h"
@@ -76,14 +77,10 @@ void BM_PerceptionTable(benchmark::State& state, Part part) {
   state.counters["graspable"] = graspable;
   if (!ms.empty()) {
     std::sort(ms.begin(), ms.end());
-    const auto q = [&](double p) {
-      return ms[std::min(ms.size() - 1,
-                         static_cast<std::size_t>(p * static_cast<double>(ms.size())))];
-    };
-    state.counters["median_ms"] = q(0.5);
-    state.counters["p90_ms"] = q(0.9);
+    state.counters["median_ms"] = bench::quantile_of_sorted(ms, 0.5);
+    state.counters["p90_ms"] = bench::quantile_of_sorted(ms, 0.9);
     // Frames per second one core affords at the median.
-    state.counters["camera_hz"] = 1000.0 / q(0.5);
+    state.counters["camera_hz"] = 1000.0 / bench::quantile_of_sorted(ms, 0.5);
   }
 }
 

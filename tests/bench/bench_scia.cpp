@@ -8,6 +8,7 @@
 #include <chrono>
 #include <vector>
 
+#include "bench/bench_stats.h"
 #include "bench/bench_templates.h"
 #include "core/control/control_loop.h"
 #include "core/control/robot_aware_loss.h"
@@ -58,16 +59,7 @@ void BM_SciaStepPourLikeN100(benchmark::State& state) {
     }
     state.ResumeTiming();
   }
-  if (!us.empty()) {
-    std::sort(us.begin(), us.end());
-    const auto q = [&](double p) {
-      return us[std::min(us.size() - 1,
-                         static_cast<std::size_t>(p * static_cast<double>(us.size())))];
-    };
-    state.counters["median_us"] = q(0.5);
-    state.counters["p99_us"] = q(0.99);
-    state.counters["max_us"] = us.back();
-  }
+  scs::bench::report_latency(state, us);
 }
 BENCHMARK(BM_SciaStepPourLikeN100)->Unit(benchmark::kMicrosecond);
 
@@ -123,16 +115,7 @@ void BM_SciaStepPourLikeN100RobotAware(benchmark::State& state) {
     }
     state.ResumeTiming();
   }
-  if (!us.empty()) {
-    std::sort(us.begin(), us.end());
-    const auto q_at = [&](double p) {
-      return us[std::min(us.size() - 1,
-                         static_cast<std::size_t>(p * static_cast<double>(us.size())))];
-    };
-    state.counters["median_us"] = q_at(0.5);
-    state.counters["p99_us"] = q_at(0.99);
-    state.counters["max_us"] = us.back();
-  }
+  scs::bench::report_latency(state, us);
 }
 BENCHMARK(BM_SciaStepPourLikeN100RobotAware)->Unit(benchmark::kMicrosecond);
 
