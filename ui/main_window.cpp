@@ -130,6 +130,19 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   update_simulation_actions();
   restore_settings();
   create_input();
+  // The arbitration task's agent a_R: the shipped DQN (§IV-B), loaded once at start; if its
+  // weights cannot be used, the greedy policy, and the log says why.
+  if (Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings()) {
+    Expected<std::shared_ptr<const arb::ReachAgent>> agent =
+        arb::make_reach_agent("dqn", settings->task);
+    if (agent) {
+      reach_agent_ = std::move(agent).value();
+    } else {
+      log(LogLevel::kWarning, tr("The arbitration agent (DQN) could not be loaded, the greedy "
+                                 "policy stands in: %1")
+                                  .arg(qstr(agent.error().str())));
+    }
+  }
 
   // Explicit --package-path entries win over ROS_PACKAGE_PATH (PackageMap's rule).
   load_options_.packages = PackageMap::from_environment();
@@ -630,18 +643,10 @@ void MainWindow::choose_control(int choice) {
   if (choice == kArbitrationControl) {
     Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings();
     if (settings.ok()) {
-      // A fresh source each time: a new run from the first goal. The agent a_R is the
-      // shipped DQN (§IV-B); if its weights cannot be used, the greedy policy, and the log
-      // says why.
-      Expected<std::shared_ptr<const arb::ReachAgent>> agent =
-          arb::make_reach_agent("dqn", settings->task);
-      if (!agent.ok()) {
-        log(LogLevel::kWarning, tr("The DQN agent could not be loaded, using the greedy policy: %1")
-                                    .arg(qstr(agent.error().str())));
-      }
+      // A fresh source each time: a new run from the first goal. The agent a_R is the DQN
+      // loaded at start (null: the greedy policy, the log said why).
       arbitration_source_ = std::make_shared<ArbitrationCommandSource>(
-          input_, std::move(settings).value(), arbitration_dock_->method(),
-          agent.ok() ? std::move(agent).value() : nullptr);
+          input_, std::move(settings).value(), arbitration_dock_->method(), reach_agent_);
       dof_source_.reset();
       if (template_source_) choose_template(0, QString());  // one command source drives
       log(LogLevel::kInfo,

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/arbitration/reach_agent.h"
 #include "core/control/arbitration_command_source.h"
 #include "core/control/dof_command_source.h"
 #include "core/control/realtime_runner.h"
@@ -243,7 +244,9 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<DofCommandSource> dof_source_;  // null = none
   ArbitrationDock* arbitration_dock_ = nullptr;
   std::shared_ptr<ArbitrationCommandSource> arbitration_source_;  // null = none
-  int template_index_ = 0;                                        // its Task dock entry
+  // a_R for the arbitration task, loaded at start (the shipped DQN); null = greedy.
+  std::shared_ptr<const arb::ReachAgent> reach_agent_;
+  int template_index_ = 0;  // its Task dock entry
   // Banner texts: per device kind lost, and an experimenter abort.
   std::vector<std::pair<DeviceKind, QString>> lost_devices_;
   QString abort_banner_;
