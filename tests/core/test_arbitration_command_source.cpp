@@ -19,6 +19,7 @@
 #include "core/input/input_source.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
+#include "support/keyboard_keys.h"
 #include "support/scenes.h"
 
 namespace scs {
@@ -26,23 +27,7 @@ namespace {
 
 using arb::ArbitrationMethod;
 
-const char* key_of(DiscreteAction a) {
-  switch (a) {
-    case DiscreteAction::kPlusX:
-      return "W";
-    case DiscreteAction::kMinusX:
-      return "S";
-    case DiscreteAction::kPlusY:
-      return "A";
-    case DiscreteAction::kMinusY:
-      return "D";
-    case DiscreteAction::kPlusZ:
-      return "R";
-    case DiscreteAction::kMinusZ:
-      return "F";
-  }
-  return "";
-}
+std::string key_of(DiscreteAction a) { return test::keyboard_key_of(a); }
 
 struct Rig {
   std::unique_ptr<ControlLoop> loop;
@@ -74,7 +59,7 @@ struct Rig {
     for (int i = 0; i < n; ++i) step();
   }
   // A key down for one tick, then up: one press.
-  void tap(const char* key) {
+  void tap(const std::string& key) {
     keyboard->set_key(key, true);
     step();
     keyboard->set_key(key, false);

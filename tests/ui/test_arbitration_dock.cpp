@@ -22,6 +22,7 @@
 #include "core/input/input_source.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
+#include "support/keyboard_keys.h"
 #include "support/scenes.h"
 #include "ui/arbitration_dock.h"
 #include "ui/arbitration_plot.h"
@@ -138,23 +139,7 @@ TEST_F(ArbitrationPlotTest, WithoutStepsItShowsItsMessageAndNoCurves) {
   EXPECT_EQ(plot_->message(), QStringLiteral("No arbitration running: nothing to plot."));
 }
 
-const char* key_of(DiscreteAction a) {
-  switch (a) {
-    case DiscreteAction::kPlusX:
-      return "W";
-    case DiscreteAction::kMinusX:
-      return "S";
-    case DiscreteAction::kPlusY:
-      return "A";
-    case DiscreteAction::kMinusY:
-      return "D";
-    case DiscreteAction::kPlusZ:
-      return "R";
-    case DiscreteAction::kMinusZ:
-      return "F";
-  }
-  return "";
-}
+std::string key_of(DiscreteAction a) { return test::keyboard_key_of(a); }
 
 class ArbitrationGui : public UiTest {
  protected:
@@ -171,7 +156,7 @@ class ArbitrationGui : public UiTest {
     window_->display_tick();
     window_->arbitration_dock().refresh();
   }
-  void tap(const char* key, int ms = 60) {
+  void tap(const std::string& key, int ms = 60) {
     window_->keyboard().set_key(key, true);
     run_and_show(ms);
     window_->keyboard().set_key(key, false);
