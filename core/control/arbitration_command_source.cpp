@@ -89,12 +89,8 @@ void ArbitrationCommandSource::start_trial(const ControlLoop& loop, arb::Arbitra
 Command ArbitrationCommandSource::next_command(std::int64_t tick, double t_s,
                                                const ControlLoop& loop) {
   const arb::ArbitrationMethod method = this->method();  // the sync point of set_method()
-  const double sim_t_s = loop.sim().time_s();
-  const bool restarted = sim_t_s < last_sim_t_s_;
-  last_sim_t_s_ = sim_t_s;
   // First tick, or the runner was reset: a new loop, a fresh scene for a trial.
-  if (loop_ != &loop || restarted) {
-    loop_ = &loop;
+  if (loop_watch_.is_new(loop)) {
     start_trial(loop, method);
   }
   InputCommand input;

@@ -122,8 +122,7 @@ class ArbitrationCommandSource final : public CommandSource {
   std::shared_ptr<const arb::ReachAgent> agent_;
   // Sim thread only.
   std::unique_ptr<ArbitrationController> controller_;
-  const ControlLoop* loop_ = nullptr;
-  double last_sim_t_s_ = 0.0;
+  LoopWatch loop_watch_;  // a new loop or a reset: the next trial's controller
   std::string error_;
   std::int64_t ticks_ = 0;
   int trial_ = 0;  // the trial the controller runs

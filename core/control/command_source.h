@@ -19,4 +19,22 @@ class CommandSource {
   virtual void idle(double t_s) { (void)t_s; }
 };
 
+// For command sources that build per-loop state (a controller) lazily on the sim thread:
+// is_new() is true on the first tick, on a tick of another loop, and after a runner reset
+// (the same address may be reused, so a clock that went back counts too).
+class LoopWatch {
+ public:
+  [[nodiscard]] bool is_new(const ControlLoop& loop) {
+    const double t_s = loop.sim().time_s();
+    const bool changed = loop_ != &loop || t_s < last_t_s_;
+    loop_ = &loop;
+    last_t_s_ = t_s;
+    return changed;
+  }
+
+ private:
+  const ControlLoop* loop_ = nullptr;
+  double last_t_s_ = 0.0;
+};
+
 }  // namespace scs

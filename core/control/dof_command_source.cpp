@@ -13,12 +13,8 @@ DofCommandSource::DofCommandSource(adof::DofScheme scheme, std::shared_ptr<Input
 }
 
 Command DofCommandSource::next_command(std::int64_t tick, double t_s, const ControlLoop& loop) {
-  const double sim_t_s = loop.sim().time_s();
-  const bool restarted = sim_t_s < last_sim_t_s_;
-  last_sim_t_s_ = sim_t_s;
-  if (loop_ != &loop || restarted) {
+  if (loop_watch_.is_new(loop)) {
     // First tick, or the runner was reset: a new loop, a new trial.
-    loop_ = &loop;
     controller_.reset();
     error_.clear();
     ticks_ = 0;

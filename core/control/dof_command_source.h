@@ -50,8 +50,7 @@ class DofCommandSource final : public CommandSource {
   std::shared_ptr<InputPipeline> pipeline_;
   // Sim thread only.
   std::unique_ptr<AdaptiveDofController> controller_;
-  const ControlLoop* loop_ = nullptr;
-  double last_sim_t_s_ = 0.0;
+  LoopWatch loop_watch_;  // a new loop or a reset: a new controller
   std::string error_;
   std::int64_t ticks_ = 0;
 

@@ -113,9 +113,8 @@ class TemplateCommandSource final : public CommandSource {
   std::shared_ptr<InputPipeline> pipeline_;
   // Sim thread only.
   std::unique_ptr<SctController> controller_;
-  const ControlLoop* loop_ = nullptr;  // the loop controller_ (or error) was made for
+  LoopWatch loop_watch_;  // the loop controller_ (or error) was made for, reset-aware
   std::string error_;
-  double last_sim_t_s_ = 0.0;          // a step back in time is a reset too (address reuse)
   std::int64_t controller_ticks_ = 0;  // since controller_ was made (sampling phase)
   std::atomic<int> pending_toggles_{0};
 
