@@ -87,4 +87,9 @@ struct PerceptionSettings {
 [[nodiscard]] std::optional<Diagnostic> validate(const MemorySettings& settings);
 [[nodiscard]] std::optional<Diagnostic> validate(const PerceptionSettings& settings);
 
+// A problem with the perception settings (or how they fit the robot): file "perception
+// settings", the setting named in `element`.
+[[nodiscard]] Diagnostic perception_settings_error(const std::string& element,
+                                                   const std::string& message);
+
 }  // namespace scs::perception

@@ -6,24 +6,13 @@
 
 namespace scs::perception {
 
-namespace {
-
-Diagnostic bad(const std::string& element, const std::string& message) {
-  Diagnostic d;
-  d.file = "perception settings";
-  d.message = message;
-  d.element = element;
-  return d;
-}
-
-}  // namespace
-
 Expected<WristCamera> WristCamera::create(const Simulation& sim, const std::string& mount_link,
                                           const CameraSettings& settings) {
   const int link = sim.model().link_index(mount_link);
   if (link < 0) {
-    return bad("camera mount link", "robot '" + sim.model().name + "' has no link '" + mount_link +
-                                        "' to mount the wrist camera on");
+    return perception_settings_error("camera mount link", "robot '" + sim.model().name +
+                                                              "' has no link '" + mount_link +
+                                                              "' to mount the wrist camera on");
   }
   return create(sim, link, settings);
 }
@@ -33,9 +22,9 @@ Expected<WristCamera> WristCamera::create(const Simulation& sim, int mount_link,
   if (auto d = validate(settings)) return *d;
   const int n_links = static_cast<int>(sim.model().links.size());
   if (mount_link < 0 || mount_link >= n_links) {
-    return bad("camera mount link", "link index " + std::to_string(mount_link) +
-                                        " out of range (robot has " + std::to_string(n_links) +
-                                        " links)");
+    return perception_settings_error(
+        "camera mount link", "link index " + std::to_string(mount_link) +
+                                 " out of range (robot has " + std::to_string(n_links) + " links)");
   }
   WristCamera cam;
   cam.sim_ = &sim;
@@ -54,8 +43,9 @@ Expected<WristCamera> WristCamera::create(const Simulation& sim, int mount_link,
                                         (c & 4) ? h.z() : -h.z());
     const Eigen::Vector3d p_C = cam.X_CE_ * corner_E;
     if (!(p_C.z() > 1e-3)) {
-      return bad("camera.grasp_zone_half_extents_m",
-                 "the grasp zone between the fingers is (partly) behind the camera: check X_EC");
+      return perception_settings_error(
+          "camera.grasp_zone_half_extents_m",
+          "the grasp zone between the fingers is (partly) behind the camera: check X_EC");
     }
     const double u = k.cx_px + k.fx_px * p_C.x() / p_C.z();
     const double v = k.cy_px + k.fy_px * p_C.y() / p_C.z();
@@ -70,8 +60,9 @@ Expected<WristCamera> WristCamera::create(const Simulation& sim, int mount_link,
   cam.zone_px_.v0 = std::max(0, static_cast<int>(std::ceil(v_lo)));
   cam.zone_px_.v1 = std::min(k.height_px - 1, static_cast<int>(std::floor(v_hi)));
   if (cam.zone_px_.empty()) {
-    return bad("camera.grasp_zone_half_extents_m",
-               "the grasp zone between the fingers is outside the image: check X_EC");
+    return perception_settings_error(
+        "camera.grasp_zone_half_extents_m",
+        "the grasp zone between the fingers is outside the image: check X_EC");
   }
 
   const auto n = static_cast<std::size_t>(k.width_px) * static_cast<std::size_t>(k.height_px);
