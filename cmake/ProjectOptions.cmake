@@ -27,5 +27,9 @@ endif()
 
 # Where the shipped assets live when running from the build tree.
 set(SCS_SOURCE_ASSETS_DIR "${CMAKE_SOURCE_DIR}/assets")
-# ../shared beside the checkout (tests may read it; CI provides it).
-get_filename_component(SCS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+# The external robot descriptions the tests load as a user would (example-robot-data).
+# Tests that need them skip with the reason when the folder is absent, and fail instead
+# when the environment has SCS_REQUIRE_EXTERNAL_DATA=1 (.ci/run sets it).
+get_filename_component(_scs_external_default "${CMAKE_SOURCE_DIR}/../shared/external" ABSOLUTE)
+set(SCS_EXTERNAL_DATA_DIR "${_scs_external_default}" CACHE PATH
+    "Folder holding example-robot-data (external robot descriptions for the tests)")

@@ -1,15 +1,16 @@
 include(GoogleTest)
 
 # Test sources live next to their layer: tests/<layer>/*.cpp, one executable per layer.
-# Tests find assets/ and ../shared through compile definitions (SCS_SOURCE_ASSETS_DIR,
-# SCS_SHARED_DIR). CMake 3.25's gtest_discover_tests splits a multi-entry ENVIRONMENT
-# into separate properties, so each test gets at most one variable.
+# Tests find assets/ and the external robot data through support/test_paths.h; only its
+# source carries the paths, so pointing SCS_EXTERNAL_DATA_DIR elsewhere rebuilds one file.
+# CMake 3.25's gtest_discover_tests splits a multi-entry ENVIRONMENT into separate
+# properties, so each test gets at most one variable.
+set_source_files_properties(support/test_paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SCS_SOURCE_ASSETS_DIR=\"${SCS_SOURCE_ASSETS_DIR}\";SCS_EXTERNAL_DATA_DIR=\"${SCS_EXTERNAL_DATA_DIR}\"")
 
 file(GLOB SCS_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(scstudio_core_tests ${SCS_CORE_TEST_SOURCES} support/test_paths.cpp)
 target_include_directories(scstudio_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(scstudio_core_tests PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
-                                                       SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
 target_link_libraries(scstudio_core_tests PRIVATE scstudio_core scs_options GTest::gtest_main
                                                   GTest::gmock SDL2::SDL2)
 gtest_discover_tests(scstudio_core_tests PROPERTIES LABELS core
@@ -21,7 +22,6 @@ if(SCS_INTEGRATION_TEST_SOURCES)
   add_executable(scstudio_integration_tests ${SCS_INTEGRATION_TEST_SOURCES} support/test_paths.cpp)
   target_include_directories(scstudio_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(scstudio_integration_tests PRIVATE
-    SCS_SHARED_DIR="${SCS_SHARED_DIR}" SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}"
     SCS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
   target_link_libraries(scstudio_integration_tests PRIVATE scstudio_core scs_options GTest::gtest_main
                                                            GTest::gmock nlohmann_json::nlohmann_json)
@@ -35,8 +35,6 @@ if(SCS_BUILD_GUI)
   if(SCS_UI_TEST_SOURCES)
     add_executable(scstudio_ui_tests ${SCS_UI_TEST_SOURCES} support/test_paths.cpp)
     target_include_directories(scstudio_ui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_definitions(scstudio_ui_tests PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
-                                                         SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
     target_link_libraries(scstudio_ui_tests PRIVATE scstudio_ui scs_options GTest::gtest_main Qt6::Test)
     gtest_discover_tests(scstudio_ui_tests PROPERTIES LABELS ui
                          ENVIRONMENT "QT_QPA_PLATFORM=offscreen" DISCOVERY_TIMEOUT 60
@@ -49,8 +47,6 @@ if(SCS_BUILD_GUI)
   file(GLOB SCS_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
   add_executable(scstudio_render_tests ${SCS_RENDER_TEST_SOURCES} support/test_paths.cpp)
   target_include_directories(scstudio_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(scstudio_render_tests PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
-                                                           SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
   target_link_libraries(scstudio_render_tests PRIVATE scstudio_render scs_options GTest::gtest_main)
   gtest_discover_tests(scstudio_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
@@ -62,7 +58,6 @@ if(SCS_BUILD_GUI)
                                    integration/cli_process.cpp)
   target_include_directories(scstudio_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(scstudio_gl_tests PRIVATE
-    SCS_SHARED_DIR="${SCS_SHARED_DIR}" SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}"
     SCS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
   target_link_libraries(scstudio_gl_tests PRIVATE scstudio_render scs_options GTest::gtest
                                                   GTest::gmock nlohmann_json::nlohmann_json)
@@ -84,8 +79,6 @@ if(SCS_BUILD_BENCHMARKS)
   if(SCS_BENCH_SOURCES)
     add_executable(scstudio_bench ${SCS_BENCH_SOURCES} support/test_paths.cpp)
     target_include_directories(scstudio_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_definitions(scstudio_bench PRIVATE SCS_SHARED_DIR="${SCS_SHARED_DIR}"
-                                                      SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}")
     target_link_libraries(scstudio_bench PRIVATE scstudio_core scs_options benchmark::benchmark
                                                  SDL2::SDL2)
   endif()

@@ -7,6 +7,7 @@
 
 #include "core/robot/kinematics.h"
 #include "core/robot/robot_registry.h"
+#include "support/external_data.h"
 #include "support/test_paths.h"
 
 namespace scs {
@@ -33,6 +34,7 @@ Robot load_builtin(const std::string& id) {
 }
 
 TEST(Kinematics, ProjectPandaFlangeMatchesExternalPandaOver1000Configurations) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const Robot ours = load_builtin("panda");
   ASSERT_GE(ours.flange_link, 0);
   UrdfLoadOptions o;

@@ -9,6 +9,7 @@
 
 #include "core/geometry/mesh_asset.h"
 #include "core/geometry/primitives.h"
+#include "support/external_data.h"
 #include "support/test_paths.h"
 
 namespace scs {
@@ -170,6 +171,7 @@ TEST(MeshAsset, ReadsEveryShippedRobotMesh) {
 }
 
 TEST(MeshAsset, ExternalDaeMeshesCarryTheirColours) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const std::string robots = test::external_robots_dir();
   // Franka's link0.dae: white shells and dark grey parts.
   const auto link0 = load_mesh_asset(robots + "/panda_description/meshes/visual/link0.dae");
@@ -191,6 +193,7 @@ TEST(MeshAsset, ExternalDaeMeshesCarryTheirColours) {
 }
 
 TEST(MeshAsset, EveryExternalVisualMeshLoads) {
+  SCS_NEEDS_EXTERNAL_DATA();
   std::size_t triangles = 0;
   for (const auto& entry : std::filesystem::directory_iterator(
            test::external_robots_dir() + "/panda_description/meshes/visual")) {
@@ -246,6 +249,7 @@ TEST(MeshCache, ReadsEachFileOnceHoweverItIsNamed) {
 }
 
 TEST(MeshCache, ConcurrentRequestsShareOneRead) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const std::string path =
       test::external_robots_dir() + "/panda_description/meshes/visual/link1.dae";
   MeshCache cache;
@@ -264,6 +268,7 @@ TEST(MeshCache, ConcurrentRequestsShareOneRead) {
 }
 
 TEST(MeshSimplify, ReducesToTheBudgetAndKeepsTheShape) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const std::string path =
       test::external_robots_dir() + "/panda_description/meshes/visual/link0.dae";
   const auto full = load_mesh_asset(path);
@@ -310,6 +315,7 @@ TEST(MeshSimplify, LeavesMeshesWithinBudgetAlone) {
 }
 
 TEST(MeshCache, KeepsFullDetailBesideTheLevelsOfDetail) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const std::string path =
       test::external_robots_dir() + "/panda_description/meshes/visual/link2.dae";
   MeshCache cache;

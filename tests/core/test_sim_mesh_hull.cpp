@@ -8,6 +8,7 @@
 #include "core/sim/mesh_hull.h"
 #include "core/sim/scene.h"
 #include "core/sim/simulation.h"
+#include "support/external_data.h"
 #include "support/test_paths.h"
 
 namespace scs {
@@ -58,6 +59,7 @@ TEST(MeshHull, ReportsUnreadableFiles) {
 }
 
 TEST(MeshHull, ObjectsFallingOnAMeshCollidedArmHitIt) {
+  SCS_NEEDS_EXTERNAL_DATA();
   // example-robot-data's Panda collides through convex hulls of its STL meshes.
   UrdfLoadOptions options;
   options.packages.add("example-robot-data", test::example_robot_data_dir());

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/robot/urdf_loader.h"
+#include "support/external_data.h"
 #include "support/test_paths.h"
 
 namespace scs {
@@ -27,6 +28,7 @@ int count_type(const RobotModel& m, JointType t) {
 }
 
 TEST(UrdfLoader, ExternalPandaHasSevenRevoluteAndTwoPrismaticJoints) {
+  SCS_NEEDS_EXTERNAL_DATA();
   auto m = load_urdf_file(test::external_robots_dir() + "/panda_description/urdf/panda.urdf",
                           external_packages());
   ASSERT_TRUE(m.ok()) << m.error().str();
@@ -48,6 +50,7 @@ TEST(UrdfLoader, ExternalPandaHasSevenRevoluteAndTwoPrismaticJoints) {
 }
 
 TEST(UrdfLoader, ExternalKinovaLoadsWithContinuousJointsUnlimited) {
+  SCS_NEEDS_EXTERNAL_DATA();
   auto m = load_urdf_file(test::external_robots_dir() + "/kinova_description/robots/kinova.urdf",
                           external_packages());
   ASSERT_TRUE(m.ok()) << m.error().str();
@@ -58,6 +61,7 @@ TEST(UrdfLoader, ExternalKinovaLoadsWithContinuousJointsUnlimited) {
 }
 
 TEST(UrdfLoader, ParentsComeBeforeChildren) {
+  SCS_NEEDS_EXTERNAL_DATA();
   auto m = load_urdf_file(test::external_robots_dir() + "/panda_description/urdf/panda.urdf",
                           external_packages());
   ASSERT_TRUE(m.ok());
@@ -69,6 +73,7 @@ TEST(UrdfLoader, ParentsComeBeforeChildren) {
 }
 
 TEST(UrdfLoader, RosPackagePathResolvesPackages) {
+  SCS_NEEDS_EXTERNAL_DATA();
   // ROS_PACKAGE_PATH lists directories that hold packages, or are packages.
   const auto root = test::make_temp_dir("rospp");
   std::filesystem::create_directory_symlink(test::example_robot_data_dir(),

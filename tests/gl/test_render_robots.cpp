@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gl/gl_test_support.h"
+#include "support/external_data.h"
 #include "support/test_paths.h"
 
 namespace scs {
@@ -257,6 +258,7 @@ TEST(ReferenceImage, AColourRegressionFailsTheComparison) {
 class ExternalRobot : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ExternalRobot, RendersItsDaeMeshesWithTheirColours) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const Robot robot = test::load_test_robot(test::external_robots_dir() + GetParam());
   const RobotShot shot = shoot_alone(robot, CameraPreset::kFront);
   ASSERT_FALSE(shot.with_robot.isNull());
@@ -296,6 +298,7 @@ INSTANTIATE_TEST_SUITE_P(Gl, ExternalRobot,
                                            "/kinova_description/robots/kinova.urdf"));
 
 TEST(ExternalRobot, LargeMeshesAreSimplifiedAndFullDetailIsAvailable) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const Robot robot =
       test::load_test_robot(test::external_robots_dir() + "/panda_description/urdf/panda.urdf");
   auto lod = test::make_offscreen(kW, kH, {}, &robot, nullptr);

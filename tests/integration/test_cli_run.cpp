@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "integration/cli_process.h"
+#include "support/external_data.h"
 #include "support/test_paths.h"
 
 namespace scs {
@@ -46,6 +47,7 @@ TEST(CliRun, JacoRuns) {
 }
 
 TEST(CliRun, ExternalUrdfRunsAsAUserGivesIt) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const auto j = run_json(
       {"--robot", test::external_robots_dir() + "/panda_description/urdf/panda.urdf",
        "--package-path", "example-robot-data=" + test::example_robot_data_dir(), "--steps", "500"});

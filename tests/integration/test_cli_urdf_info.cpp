@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "integration/cli_process.h"
+#include "support/external_data.h"
 #include "support/test_paths.h"
 
 namespace scs {
@@ -20,6 +21,7 @@ std::vector<std::string> with_package(std::vector<std::string> args) {
 }
 
 TEST(CliUrdfInfo, ExternalPandaReportsSevenRevoluteTwoPrismatic) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const auto r = test::run_scstudio(with_package(
       {"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -30,6 +32,7 @@ TEST(CliUrdfInfo, ExternalPandaReportsSevenRevoluteTwoPrismatic) {
 }
 
 TEST(CliUrdfInfo, ExternalKinovaJsonListsJointsAndEndEffectorPose) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const auto r = test::run_scstudio(with_package(
       {"urdf-info", test::external_robots_dir() + "/kinova_description/robots/kinova.urdf",
        "--json"}));
@@ -55,6 +58,7 @@ TEST(CliUrdfInfo, ShippedRobotByIdUsesItsFlange) {
 }
 
 TEST(CliUrdfInfo, MissingPackageIsBadInput) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const auto r = test::run_scstudio(
       {"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf"});
   EXPECT_EQ(r.exit_code, 2);
@@ -113,6 +117,7 @@ TEST(CliUrdfInfo, EachBadInputGetsASpecificMessageAndExitCode2) {
 }
 
 TEST(CliUrdfInfo, UnknownEndEffectorLinkIsBadInput) {
+  SCS_NEEDS_EXTERNAL_DATA();
   const auto r = test::run_scstudio(
       with_package({"urdf-info", test::external_robots_dir() + "/panda_description/urdf/panda.urdf",
                     "--ee", "panda_link99"}));

@@ -8,13 +8,32 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace scs::test {
 
 std::string assets_dir() { return SCS_SOURCE_ASSETS_DIR; }
-std::string shared_dir() { return SCS_SHARED_DIR; }
-std::string example_robot_data_dir() { return shared_dir() + "/external/example-robot-data"; }
+std::string external_data_dir() { return SCS_EXTERNAL_DATA_DIR; }
+std::string example_robot_data_dir() { return external_data_dir() + "/example-robot-data"; }
 std::string external_robots_dir() { return example_robot_data_dir() + "/robots"; }
+
+std::string missing_external_data() {
+  // The two descriptions the tests read; either missing means the data set is incomplete.
+  for (const char* urdf :
+       {"/panda_description/urdf/panda.urdf", "/kinova_description/robots/kinova.urdf"}) {
+    if (!std::filesystem::is_regular_file(external_robots_dir() + urdf)) {
+      return "external robot data not found: no " + external_robots_dir() + urdf +
+             " (set the CMake cache variable SCS_EXTERNAL_DATA_DIR to the folder that holds "
+             "example-robot-data)";
+    }
+  }
+  return "";
+}
+
+bool external_data_required() {
+  const char* v = std::getenv("SCS_REQUIRE_EXTERNAL_DATA");
+  return v != nullptr && std::string(v) == "1";
+}
 
 std::string make_temp_dir(const std::string& prefix) {
   static std::atomic<int> counter{0};
