@@ -195,9 +195,11 @@ int cmd_run(const std::vector<std::string>& argv) {
   InputTeleop teleop(pipeline);
   std::unique_ptr<SctController> sct;
   std::size_t next_template = 0;
+  SctControllerOptions sct_options;
+  sct_options.automaton.seed = static_cast<std::uint64_t>(seed);  // the autonomy button's samples
   auto start_template = [&]() -> bool {
     Expected<std::unique_ptr<SctController>> c =
-        SctController::create(templates[next_template++], loop, pipeline);
+        SctController::create(templates[next_template++], loop, pipeline, sct_options);
     if (!c) {
       std::cerr << "error: " << c.error().str() << "\n";
       return false;

@@ -55,12 +55,24 @@ TEST(CliRun, ExternalUrdfRunsAsAUserGivesIt) {
   EXPECT_EQ(j["joints"].size(), 9u);
 }
 
-TEST(CliRun, SameSeedGivesIdenticalFinalState) {
-  const auto a = run_json({"--robot", "panda", "--steps", "1500", "--seed", "7"});
-  const auto b = run_json({"--robot", "panda", "--steps", "1500", "--seed", "7"});
+// With input and something random in the run (the automaton's samples after the autonomy
+// button): the same seed is the same run, bit for bit, and another seed is another run, so
+// a run that ignored its seed would fail here.
+TEST(CliRun, SameSeedGivesIdenticalFinalStateAndAnotherSeedDoesNot) {
+  const auto dir = test::make_temp_dir("cli-run-seed");
+  const std::string keys = dir + "/drive-then-autonomy.keys";
+  test::write_file(keys, "0.1 press W\n0.6 release W\n0.8 press T\n0.9 release T\n");
+  auto run = [&](const char* seed) {
+    return run_json({"--robot", "panda", "--template", "grasp", "--keys", keys, "--steps", "3000",
+                     "--seed", seed});
+  };
+  const auto a = run("7"), b = run("7"), c = run("8");
   ASSERT_FALSE(a.is_null());
+  ASSERT_FALSE(c.is_null());
   EXPECT_EQ(a["joints"], b["joints"]);
   EXPECT_EQ(a["end_effector"], b["end_effector"]);
+  EXPECT_NE(a["joints"], c["joints"]);
+  EXPECT_NE(a["end_effector"], c["end_effector"]);
 }
 
 TEST(CliRun, BadInputIsExitCode2WithAMessage) {
