@@ -158,12 +158,16 @@ TEST(SctEngine, PositionConstraintsProjectOntoTheirShapes) {
   }
 }
 
+// Checked against the shapes' own geometry, not the engine's projection: a wrong
+// projection that is idempotent would pass a violation() check.
 TEST(SctEngine, ConeAndCylinderHoldUnderRandomCommands) {
+  constexpr double kHalfAngle = 20.0 * kPi / 180.0;
   State cone = state("cone", {translate(0, kX, 1.0), translate(1, kY, 1.0), translate(2, kZ, 1.0)});
-  cone.constraints.push_back({"funnel", Cone{"mug", kZ, 20.0 * kPi / 180.0}});
+  cone.constraints.push_back({"funnel", Cone{"mug", kZ, kHalfAngle}});
   State cyl = cone;
   cyl.name = "cyl";
   cyl.constraints = {{"can", Cylinder{"mug", 0.15, 0.05, 0.4}}};
+  const Eigen::Vector3d p_WM(0.6, 0.0, 0.0);  // the mug: apex of the cone, base of the can
   for (const State& s : {cone, cyl}) {
     Fixture f = make(one_state(s));
     f.world.X_WT = at(0.6, 0.0, 0.3);  // start on both shapes' axis
@@ -171,10 +175,26 @@ TEST(SctEngine, ConeAndCylinderHoldUnderRandomCommands) {
     ASSERT_TRUE(f.engine->on_manifold(0, f.engine->pose())) << s.name;
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (int i = 0; i < 10000; ++i) {
-      const auto r = f.engine->step(Eigen::Vector3d(u(rng), u(rng), u(rng)), f.world);
-      ASSERT_LE(f.engine->violation(0, r.X_WT_target), 1e-9) << s.name << " step " << i;
+    double widest = 0.0;  // largest angle to the axis (cone) or radius (can) reached
+    for (int i = 0; i < 11000; ++i) {
+      // A random walk, then a push sideways: the hand must end against the wall.
+      const Eigen::Vector3d x =
+          i < 10000 ? Eigen::Vector3d(u(rng), u(rng), u(rng)) : Eigen::Vector3d(1.0, 0.3, 0.0);
+      const auto r = f.engine->step(x, f.world);
+      const Eigen::Vector3d d = r.X_WT_target.translation() - p_WM;
+      if (s.name == "cone") {
+        const double angle = std::atan2(d.cross(kZ).norm(), d.dot(kZ));
+        ASSERT_LE(angle, kHalfAngle + 1e-9) << "step " << i;
+        widest = std::max(widest, angle);
+      } else {
+        ASSERT_LE(d.head<2>().norm(), 0.15 + 1e-9) << "step " << i;
+        ASSERT_GE(d.z(), 0.05 - 1e-9) << "step " << i;
+        ASSERT_LE(d.z(), 0.4 + 1e-9) << "step " << i;
+        widest = std::max(widest, d.head<2>().norm());
+      }
     }
+    // Pushed sideways, the hand reaches the wall and stays on it (not stuck on the axis).
+    EXPECT_GT(widest, s.name == "cone" ? kHalfAngle - 1e-6 : 0.15 - 1e-6) << s.name;
   }
 }
 

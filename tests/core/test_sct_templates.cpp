@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "core/sct/sct_engine.h"
@@ -27,6 +28,29 @@ std::string object_of(const Template& t, std::string frame) {
     frame = f->parent;
   }
   return "";
+}
+
+// The worst breach of the state's cones, measured as the angle between the controlled
+// origin's offset from the apex and the cone's axis (not through the engine's own
+// projection, which a wrong but idempotent cone would pass).
+double cone_breach_rad(const SctEngine& engine, const State& st, int s,
+                       const Eigen::Isometry3d& H) {
+  double worst = 0.0;
+  const Eigen::Vector3d p_WC = engine.controlled_pose(s, H).translation();
+  for (const ActiveConstraint& c : st.constraints) {
+    const auto* cone = std::get_if<Cone>(&c.shape);
+    if (cone == nullptr) continue;
+    const std::optional<Eigen::Isometry3d> X_WF = engine.frame_pose(cone->frame, H);
+    if (!X_WF) {
+      ADD_FAILURE() << "cone frame '" << cone->frame << "' does not resolve";
+      continue;
+    }
+    const Eigen::Vector3d d = p_WC - X_WF->translation();
+    const Eigen::Vector3d axis_W = (X_WF->linear() * cone->axis).normalized();
+    const double angle = std::atan2(d.cross(axis_W).norm(), d.dot(axis_W));
+    worst = std::max(worst, angle - cone->half_angle_rad);
+  }
+  return worst;
 }
 
 TEST(SctTemplates, TheFourTemplatesOfThePaperAreShipped) {
@@ -72,6 +96,8 @@ TEST(SctTemplates, EveryStateKeepsRandomCommandsOnItsManifold) {
           moved += H_next.isApprox(H, 1e-12) ? 0 : 1;
           H = H_next;
           ASSERT_LE(engine.violation(s, H), 1e-6)
+              << name << " state '" << st.name << "' start " << starts << " command " << i;
+          ASSERT_LE(cone_breach_rad(engine, st, s, H), 1e-6)
               << name << " state '" << st.name << "' start " << starts << " command " << i;
         }
       }
