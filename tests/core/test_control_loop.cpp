@@ -258,7 +258,7 @@ class Reach : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Reach, EveryGraspableObjectOfTheTableScene) {
   const RobotSpec* spec = RobotRegistry::builtin().find(GetParam());
-  if (spec == nullptr) GTEST_SKIP() << GetParam() << " is not in the registry";
+  ASSERT_NE(spec, nullptr) << GetParam() << " is shipped but not in the registry";
   auto loop = make_loop(GetParam());
   const Eigen::Matrix3d R_down = loop->tcp_pose().linear();  // home: pointing down
   const Eigen::Matrix3d R_forward =

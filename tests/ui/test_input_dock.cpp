@@ -186,7 +186,8 @@ TEST_F(InputDockTest, ChoosingShippedBindingsMakesThemActive) {
       other_name = b->name;
     }
   }
-  if (other.empty()) GTEST_SKIP() << "only one shipped gamepad layout";
+  // The one-handed layout ships beside the default one: losing it is a failure.
+  ASSERT_FALSE(other.empty()) << "only one shipped gamepad layout";
   load_robot();
   auto* combo = child<QComboBox>("input.bindings.gamepad");
   const int index = combo->findData(QStringLiteral("shipped:") + q(other));

@@ -124,9 +124,9 @@ TEST_F(MainWindowLoading, ShippedPandaLoads) {
 TEST_F(MainWindowLoading, DefaultRobotIdLoadsThroughTheRegistry) {
   const ui::GuiOptions defaults;
   const RobotSpec* spec = RobotRegistry::builtin().find(defaults.robot);
-  if (spec == nullptr) {
-    GTEST_SKIP() << "no robots/" << defaults.robot << "/robot.yaml in " << scs::assets_dir();
-  }
+  // The default robot ships with the app: its absence is a broken checkout, not a skip.
+  ASSERT_NE(spec, nullptr) << "no robots/" << defaults.robot << "/robot.yaml in "
+                           << scs::assets_dir();
   ui::MainWindow& w = make_window(defaults);
   ASSERT_TRUE(w.load_robot(q(defaults.robot)))
       << (errors_.empty() ? "" : errors_[0].text.toStdString());
