@@ -260,18 +260,24 @@ TEST_P(RealtimeRunnerPacing, SnapshotsAreConsistentAndMatchADirectRun) {
   runner->start();
   sync();
 
-  // A reader thread, like the viewport, grabs snapshots while the sim runs.
+  // A reader thread, like the viewport, grabs snapshots while the sim runs. The clock
+  // waits for at least one read per increment, so a loaded machine that starves the
+  // reader cannot make it see too few snapshots to check.
   std::atomic<bool> done{false};
+  std::atomic<long> reads{0};
   std::vector<std::shared_ptr<const SimSnapshot>> seen;
   std::thread reader([&] {
     while (!done) {
       auto s = runner->snapshot();
       if (seen.empty() || seen.back() != s) seen.push_back(std::move(s));
+      reads.fetch_add(1);
     }
   });
   for (int i = 0; i < pacing.increments; ++i) {
+    const long before = reads.load();
     clock_->advance_ns(pacing.increment_ns);
     ASSERT_TRUE(clock_->wait_idle());
+    while (reads.load() <= before + 1) std::this_thread::yield();  // one whole read after
   }
   done = true;
   reader.join();
