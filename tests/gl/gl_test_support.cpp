@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 #include "core/geometry/mesh_asset.h"
 #include "support/test_paths.h"
@@ -50,10 +52,10 @@ std::unique_ptr<render::OffscreenRenderer> make_offscreen(int width, int height,
   return r;
 }
 
-std::optional<Eigen::Vector3d> visual_centre_L(const RobotModel& model, int link) {
+Eigen::AlignedBox3d geometry_box(const std::vector<Geometry>& geometries) {
   Eigen::AlignedBox3d box;
   box.setEmpty();
-  for (const Geometry& g : model.links[static_cast<std::size_t>(link)].visuals) {
+  for (const Geometry& g : geometries) {
     Eigen::AlignedBox3d local;
     switch (g.type) {
       case Geometry::Type::kBox:
@@ -80,6 +82,11 @@ std::optional<Eigen::Vector3d> visual_centre_L(const RobotModel& model, int link
       box.extend(g.X_LG * local.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
     }
   }
+  return box;
+}
+
+std::optional<Eigen::Vector3d> visual_centre_L(const RobotModel& model, int link) {
+  const Eigen::AlignedBox3d box = geometry_box(model.links[static_cast<std::size_t>(link)].visuals);
   if (box.isEmpty()) return std::nullopt;
   return box.center();
 }
@@ -92,6 +99,13 @@ int visible_link(const RobotModel& model, int link) {
   return link;
 }
 
+Eigen::Vector3d link_point_W(const Robot& robot, const render::FrameState& frame, int link) {
+  const int l = visible_link(robot.model, link);
+  const auto c_L = visual_centre_L(robot.model, l);
+  EXPECT_TRUE(c_L.has_value()) << robot.model.links[static_cast<std::size_t>(l)].name;
+  return frame.X_WL[static_cast<std::size_t>(l)] * c_L.value_or(Eigen::Vector3d::Zero());
+}
+
 std::optional<QPoint> pixel_of(const render::Camera& camera, const QImage& image,
                                const Eigen::Vector3d& p_W) {
   const auto px = camera.project(p_W, image.width(), image.height());
@@ -101,6 +115,81 @@ std::optional<QPoint> pixel_of(const render::Camera& camera, const QImage& image
     return std::nullopt;
   }
   return p;
+}
+
+std::optional<QPointF> project_px(const render::Camera& camera, const QImage& image,
+                                  const Eigen::Vector3d& p_W) {
+  const auto px = camera.project(p_W, image.width(), image.height());
+  if (!px) return std::nullopt;
+  return QPointF(px->x(), px->y());
+}
+
+QRectF projected_box(const render::Camera& camera, const QImage& image,
+                     const Eigen::AlignedBox3d& box_B, const Eigen::Isometry3d& X_WB) {
+  if (box_B.isEmpty()) return {};
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (int c = 0; c < 8; ++c) {
+    const auto px = project_px(
+        camera, image, X_WB * box_B.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+    if (!px) return {};
+    x0 = std::min(x0, px->x());
+    y0 = std::min(y0, px->y());
+    x1 = std::max(x1, px->x());
+    y1 = std::max(y1, px->y());
+  }
+  return QRectF(QPointF(x0, y0), QPointF(x1, y1));
+}
+
+QRectF projected_links(const render::Camera& camera, const QImage& image, const RobotModel& model,
+                       const render::FrameState& frame, std::vector<Geometry> Link::*geometries,
+                       const std::vector<int>& links) {
+  std::vector<int> all = links;
+  if (all.empty()) {
+    for (std::size_t l = 0; l < model.links.size(); ++l) all.push_back(static_cast<int>(l));
+  }
+  QRectF region;
+  for (int l : all) {
+    const auto i = static_cast<std::size_t>(l);
+    const Eigen::AlignedBox3d box_L = geometry_box(model.links[i].*geometries);
+    if (!box_L.isEmpty())
+      region = region.united(projected_box(camera, image, box_L, frame.X_WL[i]));
+  }
+  return region;
+}
+
+Eigen::AlignedBox3d overlay_box_S(const OverlayShape& shape) {
+  const Eigen::Vector3d& s = shape.size;
+  using Box = Eigen::AlignedBox3d;
+  switch (shape.kind) {
+    case OverlayShape::Kind::kCone: {
+      const double r = std::abs(s.x());
+      return Box(Eigen::Vector3d(-r, -r, std::min(0.0, s.z())),
+                 Eigen::Vector3d(r, r, std::max(0.0, s.z())));
+    }
+    case OverlayShape::Kind::kPatch:
+      return Box(Eigen::Vector3d(-0.5 * s.x(), -0.5 * s.y(), 0.0),
+                 Eigen::Vector3d(0.5 * s.x(), 0.5 * s.y(), 0.0));
+    case OverlayShape::Kind::kSphere:
+      return Box(-s.cwiseAbs(), s.cwiseAbs());
+    case OverlayShape::Kind::kBox:
+      return Box(-0.5 * s.cwiseAbs(), 0.5 * s.cwiseAbs());
+    case OverlayShape::Kind::kCylinder:
+      return Box(Eigen::Vector3d(-s.x(), -s.y(), -0.5 * s.z()),
+                 Eigen::Vector3d(s.x(), s.y(), 0.5 * s.z()));
+    case OverlayShape::Kind::kArrow:
+      return Box(Eigen::Vector3d(-2.0 * s.x(), -2.0 * s.x(), 0.0),
+                 Eigen::Vector3d(2.0 * s.x(), 2.0 * s.x(), s.z()));
+  }
+  return {};
+}
+
+QRectF projected_shapes(const render::Camera& camera, const QImage& image,
+                        const std::vector<OverlayShape>& shapes) {
+  QRectF region;
+  for (const OverlayShape& s : shapes) {
+    region = region.united(projected_box(camera, image, overlay_box_S(s), s.X_WS));
+  }
+  return region;
 }
 
 int color_distance(QColor a, QColor b) {
@@ -121,7 +210,8 @@ int differing_around(const QImage& image, const QImage& other, QPoint p, int thr
 
 double luminance(QColor c) { return 0.2126 * c.redF() + 0.7152 * c.greenF() + 0.0722 * c.blueF(); }
 
-ImageDiff compare_images(const QImage& a_in, const QImage& b_in, int tolerance) {
+ImageDiff compare_images(const QImage& a_in, const QImage& b_in, int tolerance,
+                         std::vector<QPoint>* pixels) {
   ImageDiff d;
   if (a_in.size() != b_in.size()) {
     d.size_mismatch = true;
@@ -130,6 +220,7 @@ ImageDiff compare_images(const QImage& a_in, const QImage& b_in, int tolerance) 
   }
   const QImage a = a_in.convertToFormat(QImage::Format_RGB32);
   const QImage b = b_in.convertToFormat(QImage::Format_RGB32);
+  double sum_x = 0.0, sum_y = 0.0;
   for (int y = 0; y < a.height(); ++y) {
     const auto* ra = reinterpret_cast<const QRgb*>(a.constScanLine(y));
     const auto* rb = reinterpret_cast<const QRgb*>(b.constScanLine(y));
@@ -138,11 +229,62 @@ ImageDiff compare_images(const QImage& a_in, const QImage& b_in, int tolerance) 
           std::max({std::abs(qRed(ra[x]) - qRed(rb[x])), std::abs(qGreen(ra[x]) - qGreen(rb[x])),
                     std::abs(qBlue(ra[x]) - qBlue(rb[x]))});
       d.max_channel_diff = std::max(d.max_channel_diff, m);
-      d.differing += m > tolerance ? 1 : 0;
+      if (m <= tolerance) continue;
+      ++d.differing;
+      d.bounds = d.bounds.united(QRect(x, y, 1, 1));
+      sum_x += x + 0.5;
+      sum_y += y + 0.5;
+      if (pixels != nullptr) pixels->emplace_back(x, y);
     }
   }
   d.fraction = static_cast<double>(d.differing) / (static_cast<double>(a.width()) * a.height());
+  if (d.differing > 0) {
+    d.centroid = QPointF(sum_x, sum_y) / static_cast<double>(d.differing);
+  }
   return d;
+}
+
+namespace {
+
+std::string str(const QRectF& r) {
+  std::ostringstream s;
+  s << "[" << r.left() << ", " << r.right() << "] x [" << r.top() << ", " << r.bottom() << "]";
+  return s.str();
+}
+
+}  // namespace
+
+::testing::AssertionResult changed_only_within(const ImageDiff& diff, const QRectF& region,
+                                               double margin_px) {
+  if (diff.differing == 0) return ::testing::AssertionFailure() << "no pixel changed";
+  if (region.isEmpty()) return ::testing::AssertionFailure() << "the expected region is empty";
+  const QRectF wide = region.adjusted(-margin_px, -margin_px, margin_px, margin_px);
+  // QRect's right() is one short of the pixel's right edge: compare pixel extents.
+  const QRectF changed(diff.bounds.left(), diff.bounds.top(), diff.bounds.width(),
+                       diff.bounds.height());
+  if (wide.contains(changed)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << diff.differing << " changed pixels span x, y in " << str(changed)
+         << ", outside where the thing projects: " << str(region) << " (+" << margin_px << " px)";
+}
+
+::testing::AssertionResult centred_near(const ImageDiff& diff, const QPointF& expected,
+                                        double max_px) {
+  if (diff.differing == 0) return ::testing::AssertionFailure() << "no pixel changed";
+  const double d = std::hypot(diff.centroid.x() - expected.x(), diff.centroid.y() - expected.y());
+  if (d <= max_px) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "the changed pixels' centroid (" << diff.centroid.x() << ", " << diff.centroid.y()
+         << ") is " << d << " px from (" << expected.x() << ", " << expected.y() << "), more than "
+         << max_px;
+}
+
+double distance_to_segment(const QPointF& p, const QPointF& a, const QPointF& b) {
+  const QPointF ab = b - a, ap = p - a;
+  const double len2 = QPointF::dotProduct(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(QPointF::dotProduct(ap, ab) / len2, 0.0, 1.0) : 0.0;
+  const QPointF q = a + t * ab - p;
+  return std::hypot(q.x(), q.y());
 }
 
 bool matches_reference(const QImage& image, const std::string& name, int tolerance,

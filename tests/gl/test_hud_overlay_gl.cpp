@@ -108,6 +108,9 @@ TEST_F(DofArrowsRender, CurrentAndSuggestedDofsAreDrawnAtTheEndEffectorInTheirCo
   const test::ImageDiff diff = test::compare_images(image, base, 20);
   EXPECT_GT(diff.differing, 300u);
   EXPECT_LT(diff.fraction, 0.2) << "arrows at the hand, not the whole picture";
+  EXPECT_TRUE(
+      test::changed_only_within(diff, test::projected_shapes(camera_, image, with.dof_arrows)))
+      << "nothing changed beside the arrows";
 
   if (std::getenv("SCS_DUMP_DOF_ARROWS")) image.save(QStringLiteral("dof_arrows.png"));
 }
@@ -117,7 +120,14 @@ TEST_F(DofArrowsRender, TheViewMenuSwitchSkipsThem) {
   with.dof_arrows =
       adof::dof_arrows(std::vector<adof::Motion>{adof::cardinal_motion(adof::kZ)}, {}, X_WE_);
   const QImage base = render(frame_, aids_);
-  EXPECT_GT(test::compare_images(render(with, aids_), base, 20).differing, 100u);
+  const test::ImageDiff diff = test::compare_images(render(with, aids_), base, 20);
+  EXPECT_GT(diff.differing, 100u);
+  EXPECT_TRUE(
+      test::changed_only_within(diff, test::projected_shapes(camera_, base, with.dof_arrows)));
+  // The z arrow from the TCP: the changed pixels lie about the projection of its middle.
+  const QPoint middle =
+      at(base, X_WE_ * Eigen::Vector3d(0.0, 0.0, 0.5 * adof::DofArrowOptions{}.length_m));
+  EXPECT_TRUE(test::centred_near(diff, middle, 0.1 * kH));
   render::VisualAids off = aids_;
   off.dof_arrows = false;
   EXPECT_EQ(test::compare_images(render(with, off), base, 0).differing, 0u);

@@ -80,6 +80,8 @@ TEST_F(ManifoldCuesRender, AConeOverlayTintsThePixelsItCoversAndNoOthers) {
   const test::ImageDiff diff = test::compare_images(image, base, 20);
   EXPECT_GT(diff.differing, 200u);
   EXPECT_LT(diff.fraction, 0.1) << "a small cue, not the whole picture";
+  EXPECT_TRUE(test::changed_only_within(diff, test::projected_shapes(camera_, image, with.overlay)))
+      << "nothing changed outside the cone";
 
   // Switched off in the View menu: the same picture as without an overlay.
   render::VisualAids off = none_;
@@ -114,7 +116,14 @@ TEST_F(ManifoldCuesRender, EveryShapeKindDrawsSomething) {
     SCOPED_TRACE(name);
     render::FrameState with = frame_;
     with.overlay.push_back(s);
-    EXPECT_GT(test::compare_images(render(with, none_), base, 20).differing, 100u);
+    const test::ImageDiff diff = test::compare_images(render(with, none_), base, 20);
+    EXPECT_GT(diff.differing, 100u);
+    // Where the shape's box projects, and across much of it (seen obliquely, a round
+    // shape's outline spans about 1/sqrt(2) of its box's projection).
+    const QRectF region = test::projected_box(camera_, base, test::overlay_box_S(s), s.X_WS);
+    EXPECT_TRUE(test::changed_only_within(diff, region));
+    EXPECT_GE(diff.bounds.width(), 0.5 * region.width());
+    EXPECT_GE(diff.bounds.height(), 0.5 * region.height());
   }
   // The arrow's head: its tip is drawn, just past where the shaft ends.
   render::FrameState arrow = frame_;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "gl/gl_test_support.h"
 #include "integration/cli_process.h"
@@ -69,33 +70,286 @@ TEST(MeshCacheInRenderer, AMissingMeshIsAWarningNamingTheFile) {
   EXPECT_FALSE(r->render(render::still_frame(robot, nullptr), render::Camera{}).isNull());
 }
 
-// The image with and without a visual aid differ.
-TEST(VisualAids, EachAidDrawsSomething) {
-  const Robot robot = test::load_test_robot("panda");
-  const Scene scene = test::load_test_scene("table");
-  auto r = test::make_offscreen(kW, kH, {}, &robot, &scene);
-  ASSERT_TRUE(r);
-  render::FrameState frame = render::still_frame(robot, &scene);
-  frame.contact_points_W = {frame.X_WT.translation(), Eigen::Vector3d(0.35, -0.15, 0.05)};
-  const render::Camera camera = render::framing_camera(CameraPreset::kIso, frame);
-  render::VisualAids none;
-  none.target_ghost = false;
-  const QImage base = r->render(frame, camera, none);
-  auto with = [&](bool render::VisualAids::*flag) {
-    render::VisualAids aids = none;
+// Each visual aid changes the picture, and only where the thing it shows projects.
+class VisualAidsRender : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    robot_ = test::load_test_robot("panda");
+    scene_ = test::load_test_scene("table");
+    renderer_ = test::make_offscreen(kW, kH, {}, &robot_, &scene_);
+    ASSERT_TRUE(renderer_);
+    frame_ = render::still_frame(robot_, &scene_);
+    camera_ = render::framing_camera(CameraPreset::kIso, frame_);
+    none_.target_ghost = false;
+    base_ = renderer_->render(frame_, camera_, none_);
+  }
+  // The picture with `flag` on, against base_ (the same frame without any aid).
+  test::ImageDiff with(bool render::VisualAids::*flag, const render::FrameState& frame,
+                       std::vector<QPoint>* pixels = nullptr) {
+    render::VisualAids aids = none_;
     aids.*flag = true;
-    return test::compare_images(r->render(frame, camera, aids), base, 20).differing;
+    const QImage image = renderer_->render(frame, camera_, aids);
+    if (std::getenv("SCS_DUMP_VISUAL_AIDS") != nullptr) {
+      (void)image.save(QStringLiteral("aid_%1.png").arg(dumped_++));
+    }
+    return test::compare_images(image, base_, 20, pixels);
+  }
+  QPointF at(const Eigen::Vector3d& p_W) {
+    const std::optional<QPointF> p = test::project_px(camera_, base_, p_W);
+    EXPECT_TRUE(p) << "in front of the camera: " << p_W.transpose();
+    return p.value_or(QPointF());
+  }
+
+  Robot robot_;
+  Scene scene_;
+  std::unique_ptr<render::OffscreenRenderer> renderer_;
+  render::FrameState frame_;
+  render::Camera camera_;
+  render::VisualAids none_;
+  QImage base_;
+  int dumped_ = 0;
+};
+
+// The changed pixels reach across most of `region` (what is drawn spans the thing, not a
+// corner of it).
+::testing::AssertionResult spans(const test::ImageDiff& diff, const QRectF& region, double share) {
+  if (diff.bounds.width() >= share * region.width() &&
+      diff.bounds.height() >= share * region.height()) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure()
+         << "the changed pixels span " << diff.bounds.width() << " x " << diff.bounds.height()
+         << " px, less than " << share << " of the " << region.width() << " x " << region.height()
+         << " px the thing projects to";
+}
+
+TEST_F(VisualAidsRender, LinkFramesAreDrawnAtTheLinks) {
+  const test::ImageDiff d = with(&render::VisualAids::link_frames, frame_);
+  EXPECT_GT(d.differing, 50u);
+  // Three axes of about 8 cm from every link's origin along its own axes.
+  const Eigen::AlignedBox3d axes_L(Eigen::Vector3d::Constant(-0.01),
+                                   Eigen::Vector3d::Constant(0.1));
+  QRectF region;
+  for (const Eigen::Isometry3d& X_WL : frame_.X_WL) {
+    region = region.united(test::projected_box(camera_, base_, axes_L, X_WL));
+  }
+  EXPECT_TRUE(test::changed_only_within(d, region));
+}
+
+// The colour most changed from `before` among the 3x3 pixels around `p`.
+QColor most_changed_around(const QImage& image, const QImage& before, QPoint p) {
+  QColor drawn;
+  int most = -1;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const QPoint q = p + QPoint(dx, dy);
+      const int change = test::color_distance(image.pixelColor(q), before.pixelColor(q));
+      if (change > most) {
+        most = change;
+        drawn = image.pixelColor(q);
+      }
+    }
+  }
+  return drawn;
+}
+
+TEST_F(VisualAidsRender, EachLinkFrameAxisShowsInItsColourAlongItsDirection) {
+  // Most frames are inside the links' shells: leave those out (the same links, no
+  // visuals) and every axis shows, x red, y green, z blue, from its link's origin.
+  // Twice the size, so more axes are seen apart.
+  Robot bare = robot_;
+  for (Link& link : bare.model.links) link.visuals.clear();
+  auto r = test::make_offscreen(2 * kW, 2 * kH, {}, &bare, &scene_);
+  ASSERT_TRUE(r);
+  const QImage before = r->render(frame_, camera_, none_);
+  render::VisualAids frames = none_;
+  frames.link_frames = true;
+  const QImage image = r->render(frame_, camera_, frames);
+  auto at = [&](const Eigen::Vector3d& p_W) {
+    return test::project_px(camera_, image, p_W).value_or(QPointF(-100, -100));
   };
-  EXPECT_GT(with(&render::VisualAids::link_frames), 50u);
-  EXPECT_GT(with(&render::VisualAids::collision_geometry), 500u);
-  EXPECT_GT(with(&render::VisualAids::contact_points), 10u);
-  EXPECT_GT(with(&render::VisualAids::workspace_bounds), 2000u);
-  // The ghost shows where the target is when it differs from the actual TCP.
-  EXPECT_EQ(with(&render::VisualAids::target_ghost), 0u) << "no target, no ghost";
-  frame.X_WT_target = Eigen::Translation3d(0.0, 0.15, -0.1) * frame.X_WT;
-  render::VisualAids ghost = none;
-  ghost.target_ghost = true;
-  EXPECT_GT(test::compare_images(r->render(frame, camera, ghost), base, 20).differing, 300u);
+  struct Axis {
+    std::size_t link;
+    int axis;
+    QPointF from, to;
+  };
+  std::vector<Axis> all;
+  for (std::size_t l = 0; l < frame_.X_WL.size(); ++l) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Isometry3d& X_WL = frame_.X_WL[l];
+      all.push_back(
+          {l, axis, at(X_WL.translation()), at(X_WL * (0.08 * Eigen::Vector3d::Unit(axis)))});
+    }
+  }
+  // Joint frames often share an origin: read an axis where no other one passes.
+  int checked = 0;
+  for (const Axis& a : all) {
+    const QPointF mid = 0.6 * a.from + 0.4 * a.to;
+    if (std::hypot(a.to.x() - a.from.x(), a.to.y() - a.from.y()) < 10.0) continue;  // end-on
+    if (!QRectF(image.rect()).adjusted(2, 2, -2, -2).contains(mid)) continue;
+    bool alone = true;
+    for (const Axis& b : all) {
+      if (&a != &b && test::distance_to_segment(mid, b.from, b.to) < 4.0) alone = false;
+    }
+    if (!alone) continue;
+    const QColor drawn = most_changed_around(
+        image, before, QPoint(static_cast<int>(mid.x()), static_cast<int>(mid.y())));
+    const int c[3] = {drawn.red(), drawn.green(), drawn.blue()};
+    EXPECT_GT(c[a.axis], std::max(c[(a.axis + 1) % 3], c[(a.axis + 2) % 3]) + 60)
+        << robot_.model.links[a.link].name << " axis " << a.axis << ": "
+        << drawn.name().toStdString();
+    ++checked;
+  }
+  EXPECT_GE(checked, 12) << "axes seen clear of the others";
+}
+
+TEST_F(VisualAidsRender, CollisionGeometryCoversTheRobot) {
+  const test::ImageDiff d = with(&render::VisualAids::collision_geometry, frame_);
+  EXPECT_GT(d.differing, 500u);
+  const QRectF region =
+      test::projected_links(camera_, base_, robot_.model, frame_, &Link::collisions);
+  EXPECT_TRUE(test::changed_only_within(d, region));
+  EXPECT_TRUE(spans(d, region, 0.8)) << "every link's collision shapes";
+}
+
+TEST_F(VisualAidsRender, ContactPointsAreDotsAtTheContacts) {
+  render::FrameState frame = frame_;
+  // At the TCP (inside the hand) and on the blue cube's top (a red dot on the red cube
+  // would hardly show).
+  frame.contact_points_W = {frame.X_WT.translation(), Eigen::Vector3d(0.35, 0.05, 0.05)};
+  std::vector<QPoint> pixels;
+  const test::ImageDiff d = with(&render::VisualAids::contact_points, frame, &pixels);
+  EXPECT_GT(d.differing, 10u);
+  std::vector<QPointF> dots;
+  for (const Eigen::Vector3d& p_W : frame.contact_points_W) dots.push_back(at(p_W));
+  // Small dots (they are drawn on top, so even the one inside the hand shows): each
+  // changed pixel is within a few pixels of a contact, and each contact has some.
+  std::vector<int> near(dots.size(), 0);
+  for (const QPoint& p : pixels) {
+    const QPointF c(p.x() + 0.5, p.y() + 0.5);
+    double nearest = INFINITY;
+    for (std::size_t i = 0; i < dots.size(); ++i) {
+      const double r = std::hypot(c.x() - dots[i].x(), c.y() - dots[i].y());
+      nearest = std::min(nearest, r);
+      near[i] += r < 3.0 ? 1 : 0;
+    }
+    EXPECT_LT(nearest, 5.0) << "changed pixel (" << p.x() << ", " << p.y() << ")";
+  }
+  for (std::size_t i = 0; i < dots.size(); ++i) {
+    EXPECT_GE(near[i], 4) << "a dot at contact " << i;
+  }
+}
+
+// The screen rectangle of a sphere's outline (its surface sampled every 2.5 degrees).
+QRectF projected_sphere(const render::Camera& camera, const QImage& image,
+                        const Eigen::Vector3d& p_WC, double radius_m) {
+  QRectF region;
+  for (int i = 0; i <= 72; ++i) {
+    const double polar = std::numbers::pi * i / 72.0;
+    for (int k = 0; k < 144; ++k) {
+      const double azimuth = 2.0 * std::numbers::pi * k / 144.0;
+      const Eigen::Vector3d u(std::sin(polar) * std::cos(azimuth),
+                              std::sin(polar) * std::sin(azimuth), std::cos(polar));
+      const auto p = test::project_px(camera, image, p_WC + radius_m * u);
+      if (!p) return {};
+      region = region.united(QRectF(*p, QSizeF(1e-9, 1e-9)));
+    }
+  }
+  return region;
+}
+
+TEST_F(VisualAidsRender, WorkspaceBoundsAreASphereAboutTheShoulder) {
+  // From far enough to see all of it (at the default framing it fills the view).
+  camera_ = render::framing_camera(CameraPreset::kIso, frame_, 3.6);
+  base_ = renderer_->render(frame_, camera_, none_);
+  const test::ImageDiff d = with(&render::VisualAids::workspace_bounds, frame_);
+  EXPECT_GT(d.differing, 2000u);
+  // Centred on the first movable joint's link, as far as the chain of joint offsets after
+  // it reaches: the Panda's arm, stretched out.
+  int shoulder = 0;
+  while (shoulder + 1 < static_cast<int>(robot_.model.links.size())) {
+    ++shoulder;
+    const int j = robot_.model.links[static_cast<std::size_t>(shoulder)].parent_joint;
+    if (is_movable(robot_.model.joints[static_cast<std::size_t>(j)].type)) break;
+  }
+  std::vector<double> chain_m(robot_.model.links.size(), -1.0);  // -1: not past the shoulder
+  chain_m[static_cast<std::size_t>(shoulder)] = 0.0;
+  double reach_m = 0.0;
+  for (std::size_t l = static_cast<std::size_t>(shoulder) + 1; l < chain_m.size(); ++l) {
+    const Joint& j =
+        robot_.model.joints[static_cast<std::size_t>(robot_.model.links[l].parent_joint)];
+    const double parent_m = chain_m[static_cast<std::size_t>(j.parent_link)];
+    if (parent_m < 0.0) continue;
+    chain_m[l] = parent_m + j.X_PJ.translation().norm();
+    reach_m = std::max(reach_m, chain_m[l]);
+  }
+  const Eigen::Vector3d p_WS = frame_.X_WL[static_cast<std::size_t>(shoulder)].translation();
+  const QRectF outline = projected_sphere(camera_, base_, p_WS, reach_m);
+  ASSERT_TRUE(QRectF(base_.rect()).contains(outline)) << "all of it in view";
+  EXPECT_TRUE(test::changed_only_within(d, outline));
+  // Its outline's top and sides show (its lower half is under the table and the floor).
+  const QRectF changed(d.bounds.left(), d.bounds.top(), d.bounds.width(), d.bounds.height());
+  EXPECT_NEAR(changed.left(), outline.left(), 3.0);
+  EXPECT_NEAR(changed.right(), outline.right(), 3.0);
+  EXPECT_NEAR(changed.top(), outline.top(), 3.0);
+}
+
+// The links the target ghost shows: the TCP's rigid body, up to the last movable joint
+// above it, and everything below (the Panda's last link, hand and fingers).
+std::vector<int> hand_links(const RobotModel& model, int tcp_link) {
+  auto parent = [&](int l) {
+    const int j = model.links[static_cast<std::size_t>(l)].parent_joint;
+    return j < 0 ? -1 : model.joints[static_cast<std::size_t>(j)].parent_link;
+  };
+  int root = tcp_link;
+  while (root > 0 && !is_movable(model
+                                     .joints[static_cast<std::size_t>(
+                                         model.links[static_cast<std::size_t>(root)].parent_joint)]
+                                     .type)) {
+    root = parent(root);
+  }
+  std::vector<int> links;
+  for (int l = 0; l < static_cast<int>(model.links.size()); ++l) {
+    for (int a = l; a >= 0; a = parent(a)) {
+      if (a == root) {
+        links.push_back(l);
+        break;
+      }
+    }
+  }
+  return links;
+}
+
+TEST_F(VisualAidsRender, TheTargetGhostIsDrawnAtTheTargetPose) {
+  EXPECT_EQ(with(&render::VisualAids::target_ghost, frame_).differing, 0u) << "no target, no ghost";
+  render::FrameState frame = frame_;
+  const Eigen::Isometry3d X_delta(Eigen::Translation3d(0.0, 0.15, -0.1));
+  frame.X_WT_target = X_delta * frame.X_WT;
+  const test::ImageDiff d = with(&render::VisualAids::target_ghost, frame);
+  EXPECT_GT(d.differing, 300u);
+  // The hand posed at the target, and the target's axes (shorter than a link's).
+  const std::vector<int> hand = hand_links(robot_.model, robot_.tcp_link);
+  ASSERT_GE(hand.size(), 3u) << "the last link, the hand, the fingers";
+  render::FrameState at_target = frame;
+  for (int l : hand)
+    at_target.X_WL[static_cast<std::size_t>(l)] = X_delta * frame.X_WL[static_cast<std::size_t>(l)];
+  const QRectF target_hand =
+      test::projected_links(camera_, base_, robot_.model, at_target, &Link::visuals, hand);
+  const QRectF region = target_hand.united(test::projected_box(
+      camera_, base_,
+      Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-0.01), Eigen::Vector3d::Constant(0.06)),
+      *frame.X_WT_target));
+  EXPECT_TRUE(test::changed_only_within(d, region));
+  EXPECT_TRUE(spans(d, region, 0.7)) << "the whole hand";
+  // Around the target, not the hand it came from.
+  const QRectF actual =
+      test::projected_links(camera_, base_, robot_.model, frame, &Link::visuals, hand);
+  const QPointF c = d.centroid;
+  const double to_target =
+      std::hypot(c.x() - target_hand.center().x(), c.y() - target_hand.center().y());
+  const double to_actual = std::hypot(c.x() - actual.center().x(), c.y() - actual.center().y());
+  EXPECT_LT(to_target, to_actual) << "centroid " << to_target << " px from the target hand's, "
+                                  << to_actual << " px from the actual hand's";
 }
 
 TEST(Shadows, EveryModeRendersAndShadowsDarkenTheTable) {
@@ -163,6 +417,32 @@ TEST(CliScreenshot, WritesAPngOfTheRequestedSize) {
   const QImage image(QString::fromStdString(out));
   ASSERT_FALSE(image.isNull());
   EXPECT_EQ(image.size(), QSize(400, 300));
+
+  // And it shows the Jaco where the side camera puts it. The background: the table scene
+  // without a robot, from the same camera, with the screenshot's default options.
+  const Robot jaco = test::load_test_robot("jaco");
+  const Scene table = test::load_test_scene("table");
+  const render::FrameState frame = render::still_frame(jaco, &table);
+  const render::Camera camera = render::framing_camera(CameraPreset::kSide, frame);
+  auto empty = test::make_offscreen(400, 300, test::fixed_options(ShadowMode::kShadowMap, 4),
+                                    nullptr, &table);
+  ASSERT_TRUE(empty);
+  render::VisualAids aids;
+  aids.target_ghost = false;
+  const QImage background = empty->render(frame, camera, aids);
+  EXPECT_GT(test::compare_images(image, background, 30).fraction, 0.03) << "a robot, not blank";
+  for (int link : {0, jaco.flange_link, jaco.model.link_index("j2s7s300_link_4")}) {
+    const std::string name = jaco.model.links[static_cast<std::size_t>(link)].name;
+    const auto p = test::pixel_of(camera, image, test::link_point_W(jaco, frame, link));
+    ASSERT_TRUE(p) << name << " is in view";
+    EXPECT_GE(test::differing_around(image, background, *p), 5) << "no robot at " << name;
+  }
+  // In its carbon colour, not the default grey.
+  const auto p_link3 = test::pixel_of(
+      camera, image, test::link_point_W(jaco, frame, jaco.model.link_index("j2s7s300_link_3")));
+  ASSERT_TRUE(p_link3);
+  EXPECT_LT(test::luminance(image.pixelColor(*p_link3)), 0.30)
+      << image.pixelColor(*p_link3).name().toStdString();
 }
 
 TEST(CliScreenshot, BadInputIsExitCodeTwo) {

@@ -46,14 +46,6 @@ RobotShot shoot_alone(const Robot& robot, CameraPreset preset, const Eigen::Vect
   return shot;
 }
 
-// World position of the centre of a link's visuals (or its nearest ancestor's).
-Eigen::Vector3d link_point_W(const Robot& robot, const render::FrameState& frame, int link) {
-  const int l = test::visible_link(robot.model, link);
-  const auto c_L = test::visual_centre_L(robot.model, l);
-  EXPECT_TRUE(c_L.has_value()) << robot.model.links[static_cast<std::size_t>(l)].name;
-  return frame.X_WL[static_cast<std::size_t>(l)] * c_L.value_or(Eigen::Vector3d::Zero());
-}
-
 void expect_robot_at(const RobotShot& shot, const Eigen::Vector3d& p_W, const std::string& what) {
   const auto p = test::pixel_of(shot.camera, shot.with_robot, p_W);
   ASSERT_TRUE(p.has_value()) << what << " projects outside the image";
@@ -70,8 +62,8 @@ TEST_P(ShippedRobot, HasPixelsWhereTheCameraPutsBaseAndFlange) {
     ASSERT_FALSE(shot.with_robot.isNull());
     EXPECT_EQ(shot.with_robot.size(), QSize(kW, kH));
     const std::string view = render::to_string(preset);
-    expect_robot_at(shot, link_point_W(robot, shot.frame, 0), GetParam() + " base, " + view);
-    expect_robot_at(shot, link_point_W(robot, shot.frame, robot.flange_link),
+    expect_robot_at(shot, test::link_point_W(robot, shot.frame, 0), GetParam() + " base, " + view);
+    expect_robot_at(shot, test::link_point_W(robot, shot.frame, robot.flange_link),
                     GetParam() + " flange, " + view);
     // And nothing where there is no robot: the image corners are background.
     EXPECT_EQ(test::differing_around(shot.with_robot, shot.without_robot, QPoint(2, 2)), 0);
@@ -90,8 +82,8 @@ TEST_P(ShippedRobot, JointMotionMovesItsPixels) {
   const test::ImageDiff diff = test::compare_images(a.with_robot, b.with_robot, 30);
   EXPECT_GT(diff.fraction, 0.01) << "the image changes";
   // The hand was at pixel p1 and is now at p2: robot there in one image, not the other.
-  const Eigen::Vector3d p1_W = link_point_W(robot, a.frame, robot.flange_link);
-  const Eigen::Vector3d p2_W = link_point_W(robot, b.frame, robot.flange_link);
+  const Eigen::Vector3d p1_W = test::link_point_W(robot, a.frame, robot.flange_link);
+  const Eigen::Vector3d p2_W = test::link_point_W(robot, b.frame, robot.flange_link);
   const auto p1 = test::pixel_of(a.camera, a.with_robot, p1_W);
   const auto p2 = test::pixel_of(b.camera, b.with_robot, p2_W);
   ASSERT_TRUE(p1 && p2);
@@ -109,7 +101,8 @@ INSTANTIATE_TEST_SUITE_P(Gl, ShippedRobot, ::testing::Values("panda", "jaco"));
 QColor color_at_link(const Robot& robot, const RobotShot& shot, const std::string& link) {
   const int l = robot.model.link_index(link);
   EXPECT_GE(l, 0) << link;
-  const auto p = test::pixel_of(shot.camera, shot.with_robot, link_point_W(robot, shot.frame, l));
+  const auto p =
+      test::pixel_of(shot.camera, shot.with_robot, test::link_point_W(robot, shot.frame, l));
   EXPECT_TRUE(p.has_value()) << link;
   return p ? shot.with_robot.pixelColor(*p) : QColor();
 }
@@ -263,7 +256,7 @@ TEST_P(ExternalRobot, RendersItsDaeMeshesWithTheirColours) {
   int checked = 0;
   for (std::size_t l = 0; l < robot.model.links.size(); ++l) {
     if (robot.model.links[l].visuals.empty()) continue;
-    const Eigen::Vector3d p_W = link_point_W(robot, shot.frame, static_cast<int>(l));
+    const Eigen::Vector3d p_W = test::link_point_W(robot, shot.frame, static_cast<int>(l));
     const auto p = test::pixel_of(shot.camera, shot.with_robot, p_W);
     if (!p) continue;
     // Links seen edge-on or hollow at their centre are allowed; most are solid there.
