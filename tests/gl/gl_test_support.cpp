@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <sstream>
 
 #include "core/geometry/mesh_asset.h"
@@ -157,37 +158,69 @@ QRectF projected_links(const render::Camera& camera, const QImage& image, const 
   return region;
 }
 
-Eigen::AlignedBox3d overlay_box_S(const OverlayShape& shape) {
-  const Eigen::Vector3d& s = shape.size;
-  using Box = Eigen::AlignedBox3d;
-  switch (shape.kind) {
-    case OverlayShape::Kind::kCone: {
-      const double r = std::abs(s.x());
-      return Box(Eigen::Vector3d(-r, -r, std::min(0.0, s.z())),
-                 Eigen::Vector3d(r, r, std::max(0.0, s.z())));
-    }
-    case OverlayShape::Kind::kPatch:
-      return Box(Eigen::Vector3d(-0.5 * s.x(), -0.5 * s.y(), 0.0),
-                 Eigen::Vector3d(0.5 * s.x(), 0.5 * s.y(), 0.0));
-    case OverlayShape::Kind::kSphere:
-      return Box(-s.cwiseAbs(), s.cwiseAbs());
-    case OverlayShape::Kind::kBox:
-      return Box(-0.5 * s.cwiseAbs(), 0.5 * s.cwiseAbs());
-    case OverlayShape::Kind::kCylinder:
-      return Box(Eigen::Vector3d(-s.x(), -s.y(), -0.5 * s.z()),
-                 Eigen::Vector3d(s.x(), s.y(), 0.5 * s.z()));
-    case OverlayShape::Kind::kArrow:
-      return Box(Eigen::Vector3d(-2.0 * s.x(), -2.0 * s.x(), 0.0),
-                 Eigen::Vector3d(2.0 * s.x(), 2.0 * s.x(), s.z()));
+namespace {
+
+// Points every 5 degrees on the circle of radius r about z at height z.
+void add_circle(double r, double z, std::vector<Eigen::Vector3d>* points) {
+  for (int k = 0; k < 72; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 72.0;
+    points->emplace_back(r * std::cos(a), r * std::sin(a), z);
   }
-  return {};
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> overlay_outline_S(const OverlayShape& shape) {
+  const Eigen::Vector3d& s = shape.size;
+  std::vector<Eigen::Vector3d> points;
+  switch (shape.kind) {
+    case OverlayShape::Kind::kCone:
+      points.emplace_back(0.0, 0.0, 0.0);
+      add_circle(std::abs(s.x()), s.z(), &points);
+      break;
+    case OverlayShape::Kind::kPatch:
+    case OverlayShape::Kind::kBox:
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d sign((c & 1) ? 0.5 : -0.5, (c & 2) ? 0.5 : -0.5,
+                                   (c & 4) ? 0.5 : -0.5);
+        points.push_back(sign.cwiseProduct(s));
+      }
+      break;
+    case OverlayShape::Kind::kSphere:  // an ellipsoid: its surface every 2.5 degrees
+      for (int i = 0; i <= 72; ++i) {
+        const double polar = std::numbers::pi * i / 72.0;
+        for (int k = 0; k < 144; ++k) {
+          const double azimuth = 2.0 * std::numbers::pi * k / 144.0;
+          points.push_back(s.cwiseProduct(Eigen::Vector3d(std::sin(polar) * std::cos(azimuth),
+                                                          std::sin(polar) * std::sin(azimuth),
+                                                          std::cos(polar))));
+        }
+      }
+      break;
+    case OverlayShape::Kind::kCylinder:
+      add_circle(s.x(), -0.5 * s.z(), &points);
+      add_circle(s.x(), 0.5 * s.z(), &points);
+      break;
+    case OverlayShape::Kind::kArrow: {
+      const double head = std::min(s.z() / 3.0, 6.0 * s.x());
+      add_circle(s.x(), 0.0, &points);
+      add_circle(2.0 * s.x(), s.z() - head, &points);
+      points.emplace_back(0.0, 0.0, s.z());
+      break;
+    }
+  }
+  return points;
 }
 
 QRectF projected_shapes(const render::Camera& camera, const QImage& image,
                         const std::vector<OverlayShape>& shapes) {
   QRectF region;
   for (const OverlayShape& s : shapes) {
-    region = region.united(projected_box(camera, image, overlay_box_S(s), s.X_WS));
+    for (const Eigen::Vector3d& p_S : overlay_outline_S(s)) {
+      const auto p = project_px(camera, image, s.X_WS * p_S);
+      if (!p) return {};
+      region = region.united(QRectF(*p, QSizeF(1e-9, 1e-9)));
+    }
   }
   return region;
 }

@@ -60,9 +60,11 @@ namespace scs::test {
                                      const RobotModel& model, const render::FrameState& frame,
                                      std::vector<Geometry> Link::*geometries,
                                      const std::vector<int>& links = {});
-// The box an overlay shape fills in its own frame S (the sizes of OverlayShape::Kind).
-[[nodiscard]] Eigen::AlignedBox3d overlay_box_S(const OverlayShape& shape);
-// The union of the shapes' projected boxes.
+// Points in the shape's own frame S whose convex hull is the shape (corners, rims every 5
+// degrees, an ellipsoid's surface every 2.5), from the sizes of OverlayShape::Kind.
+[[nodiscard]] std::vector<Eigen::Vector3d> overlay_outline_S(const OverlayShape& shape);
+// The screen rectangle the shapes' outlines project into (empty if a point is behind the
+// camera): the bounding box of what they cover on screen.
 [[nodiscard]] QRectF projected_shapes(const render::Camera& camera, const QImage& image,
                                       const std::vector<OverlayShape>& shapes);
 // Largest channel difference of two colours.

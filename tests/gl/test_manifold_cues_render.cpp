@@ -118,12 +118,11 @@ TEST_F(ManifoldCuesRender, EveryShapeKindDrawsSomething) {
     with.overlay.push_back(s);
     const test::ImageDiff diff = test::compare_images(render(with, none_), base, 20);
     EXPECT_GT(diff.differing, 100u);
-    // Where the shape's box projects, and across much of it (seen obliquely, a round
-    // shape's outline spans about 1/sqrt(2) of its box's projection).
-    const QRectF region = test::projected_box(camera_, base, test::overlay_box_S(s), s.X_WS);
+    // Where the shape projects, and across all of it.
+    const QRectF region = test::projected_shapes(camera_, base, {s});
     EXPECT_TRUE(test::changed_only_within(diff, region));
-    EXPECT_GE(diff.bounds.width(), 0.5 * region.width());
-    EXPECT_GE(diff.bounds.height(), 0.5 * region.height());
+    EXPECT_GE(diff.bounds.width(), 0.9 * region.width());
+    EXPECT_GE(diff.bounds.height(), 0.9 * region.height());
   }
   // The arrow's head: its tip is drawn, just past where the shaft ends.
   render::FrameState arrow = frame_;

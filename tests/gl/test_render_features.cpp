@@ -240,24 +240,6 @@ TEST_F(VisualAidsRender, ContactPointsAreDotsAtTheContacts) {
   }
 }
 
-// The screen rectangle of a sphere's outline (its surface sampled every 2.5 degrees).
-QRectF projected_sphere(const render::Camera& camera, const QImage& image,
-                        const Eigen::Vector3d& p_WC, double radius_m) {
-  QRectF region;
-  for (int i = 0; i <= 72; ++i) {
-    const double polar = std::numbers::pi * i / 72.0;
-    for (int k = 0; k < 144; ++k) {
-      const double azimuth = 2.0 * std::numbers::pi * k / 144.0;
-      const Eigen::Vector3d u(std::sin(polar) * std::cos(azimuth),
-                              std::sin(polar) * std::sin(azimuth), std::cos(polar));
-      const auto p = test::project_px(camera, image, p_WC + radius_m * u);
-      if (!p) return {};
-      region = region.united(QRectF(*p, QSizeF(1e-9, 1e-9)));
-    }
-  }
-  return region;
-}
-
 TEST_F(VisualAidsRender, WorkspaceBoundsAreASphereAboutTheShoulder) {
   // From far enough to see all of it (at the default framing it fills the view).
   camera_ = render::framing_camera(CameraPreset::kIso, frame_, 3.6);
@@ -284,7 +266,11 @@ TEST_F(VisualAidsRender, WorkspaceBoundsAreASphereAboutTheShoulder) {
     reach_m = std::max(reach_m, chain_m[l]);
   }
   const Eigen::Vector3d p_WS = frame_.X_WL[static_cast<std::size_t>(shoulder)].translation();
-  const QRectF outline = projected_sphere(camera_, base_, p_WS, reach_m);
+  OverlayShape sphere;
+  sphere.kind = OverlayShape::Kind::kSphere;
+  sphere.X_WS.translation() = p_WS;
+  sphere.size = Eigen::Vector3d::Constant(reach_m);
+  const QRectF outline = test::projected_shapes(camera_, base_, {sphere});
   ASSERT_TRUE(QRectF(base_.rect()).contains(outline)) << "all of it in view";
   EXPECT_TRUE(test::changed_only_within(d, outline));
   // Its outline's top and sides show (its lower half is under the table and the floor).
