@@ -416,7 +416,16 @@ TEST(CliScreenshot, WritesAPngOfTheRequestedSize) {
   render::VisualAids aids;
   aids.target_ghost = false;
   const QImage background = empty->render(frame, camera, aids);
-  EXPECT_GT(test::compare_images(image, background, 30).fraction, 0.03) << "a robot, not blank";
+  // The scene, as the renderer draws it, except where the robot and its shadow are.
+  std::vector<QPoint> changed;
+  (void)test::compare_images(image, background, 30, &changed);
+  const QRectF robot_px = test::projected_links(camera, image, jaco.model, frame, &Link::visuals)
+                              .adjusted(-3, -3, 3, 3);
+  std::size_t inside = 0;
+  for (const QPoint& p : changed)
+    inside += robot_px.contains(QPointF(p) + QPointF(0.5, 0.5)) ? 1 : 0;
+  EXPECT_GT(inside, 2000u) << "the robot covers a good part of its box";
+  EXPECT_LT(changed.size() - inside, 120000u * 3 / 100) << "elsewhere only its shadow differs";
   for (int link : {0, jaco.flange_link, jaco.model.link_index("j2s7s300_link_4")}) {
     const std::string name = jaco.model.links[static_cast<std::size_t>(link)].name;
     const auto p = test::pixel_of(camera, image, test::link_point_W(jaco, frame, link));
