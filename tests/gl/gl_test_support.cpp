@@ -301,6 +301,18 @@ std::string str(const QRectF& r) {
          << ", outside where the thing projects: " << str(region) << " (+" << margin_px << " px)";
 }
 
+::testing::AssertionResult changed_across(const ImageDiff& diff, const QRectF& region,
+                                          double share) {
+  if (diff.bounds.width() >= share * region.width() &&
+      diff.bounds.height() >= share * region.height()) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure()
+         << "the changed pixels span " << diff.bounds.width() << " x " << diff.bounds.height()
+         << " px, less than " << share << " of the " << region.width() << " x " << region.height()
+         << " px where the thing projects";
+}
+
 ::testing::AssertionResult centred_near(const ImageDiff& diff, const QPointF& expected,
                                         double max_px) {
   if (diff.differing == 0) return ::testing::AssertionFailure() << "no pixel changed";

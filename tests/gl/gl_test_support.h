@@ -93,6 +93,10 @@ struct ImageDiff {
 [[nodiscard]] ::testing::AssertionResult changed_only_within(const ImageDiff& diff,
                                                              const QRectF& region,
                                                              double margin_px = 2.0);
+// Their bounding box spans at least `share` of the region's width and of its height: what
+// is drawn covers the thing, not a corner of it.
+[[nodiscard]] ::testing::AssertionResult changed_across(const ImageDiff& diff, const QRectF& region,
+                                                        double share);
 // Their centroid lies within `max_px` of `expected`.
 [[nodiscard]] ::testing::AssertionResult centred_near(const ImageDiff& diff,
                                                       const QPointF& expected, double max_px);

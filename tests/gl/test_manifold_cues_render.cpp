@@ -121,8 +121,7 @@ TEST_F(ManifoldCuesRender, EveryShapeKindDrawsSomething) {
     // Where the shape projects, and across all of it.
     const QRectF region = test::projected_shapes(camera_, base, {s});
     EXPECT_TRUE(test::changed_only_within(diff, region));
-    EXPECT_GE(diff.bounds.width(), 0.9 * region.width());
-    EXPECT_GE(diff.bounds.height(), 0.9 * region.height());
+    EXPECT_TRUE(test::changed_across(diff, region, 0.9));
   }
   // The arrow's head: its tip is drawn, just past where the shaft ends.
   render::FrameState arrow = frame_;

@@ -110,19 +110,6 @@ class VisualAidsRender : public ::testing::Test {
   int dumped_ = 0;
 };
 
-// The changed pixels reach across most of `region` (what is drawn spans the thing, not a
-// corner of it).
-::testing::AssertionResult spans(const test::ImageDiff& diff, const QRectF& region, double share) {
-  if (diff.bounds.width() >= share * region.width() &&
-      diff.bounds.height() >= share * region.height()) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure()
-         << "the changed pixels span " << diff.bounds.width() << " x " << diff.bounds.height()
-         << " px, less than " << share << " of the " << region.width() << " x " << region.height()
-         << " px the thing projects to";
-}
-
 TEST_F(VisualAidsRender, LinkFramesAreDrawnAtTheLinks) {
   const test::ImageDiff d = with(&render::VisualAids::link_frames, frame_);
   EXPECT_GT(d.differing, 50u);
@@ -155,8 +142,8 @@ QColor most_changed_around(const QImage& image, const QImage& before, QPoint p) 
 
 TEST_F(VisualAidsRender, EachLinkFrameAxisShowsInItsColourAlongItsDirection) {
   // Most frames are inside the links' shells: leave those out (the same links, no
-  // visuals) and every axis shows, x red, y green, z blue, from its link's origin.
-  // Twice the size, so more axes are seen apart.
+  // visuals) and every axis shows, x red, y green, z blue, from its link's origin. At
+  // twice the size, so more axes are seen apart.
   Robot bare = robot_;
   for (Link& link : bare.model.links) link.visuals.clear();
   auto r = test::make_offscreen(2 * kW, 2 * kH, {}, &bare, &scene_);
@@ -209,7 +196,7 @@ TEST_F(VisualAidsRender, CollisionGeometryCoversTheRobot) {
   const QRectF region =
       test::projected_links(camera_, base_, robot_.model, frame_, &Link::collisions);
   EXPECT_TRUE(test::changed_only_within(d, region));
-  EXPECT_TRUE(spans(d, region, 0.8)) << "every link's collision shapes";
+  EXPECT_TRUE(test::changed_across(d, region, 0.8)) << "every link's collision shapes";
 }
 
 TEST_F(VisualAidsRender, ContactPointsAreDotsAtTheContacts) {
@@ -240,31 +227,33 @@ TEST_F(VisualAidsRender, ContactPointsAreDotsAtTheContacts) {
   }
 }
 
+// The workspace sphere's centre link (the child of the first movable joint) and radius:
+// the longest chain of joint offsets after it (the arm stretched out).
+std::pair<int, double> shoulder_and_reach_m(const RobotModel& model) {
+  auto joint_of = [&](std::size_t l) -> const Joint& {
+    return model.joints[static_cast<std::size_t>(model.links[l].parent_joint)];
+  };
+  std::size_t shoulder = 1;
+  while (shoulder + 1 < model.links.size() && !is_movable(joint_of(shoulder).type)) ++shoulder;
+  std::vector<double> chain_m(model.links.size(), -1.0);  // -1: not past the shoulder
+  chain_m[shoulder] = 0.0;
+  double reach_m = 0.0;
+  for (std::size_t l = shoulder + 1; l < chain_m.size(); ++l) {
+    const double parent_m = chain_m[static_cast<std::size_t>(joint_of(l).parent_link)];
+    if (parent_m < 0.0) continue;
+    chain_m[l] = parent_m + joint_of(l).X_PJ.translation().norm();
+    reach_m = std::max(reach_m, chain_m[l]);
+  }
+  return {static_cast<int>(shoulder), reach_m};
+}
+
 TEST_F(VisualAidsRender, WorkspaceBoundsAreASphereAboutTheShoulder) {
   // From far enough to see all of it (at the default framing it fills the view).
   camera_ = render::framing_camera(CameraPreset::kIso, frame_, 3.6);
   base_ = renderer_->render(frame_, camera_, none_);
   const test::ImageDiff d = with(&render::VisualAids::workspace_bounds, frame_);
   EXPECT_GT(d.differing, 2000u);
-  // Centred on the first movable joint's link, as far as the chain of joint offsets after
-  // it reaches: the Panda's arm, stretched out.
-  int shoulder = 0;
-  while (shoulder + 1 < static_cast<int>(robot_.model.links.size())) {
-    ++shoulder;
-    const int j = robot_.model.links[static_cast<std::size_t>(shoulder)].parent_joint;
-    if (is_movable(robot_.model.joints[static_cast<std::size_t>(j)].type)) break;
-  }
-  std::vector<double> chain_m(robot_.model.links.size(), -1.0);  // -1: not past the shoulder
-  chain_m[static_cast<std::size_t>(shoulder)] = 0.0;
-  double reach_m = 0.0;
-  for (std::size_t l = static_cast<std::size_t>(shoulder) + 1; l < chain_m.size(); ++l) {
-    const Joint& j =
-        robot_.model.joints[static_cast<std::size_t>(robot_.model.links[l].parent_joint)];
-    const double parent_m = chain_m[static_cast<std::size_t>(j.parent_link)];
-    if (parent_m < 0.0) continue;
-    chain_m[l] = parent_m + j.X_PJ.translation().norm();
-    reach_m = std::max(reach_m, chain_m[l]);
-  }
+  const auto [shoulder, reach_m] = shoulder_and_reach_m(robot_.model);
   const Eigen::Vector3d p_WS = frame_.X_WL[static_cast<std::size_t>(shoulder)].translation();
   OverlayShape sphere;
   sphere.kind = OverlayShape::Kind::kSphere;
@@ -283,25 +272,19 @@ TEST_F(VisualAidsRender, WorkspaceBoundsAreASphereAboutTheShoulder) {
 // The links the target ghost shows: the TCP's rigid body, up to the last movable joint
 // above it, and everything below (the Panda's last link, hand and fingers).
 std::vector<int> hand_links(const RobotModel& model, int tcp_link) {
-  auto parent = [&](int l) {
+  auto parent_joint = [&](int l) -> const Joint* {
     const int j = model.links[static_cast<std::size_t>(l)].parent_joint;
-    return j < 0 ? -1 : model.joints[static_cast<std::size_t>(j)].parent_link;
+    return j < 0 ? nullptr : &model.joints[static_cast<std::size_t>(j)];
   };
   int root = tcp_link;
-  while (root > 0 && !is_movable(model
-                                     .joints[static_cast<std::size_t>(
-                                         model.links[static_cast<std::size_t>(root)].parent_joint)]
-                                     .type)) {
-    root = parent(root);
+  while (parent_joint(root) != nullptr && !is_movable(parent_joint(root)->type)) {
+    root = parent_joint(root)->parent_link;
   }
   std::vector<int> links;
   for (int l = 0; l < static_cast<int>(model.links.size()); ++l) {
-    for (int a = l; a >= 0; a = parent(a)) {
-      if (a == root) {
-        links.push_back(l);
-        break;
-      }
-    }
+    int a = l;
+    while (a != root && parent_joint(a) != nullptr) a = parent_joint(a)->parent_link;
+    if (a == root) links.push_back(l);
   }
   return links;
 }
@@ -317,8 +300,10 @@ TEST_F(VisualAidsRender, TheTargetGhostIsDrawnAtTheTargetPose) {
   const std::vector<int> hand = hand_links(robot_.model, robot_.tcp_link);
   ASSERT_GE(hand.size(), 3u) << "the last link, the hand, the fingers";
   render::FrameState at_target = frame;
-  for (int l : hand)
-    at_target.X_WL[static_cast<std::size_t>(l)] = X_delta * frame.X_WL[static_cast<std::size_t>(l)];
+  for (int l : hand) {
+    const auto i = static_cast<std::size_t>(l);
+    at_target.X_WL[i] = X_delta * frame.X_WL[i];
+  }
   const QRectF target_hand =
       test::projected_links(camera_, base_, robot_.model, at_target, &Link::visuals, hand);
   const QRectF region = target_hand.united(test::projected_box(
@@ -326,7 +311,7 @@ TEST_F(VisualAidsRender, TheTargetGhostIsDrawnAtTheTargetPose) {
       Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-0.01), Eigen::Vector3d::Constant(0.06)),
       *frame.X_WT_target));
   EXPECT_TRUE(test::changed_only_within(d, region));
-  EXPECT_TRUE(spans(d, region, 0.7)) << "the whole hand";
+  EXPECT_TRUE(test::changed_across(d, region, 0.7)) << "the whole hand";
   // Around the target, not the hand it came from.
   const QRectF actual =
       test::projected_links(camera_, base_, robot_.model, frame, &Link::visuals, hand);
