@@ -80,6 +80,8 @@ TEST_F(ManifoldCuesRender, AConeOverlayTintsThePixelsItCoversAndNoOthers) {
   const test::ImageDiff diff = test::compare_images(image, base, 20);
   EXPECT_GT(diff.differing, 200u);
   EXPECT_LT(diff.fraction, 0.1) << "a small cue, not the whole picture";
+  EXPECT_TRUE(test::changed_only_within(diff, test::projected_shapes(camera_, image, with.overlay)))
+      << "nothing changed outside the cone";
 
   // Switched off in the View menu: the same picture as without an overlay.
   render::VisualAids off = none_;
@@ -114,7 +116,12 @@ TEST_F(ManifoldCuesRender, EveryShapeKindDrawsSomething) {
     SCOPED_TRACE(name);
     render::FrameState with = frame_;
     with.overlay.push_back(s);
-    EXPECT_GT(test::compare_images(render(with, none_), base, 20).differing, 100u);
+    const test::ImageDiff diff = test::compare_images(render(with, none_), base, 20);
+    EXPECT_GT(diff.differing, 100u);
+    // Where the shape projects, and across all of it.
+    const QRectF region = test::projected_shapes(camera_, base, {s});
+    EXPECT_TRUE(test::changed_only_within(diff, region));
+    EXPECT_TRUE(test::changed_across(diff, region, 0.9));
   }
   // The arrow's head: its tip is drawn, just past where the shaft ends.
   render::FrameState arrow = frame_;
