@@ -13,6 +13,12 @@ expertise:                   # Algorithm 1
   very_low: 0.25             # wrong and slow
 
 annealing:                   # Algorithm 2
+  # symmetric (ours, the default): alpha' = alpha + U(-1, 1) * step_size, alpha clipped to
+  # [0, 1], the best alpha seen kept; alpha = 1 is scored first and ties go to the larger
+  # alpha. printed: the pseudo-code as printed, alpha' = alpha + rand(0, 1) * step_size
+  # (alpha never decreases), the last accepted alpha, beta clipped to [0, 1].
+  # docs/arbitration.md compares the two.
+  variant: symmetric
   # The cost is a distance in metres; one step moves 2 cm, so costs of different alphas
   # differ by millimetres. A start temperature of 1 cm accepts a 1 cm worse alpha with
   # probability 1/e at first; cooling by 0.93 per iteration leaves 7e-6 m after 100
@@ -20,9 +26,16 @@ annealing:                   # Algorithm 2
   iterations: 100
   initial_temperature_m: 0.01
   cooling: 0.93
-  # alpha' = alpha + U(-1, 1) * step_size, clipped to [0, 1] (NOTES.md): 0.3 crosses the
-  # whole range in a few proposals and still refines near the end.
+  # With the symmetric proposal, 0.3 crosses the whole range in a few proposals and still
+  # refines near the end.
   step_size: 0.3
+
+discretized:                 # the discretized baseline (§V-B)
+  # optimal_action (default): beta = 1 when a_H is a least-cost action of the six (ends
+  # closest to the goal), else beta = 0: the agent takes over on "a nonoptimal action"
+  # (§V-C). reduces_distance: beta = 1 when a_H brings the hand closer to the goal (§V-B's
+  # wording, the correctness of Algorithm 1).
+  rule: optimal_action
 
 task:
   step_m: 0.02            # one action moves the hand 2 cm

@@ -24,7 +24,7 @@ std::optional<ArbitrationMethod> arbitration_method_from_name(std::string_view n
 }
 
 double expertise_factor(bool correct, double tau_s, const ExpertiseSettings& s) {
-  const bool fast = tau_s < s.response_threshold_s;  // tau == threshold is slow (NOTES.md)
+  const bool fast = tau_s < s.response_threshold_s;  // Alg. 1 has tau < and tau > only: == is slow
   if (correct) return fast ? s.high : s.medium;      // Alg. 1 lines 5-8
   return fast ? s.low : s.very_low;                  // lines 9-12
 }
@@ -38,21 +38,27 @@ ArbitrationStep Arbitrator::step(const ArbitrationInput& in) {
   const Eigen::Vector3d a_R = action_vector(in.a_R);
   out.correct = task_.is_correct(in.p_WS, in.p_WG, in.a_H);
   out.e_x = expertise_factor(out.correct, in.tau_s, settings_.expertise);  // Alg. 2 line 3
-  // c(alpha) = ||s_{t+1} - g*|| with s_{t+1} = f(s_t, a_E(beta(alpha))) (§IV-C 2).
+  out.optimal = task_.is_optimal(in.p_WS, in.p_WG, in.a_H);
+  // c(alpha) = ||s_{t+1} - g*|| with s_{t+1} = f(s_t, a_E(beta(alpha))) (§IV-C 2), at the
+  // beta that would be executed: clipped to [0, 1] (a no-op for the symmetric variant,
+  // whose alpha stays in [0, 1]).
   const auto cost_at_beta = [&](double beta) {
-    return (task_.step(in.p_WS, blend(beta, a_H, a_R)) - in.p_WG).norm();
+    return (task_.step(in.p_WS, blend(clip_unit(beta), a_H, a_R)) - in.p_WG).norm();
   };
   switch (method_) {
     case ArbitrationMethod::kDirect:
       out.beta = 1.0;
       break;
-    case ArbitrationMethod::kDiscretized:
-      out.beta = out.correct ? 1.0 : 0.0;
+    case ArbitrationMethod::kDiscretized: {
+      const bool user_keeps =
+          settings_.discretized.rule == DiscretizedRule::kOptimalAction ? out.optimal : out.correct;
+      out.beta = user_keeps ? 1.0 : 0.0;
       break;
+    }
     case ArbitrationMethod::kAnnealing: {
       const AnnealingResult r = anneal_alpha(settings_.annealing, rng_, cost_at_beta);
       out.alpha = r.alpha;
-      out.beta = r.alpha;
+      out.beta = clip_unit(r.alpha);
       break;
     }
     case ArbitrationMethod::kAdaptive: {
@@ -62,7 +68,7 @@ ArbitrationStep Arbitrator::step(const ArbitrationInput& in) {
         return cost_at_beta(0.5 * (alpha + e_x));
       });
       out.alpha = r.alpha;
-      out.beta = 0.5 * (r.alpha + e_x);  // eq. (2), line 15
+      out.beta = clip_unit(0.5 * (r.alpha + e_x));  // eq. (2), line 15
       break;
     }
   }

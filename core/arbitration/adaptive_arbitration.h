@@ -7,17 +7,23 @@
 // the agent's a_R give beta; the blend a_E = beta a_H + (1 - beta) a_R (eq. 1) moves s_t one
 // step (core/arbitration/reach_task.h).
 //
-// Where the paper is ambiguous we follow NOTES.md: the pseudo-code's acceptance (accept
-// when dc < 0 or rand < exp(-dc / T)), a symmetric proposal alpha + U(-1, 1) step clipped to
-// [0, 1], the best alpha seen is kept, geometric cooling. One addition of ours: among alphas
-// of equal cost the larger wins (the user keeps authority, §I: "users prefer to retain as
-// much control ... as possible"), and alpha = 1 is scored before the random start, so that
-// a user action the agent agrees with is never blended for nothing.
+// Algorithm 2 comes in two variants (AnnealingSettings::variant, docs/arbitration.md):
+//   symmetric (default, our reading): the pseudo-code's acceptance (accept when dc < 0 or
+//     rand < exp(-dc / T); the prose says otherwise), a symmetric proposal
+//     alpha + U(-1, 1) step clipped to [0, 1] (line 8 as printed only ever grows alpha), the
+//     best alpha seen kept, geometric cooling. One addition of ours: among alphas of equal
+//     cost the larger wins (the user keeps authority, §I: "users prefer to retain as much
+//     control ... as possible"), and alpha = 1 is scored before the random start, so that a
+//     user action the agent agrees with is never blended for nothing.
+//   printed: lines 4-14 as printed, alpha' = alpha + rand(0, 1) step, the last accepted
+//     alpha; alpha is not bounded above, so beta is clipped to [0, 1] (eq. 2 "normalized so
+//     that beta in [0, 1]"), in the cost as in the blend.
 #include <Eigen/Core>
 #include <optional>
 #include <random>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/arbitration/arbitration_settings.h"
 #include "core/arbitration/reach_task.h"
@@ -27,7 +33,7 @@ namespace scs::arb {
 enum class ArbitrationMethod {
   kDirect,       // beta = 1
   kAnnealing,    // SA only: beta = alpha, the cost of the blend at beta = alpha
-  kDiscretized,  // beta = 1 if a_H is correct, else 0
+  kDiscretized,  // beta = 1 if a_H passes the settings' rule (DiscretizedRule), else 0
   kAdaptive,     // the paper's method: beta = (alpha + e_x) / 2 (eq. 2)
 };
 inline constexpr int kArbitrationMethodCount = 4;
@@ -50,16 +56,22 @@ struct AnnealingResult {
   int accepted = 0;  // Metropolis acceptances, for diagnostics
 };
 
-// Algorithm 2 lines 4-14: minimises cost(alpha) over alpha in [0, 1].
+[[nodiscard]] inline double clip_unit(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
+
+// Algorithm 2 lines 4-14, our reading (AnnealingVariant::kSymmetric): minimises cost(alpha)
+// over alpha in [0, 1]. `chain`, when given, receives alpha_0 and alpha_{i+1} of every
+// iteration (for tests).
 template <typename Cost>
-[[nodiscard]] AnnealingResult anneal_alpha(const AnnealingSettings& s, std::mt19937_64& rng,
-                                           Cost&& cost) {
+[[nodiscard]] AnnealingResult anneal_alpha_symmetric(const AnnealingSettings& s,
+                                                     std::mt19937_64& rng, Cost&& cost,
+                                                     std::vector<double>* chain = nullptr) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   AnnealingResult best;
   best.alpha = 1.0;  // ours: the user's own action is scored first, ties go to it
   best.cost = cost(1.0);
   double alpha = unit(rng);  // line 5: a random start
   double c = cost(alpha);
+  if (chain) chain->push_back(alpha);
   const auto consider = [&best](double a, double ca) {
     constexpr double kTie = 1e-12;  // m
     if (ca < best.cost - kTie || (ca <= best.cost + kTie && a > best.alpha)) {
@@ -68,10 +80,10 @@ template <typename Cost>
     }
   };
   consider(alpha, c);
-  double temperature = s.initial_temperature_m;                       // line 4
-  for (int i = 0; i < s.iterations; ++i) {                            // line 7
-    double proposal = alpha + (2.0 * unit(rng) - 1.0) * s.step_size;  // line 8 (NOTES.md)
-    proposal = proposal < 0.0 ? 0.0 : (proposal > 1.0 ? 1.0 : proposal);
+  double temperature = s.initial_temperature_m;  // line 4
+  for (int i = 0; i < s.iterations; ++i) {       // line 7
+    // line 8, symmetric: the printed rand(0, 1) would only ever grow alpha.
+    const double proposal = clip_unit(alpha + (2.0 * unit(rng) - 1.0) * s.step_size);
     const double c_proposal = cost(proposal);
     const double dc = c_proposal - c;                       // line 9
     temperature *= s.cooling;                               // line 10
@@ -82,8 +94,48 @@ template <typename Cost>
       ++best.accepted;
       consider(alpha, c);
     }
+    if (chain) chain->push_back(alpha);
   }
-  return best;
+  return best;  // ours: the best alpha seen, not the last
+}
+
+// Algorithm 2 lines 4-14 as printed (AnnealingVariant::kPrinted). alpha is not clipped:
+// the caller clips beta. The result is the chain's last alpha (line 15 uses alpha after
+// the loop; no best is kept).
+template <typename Cost>
+[[nodiscard]] AnnealingResult anneal_alpha_printed(const AnnealingSettings& s, std::mt19937_64& rng,
+                                                   Cost&& cost,
+                                                   std::vector<double>* chain = nullptr) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  AnnealingResult r;
+  double temperature = s.initial_temperature_m;  // line 4
+  double alpha = unit(rng);                      // line 5: "a random alpha", in [0, 1)
+  double c = cost(alpha);
+  if (chain) chain->push_back(alpha);
+  for (int i = 0; i < s.iterations; ++i) {                    // line 7
+    const double proposal = alpha + unit(rng) * s.step_size;  // line 8: alpha' >= alpha
+    const double c_proposal = cost(proposal);
+    const double dc = c_proposal - c;                       // line 9
+    temperature *= s.cooling;                               // line 10
+    const double metropolis = std::exp(-dc / temperature);  // line 11
+    if (dc < 0.0 || unit(rng) < metropolis) {               // line 12: alpha_{i+1} = alpha'
+      alpha = proposal;
+      c = c_proposal;
+      ++r.accepted;
+    }  // line 13: else alpha_{i+1} = alpha_i. A flat cost (dc = 0) always accepts.
+    if (chain) chain->push_back(alpha);
+  }
+  r.alpha = alpha;
+  r.cost = c;
+  return r;
+}
+
+// Algorithm 2 lines 4-14 in the settings' variant.
+template <typename Cost>
+[[nodiscard]] AnnealingResult anneal_alpha(const AnnealingSettings& s, std::mt19937_64& rng,
+                                           Cost&& cost, std::vector<double>* chain = nullptr) {
+  if (s.variant == AnnealingVariant::kPrinted) return anneal_alpha_printed(s, rng, cost, chain);
+  return anneal_alpha_symmetric(s, rng, cost, chain);
 }
 
 struct ArbitrationInput {
@@ -96,16 +148,21 @@ struct ArbitrationInput {
 
 struct ArbitrationStep {
   double beta = 1.0;
-  double alpha = 1.0;    // the annealer's alpha (1 where no annealing runs)
+  double alpha = 1.0;    // the annealer's alpha (1 where no annealing runs; > 1 possible
+                         // with the printed variant)
   double e_x = 1.0;      // Algorithm 1 (computed for every method, used by kAdaptive)
-  bool correct = false;  // a_H brings s closer to g*
+  bool correct = false;  // a_H brings s closer to g* (Algorithm 1)
+  bool optimal = false;  // a_H is a least-cost action of the six (the discretized rule)
   Eigen::Vector3d a_E = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_WS_next = Eigen::Vector3d::Zero();  // f(s_t, a_E)
   // The step differs from the user's own, f(s_t, a_H): the assistance changed the motion.
   // Not the paper's measure (that is beta != 1, Fig. 7): a beta < 1 that blends a_H with an
   // agreeing a_R changes nothing.
   bool assisted = false;
-  [[nodiscard]] bool intervened() const { return beta != 1.0; }  // Fig. 7
+  // Fig. 7, two ways: the amount of assistance (1 - beta, the agent's weight in eq. 1) and
+  // whether there was any (beta != 1, the paper's count).
+  [[nodiscard]] double robot_authority() const { return 1.0 - beta; }
+  [[nodiscard]] bool intervened() const { return beta != 1.0; }
 };
 
 // Algorithms 1-2 and the baselines for one step at a time. Seeded: the same inputs give

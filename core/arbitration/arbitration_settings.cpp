@@ -6,9 +6,40 @@
 #include "core/robot/robot_registry.h"
 
 namespace scs::arb {
+
+const char* annealing_variant_name(AnnealingVariant v) {
+  return v == AnnealingVariant::kPrinted ? "printed" : "symmetric";
+}
+
+std::optional<AnnealingVariant> annealing_variant_from_name(std::string_view n) {
+  if (n == "symmetric") return AnnealingVariant::kSymmetric;
+  if (n == "printed") return AnnealingVariant::kPrinted;
+  return std::nullopt;
+}
+
+const char* discretized_rule_name(DiscretizedRule r) {
+  return r == DiscretizedRule::kReducesDistance ? "reduces_distance" : "optimal_action";
+}
+
+std::optional<DiscretizedRule> discretized_rule_from_name(std::string_view n) {
+  if (n == "optimal_action") return DiscretizedRule::kOptimalAction;
+  if (n == "reduces_distance") return DiscretizedRule::kReducesDistance;
+  return std::nullopt;
+}
+
 namespace {
 
 using Node = YAML::Node;
+
+// One of a few names, mapped by from_name; anything else is an error naming the choices.
+template <typename FromName>
+auto choice(const YamlReader& r, const Node& v, const std::string& path, const char* key,
+            const char* choices, FromName from_name) {
+  const std::string name = r.string(v, path);
+  const auto value = from_name(name);
+  if (!value) r.fail(v, std::string(key) + " must be " + choices + ", got '" + name + "'", path);
+  return *value;
+}
 
 class Parser {
  public:
@@ -18,7 +49,7 @@ class Parser {
     ArbitrationSettings s;
     if (root.IsNull()) return s;  // an empty file: all defaults
     r_.expect_map(root, "");
-    r_.check_keys(root, "", {"seed", "expertise", "annealing", "task"});
+    r_.check_keys(root, "", {"seed", "expertise", "annealing", "discretized", "task"});
     if (const Node n = root["seed"]) {
       const double v = r_.number(n, "seed");
       if (v < 0 || v != std::floor(v) || v > 9.0e15) {
@@ -36,8 +67,13 @@ class Parser {
       r_.read_fraction(n, "expertise", "very_low", e.very_low);
     }
     if (const Node n = r_.optional_section(
-            root, "annealing", {"iterations", "initial_temperature_m", "cooling", "step_size"})) {
+            root, "annealing",
+            {"variant", "iterations", "initial_temperature_m", "cooling", "step_size"})) {
       AnnealingSettings& a = s.annealing;
+      if (const Node v = n["variant"]) {
+        a.variant = choice(r_, v, "annealing.variant", "variant", "symmetric or printed",
+                           annealing_variant_from_name);
+      }
       if (const Node v = n["iterations"]) {
         const double it = r_.number(v, "annealing.iterations");
         if (it < 1 || it > 100000 || it != std::floor(it)) {
@@ -53,6 +89,13 @@ class Parser {
         }
       }
       r_.read_positive(n, "annealing", "step_size", a.step_size);
+    }
+    if (const Node n = r_.optional_section(root, "discretized", {"rule"})) {
+      if (const Node v = n["rule"]) {
+        s.discretized.rule =
+            choice(r_, v, "discretized.rule", "rule", "optimal_action or reduces_distance",
+                   discretized_rule_from_name);
+      }
     }
     if (const Node n = r_.optional_section(root, "task",
                                            {"step_m", "goal_tolerance_m", "workspace_min",

@@ -1,9 +1,9 @@
 #pragma once
 // The reach task's state space and transition f of adaptive-arbitration-expertise §III:
 // s in R^3 is the TCP position in W, A = {+x, -x, +y, -y, +z, -z}, and an action (or a
-// blend of two, eq. 1) moves s one step of fixed length in its direction (normalised,
-// NOTES.md), clipped to the workspace box. Pure geometry: the simulation then drives the
-// hand to the new s.
+// blend of two, eq. 1) moves s one step of fixed length in its direction (normalised: the
+// paper's actions are steps, so a blend is a step too), clipped to the workspace box. Pure
+// geometry: the simulation then drives the hand to the new s.
 #include <Eigen/Core>
 #include <array>
 
@@ -38,6 +38,11 @@ class ReachTask {
                                 DiscreteAction a) const {
     return (step(p_WS, a) - p_WG).norm() < (p_WS - p_WG).norm();
   }
+  // The discretized baseline's test (§V-C, "a nonoptimal action"): a is a least-cost action
+  // of the six, ||f(s, a) - g*|| <= min over A of ||f(s, a') - g*|| (ties within 1e-12 m
+  // are all optimal: a goal on a diagonal has two or three).
+  [[nodiscard]] bool is_optimal(const Eigen::Vector3d& p_WS, const Eigen::Vector3d& p_WG,
+                                DiscreteAction a) const;
   [[nodiscard]] const ReachTaskSettings& settings() const { return settings_; }
 
  private:
