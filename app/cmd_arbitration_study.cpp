@@ -19,13 +19,16 @@ constexpr const char* kUsage =
     "usage: scstudio arbitration-study --user beginner|expert [--method M[,M...]|all]\n"
     "                                  [--robot R] [--scene S] [--goals N] [--seed N]\n"
     "                                  [--user-seed N] [--agent dqn|greedy] [--settings FILE]\n"
+    "                                  [--sa-variant symmetric|printed]\n"
+    "                                  [--discretized-rule optimal_action|reduces_distance]\n"
     "                                  [--kinematic [--runs N]] [--json]\n"
     "\n"
     "Runs the reach-and-grasp task (adaptive-arbitration-expertise §V) with a scripted user:\n"
     "the Panda reaches and grasps the four coloured cubes of the table scene in an order\n"
     "shuffled from --seed, one discrete action (+-x, +-y, +-z) per step. The same user stream\n"
     "(--user-seed) runs under each method. Prints per method: steps, completion time and\n"
-    "intervention (steps with beta != 1).\n"
+    "intervention two ways: robot authority (the mean of 1 - beta over the steps) and the\n"
+    "intervention share (the steps with beta != 1).\n"
     "  --user U      beginner (slow, often wrong) or expert (quick, mostly right)\n"
     "  --method L    direct, sa, discretized, adaptive, or all (default)\n"
     "  --goals N     reach the first N goals of the shuffled order (default 4)\n"
@@ -33,9 +36,14 @@ constexpr const char* kUsage =
     "  --user-seed N the scripted user's random numbers (default 1)\n"
     "  --agent A     the autonomous agent a_R: dqn (the shipped network, default) or greedy\n"
     "  --settings F  arbitration settings (default: assets/settings/arbitration.yaml)\n"
+    "  --sa-variant V          Algorithm 2 as we read it (symmetric) or as printed (printed);\n"
+    "                          default: the settings file's annealing.variant\n"
+    "  --discretized-rule R    the discretized baseline's beta = 1 test: optimal_action or\n"
+    "                          reduces_distance; default: the settings file's discretized.rule\n"
     "  --kinematic   the reach task without physics (goals reached, not grasped): fast\n"
-    "  --runs N      with --kinematic: N user seeds from --user-seed on, medians reported\n"
-    "  --json        everything, per method and trial, with the beta/e_x series\n";
+    "  --runs N      with --kinematic: N user seeds from --user-seed on, means and medians\n"
+    "  --json        everything, per method and trial, with the beta/e_x series\n"
+    "                (robot_authority and intervention_share are fractions in [0, 1])\n";
 
 nlohmann::json trial_json(const ArbitrationTrial& t) {
   nlohmann::json trajectory = nlohmann::json::array();
@@ -45,7 +53,8 @@ nlohmann::json trial_json(const ArbitrationTrial& t) {
           {"completion_time_s", t.completion_time_s()},
           {"steps", t.steps},
           {"intervened", t.intervened},
-          {"intervention", t.intervention_fraction()},
+          {"robot_authority", t.robot_authority()},
+          {"intervention_share", t.intervention_share()},
           {"assisted", t.assisted_fraction()},
           {"trajectory", trajectory}};
 }
@@ -60,13 +69,42 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (const double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+// Overrides of the settings' variant and rule from the command line; false with a message.
+bool apply_variant_options(const Args& args, arb::ArbitrationSettings& settings,
+                           std::string& message) {
+  if (const auto v = args.value("--sa-variant")) {
+    const auto variant = arb::annealing_variant_from_name(*v);
+    if (!variant) {
+      message = "--sa-variant must be symmetric or printed (got '" + *v + "')";
+      return false;
+    }
+    settings.annealing.variant = *variant;
+  }
+  if (const auto r = args.value("--discretized-rule")) {
+    const auto rule = arb::discretized_rule_from_name(*r);
+    if (!rule) {
+      message = "--discretized-rule must be optimal_action or reduces_distance (got '" + *r + "')";
+      return false;
+    }
+    settings.discretized.rule = *rule;
+  }
+  return true;
+}
+
 }  // namespace
 
 int cmd_arbitration_study(const std::vector<std::string>& argv) {
-  Args args(argv,
-            {"--user", "--method", "--robot", "--scene", "--goals", "--seed", "--user-seed",
-             "--agent", "--settings", "--runs", "--package-path", "--ee"},
-            {"--json", "--kinematic", "--help"});
+  Args args(
+      argv,
+      {"--user", "--method", "--robot", "--scene", "--goals", "--seed", "--user-seed", "--agent",
+       "--settings", "--runs", "--package-path", "--ee", "--sa-variant", "--discretized-rule"},
+      {"--json", "--kinematic", "--help"});
   if (args.has("--help")) {
     std::cout << kUsage;
     return kExitOk;
@@ -118,6 +156,7 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
     return fail("--runs wants a number >= 1, and goes with --kinematic");
   }
   settings->seed = static_cast<std::uint64_t>(seed);
+  if (std::string message; !apply_variant_options(args, *settings, message)) return fail(message);
   const std::string agent_name = args.value("--agent").value_or("dqn");
   Expected<std::shared_ptr<const arb::ReachAgent>> agent =
       arb::make_reach_agent(agent_name, settings->task);
@@ -151,14 +190,15 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
   if (!args.has("--json")) {
     std::cout << "user " << user->name << ", agent " << (*agent)->name() << ", seed " << seed
               << ", user seed " << user_seed << (args.has("--kinematic") ? ", kinematic" : "")
-              << "\n";
+              << ", SA " << arb::annealing_variant_name(settings->annealing.variant)
+              << ", discretized " << arb::discretized_rule_name(settings->discretized.rule) << "\n";
   }
   for (const arb::ArbitrationMethod method : methods) {
     options.method = method;
     if (args.has("--kinematic")) {
       std::vector<Eigen::Vector3d> goals_W = kinematic->goals_W;
       goals_W.resize(static_cast<std::size_t>(goals));
-      std::vector<double> steps, times, interventions, assisted;
+      std::vector<double> steps, times, authority, share, assisted;
       int failures = 0;
       for (long long r = 0; r < runs; ++r) {
         options.user_seed = static_cast<std::uint64_t>(user_seed + r);
@@ -167,26 +207,35 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
         if (!result.success) ++failures;
         steps.push_back(result.total_steps());
         times.push_back(result.time_s);
-        interventions.push_back(100.0 * result.intervention_fraction());
-        assisted.push_back(100.0 * result.assisted_fraction());
+        authority.push_back(result.robot_authority());
+        share.push_back(result.intervention_share());
+        assisted.push_back(result.assisted_fraction());
       }
       all_ok = all_ok && failures == 0;
       if (args.has("--json")) {
+        // Fig. 7 is an average over runs: the means lead; per_run has every run.
         j_methods.push_back({{"method", arb::arbitration_method_name(method)},
                              {"runs", runs},
                              {"failures", failures},
+                             {"robot_authority", mean(authority)},
+                             {"intervention_share", mean(share)},
+                             {"assisted", mean(assisted)},
+                             {"median_robot_authority", median(authority)},
+                             {"median_intervention_share", median(share)},
                              {"median_steps", median(steps)},
                              {"median_time_s", median(times)},
-                             {"median_intervention_percent", median(interventions)},
-                             {"median_assisted_percent", median(assisted)},
-                             {"steps", steps},
-                             {"intervention_percent", interventions}});
+                             {"per_run",
+                              {{"user_seed_first", user_seed},
+                               {"steps", steps},
+                               {"time_s", times},
+                               {"robot_authority", authority},
+                               {"intervention_share", share}}}});
       } else {
         std::cout << std::setw(12) << arb::arbitration_method_name(method) << ": " << runs
                   << " runs, " << failures << " failed, median steps " << std::setprecision(1)
-                  << median(steps) << ", median time " << median(times)
-                  << " s, median intervention " << median(interventions) << " % (assisted "
-                  << median(assisted) << " %)\n";
+                  << median(steps) << ", median time " << median(times) << " s, robot authority "
+                  << 100.0 * mean(authority) << " %, intervention share " << 100.0 * mean(share)
+                  << " % (means; assisted " << 100.0 * mean(assisted) << " %)\n";
       }
       continue;
     }
@@ -209,6 +258,8 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
                           {"e_x", s.result.e_x},
                           {"alpha", s.result.alpha},
                           {"tau_s", s.tau_s},
+                          {"correct", s.result.correct},
+                          {"optimal", s.result.optimal},
                           {"a_H", discrete_action_name(s.a_H)},
                           {"a_R", discrete_action_name(s.a_R)}});
       }
@@ -217,7 +268,8 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
                            {"failure", result->failure},
                            {"steps", result->total_steps()},
                            {"completion_time_s", result->completion_time_s()},
-                           {"intervention", result->intervention_fraction()},
+                           {"robot_authority", result->robot_authority()},
+                           {"intervention_share", result->intervention_share()},
                            {"assisted", result->assisted_fraction()},
                            {"trials", trials},
                            {"series", series}});
@@ -225,8 +277,9 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
       std::cout << std::setw(12) << arb::arbitration_method_name(method) << ": "
                 << (result->success ? "done" : "FAILED (" + result->failure + ")") << ", steps "
                 << result->total_steps() << ", time " << std::setprecision(1)
-                << result->completion_time_s() << " s, intervention " << std::setprecision(1)
-                << 100.0 * result->intervention_fraction() << " % (assisted "
+                << result->completion_time_s() << " s, robot authority "
+                << 100.0 * result->robot_authority() << " %, intervention share "
+                << 100.0 * result->intervention_share() << " % (assisted "
                 << 100.0 * result->assisted_fraction() << " %)  [";
       for (const ArbitrationTrial& t : result->trials) {
         std::cout << " " << t.goal << " " << t.steps;
@@ -240,6 +293,10 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
                                 {"seed", seed},
                                 {"user_seed", user_seed},
                                 {"kinematic", args.has("--kinematic")},
+                                {"annealing_variant",
+                                 arb::annealing_variant_name(settings->annealing.variant)},
+                                {"discretized_rule",
+                                 arb::discretized_rule_name(settings->discretized.rule)},
                                 {"methods", j_methods}}
                      .dump(2)
               << "\n";

@@ -20,6 +20,8 @@ ArbitrationCommandSource::ArbitrationCommandSource(std::shared_ptr<InputPipeline
       method_(method) {
   status_.method = method;
   status_.seed = settings_.seed;
+  status_.annealing_variant = settings_.annealing.variant;
+  status_.discretized_rule = settings_.discretized.rule;
 }
 
 void ArbitrationCommandSource::set_method(arb::ArbitrationMethod method) {
@@ -80,6 +82,8 @@ void ArbitrationCommandSource::start_trial(const ControlLoop& loop, arb::Arbitra
   ArbitrationStatus fresh;        // what the previous trial showed goes
   fresh.method = method_;
   fresh.seed = settings_.seed;
+  fresh.annealing_variant = settings_.annealing.variant;
+  fresh.discretized_rule = settings_.discretized.rule;
   fresh.error = error_;
   fresh.finished = finished_;
   fresh.revision = status_.revision + 1;
@@ -103,8 +107,8 @@ Command ArbitrationCommandSource::next_command(std::int64_t tick, double t_s,
   const std::size_t n_steps = controller_->steps().size();
   if (controller_->trial().done() && !trial_recorded_) {
     const ArbitrationTrial& t = controller_->trial();
-    finished_.push_back(
-        {t.goal, t.method, t.completion_time_s(), t.steps, t.intervention_fraction(), true});
+    finished_.push_back({t.goal, t.method, t.completion_time_s(), t.steps, t.robot_authority(),
+                         t.intervention_share(), true});
     trial_recorded_ = true;
   }
   if (controller_->phase() == Phase::kTrialDone && input.is_pressed(Action::kGripperOpen)) {
@@ -132,6 +136,10 @@ void ArbitrationCommandSource::publish(const ControlLoop& loop) {
   s.goal_order = c.goal_order();
   s.seed = settings_.seed;  // the goal order's (each trial's annealer derives its own)
   s.agent = c.agent().name();
+  s.annealing_variant = settings_.annealing.variant;
+  s.discretized_rule = settings_.discretized.rule;
+  s.trial_robot_authority = c.trial().robot_authority();
+  s.trial_intervention_share = c.trial().intervention_share();
   if (!steps.empty()) {
     const ArbitrationStepRecord& r = steps.back();
     ArbitrationStepView v;

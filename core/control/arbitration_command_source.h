@@ -52,13 +52,14 @@ struct ArbitrationStepView {
   arb::ArbitrationMethod method = arb::ArbitrationMethod::kAdaptive;
 };
 
-// A trial's metrics (§V-B): completion time, steps, intervention (Fig. 7).
+// A trial's metrics (§V-B): completion time, steps, intervention two ways (Fig. 7).
 struct ArbitrationTrialView {
   std::string goal;
   arb::ArbitrationMethod method = arb::ArbitrationMethod::kAdaptive;  // of its last step
   double completion_time_s = -1.0;                                    // -1 while running
   int steps = 0;
-  double intervention_fraction = 0.0;  // steps with beta != 1 / steps
+  double robot_authority = 0.0;     // mean of 1 - beta over the steps
+  double intervention_share = 0.0;  // steps with beta != 1 / steps
   bool done = false;
 };
 
@@ -75,7 +76,12 @@ struct ArbitrationStatus {
   std::vector<std::string> goal_order;  // shuffled from seed (recorded)
   std::uint64_t seed = 0;
   std::string agent;  // a_R's name ("greedy", "dqn")
+  arb::AnnealingVariant annealing_variant = arb::AnnealingVariant::kSymmetric;   // settings'
+  arb::DiscretizedRule discretized_rule = arb::DiscretizedRule::kOptimalAction;  // settings'
   std::optional<ArbitrationStepView> last_step;
+  // The current trial's Fig. 7 figures so far (0 before its first step).
+  double trial_robot_authority = 0.0;
+  double trial_intervention_share = 0.0;
   // The steps of the trial shown in the plot: the current one, or (until the next trial's
   // first step) the one finished last.
   int series_trial = -1;

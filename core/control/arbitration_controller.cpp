@@ -101,6 +101,7 @@ void ArbitrationController::start_step(DiscreteAction a_H, double tau_s, const C
   trial.method = arbitrator_.method();  // the method of the trial's last step
   ++trial.steps;
   if (record.result.intervened()) ++trial.intervened;
+  trial.robot_authority_sum += record.result.robot_authority();
   if (record.result.assisted) ++trial.assisted;
   record.trial = trial_;
   record.step = trial.steps;

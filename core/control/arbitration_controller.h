@@ -16,7 +16,8 @@
 // grasped. The next trial starts from a fresh scene (robot at home, cubes in place; the
 // runner's reset in the app, a new loop in the headless study), as each of the paper's
 // runs starts afresh, so that a hand left at table height does not sweep the other cubes.
-// Metrics: completion time, steps, intervention (steps with beta != 1, Fig. 7), trajectory.
+// Metrics: completion time, steps, intervention two ways (Fig. 7: robot authority, the mean
+// of 1 - beta over the steps; intervention share, the steps with beta != 1), trajectory.
 //
 // Safety: without a press the command is zero: the robot does not move.
 #include <Eigen/Core>
@@ -65,12 +66,18 @@ struct ArbitrationTrial {
   double reached_s = -1.0;  // first within goal tolerance, -1 if not yet
   double end_s = -1.0;      // grasped, -1 if not yet
   int steps = 0;
-  int intervened = 0;  // steps with beta != 1
-  int assisted = 0;    // steps that went elsewhere than the user's action alone would have
+  int intervened = 0;                // steps with beta != 1
+  double robot_authority_sum = 0.0;  // sum of 1 - beta over the steps
+  int assisted = 0;  // steps that went elsewhere than the user's action alone would have
   std::vector<Eigen::Vector3d> trajectory_W;  // s_0, s_1, ... (the states of the steps)
   [[nodiscard]] bool done() const { return end_s >= 0.0; }
   [[nodiscard]] double completion_time_s() const { return done() ? end_s - start_s : -1.0; }
-  [[nodiscard]] double intervention_fraction() const {
+  // Fig. 7: the amount of assistance, mean of 1 - beta (the primary figure) ...
+  [[nodiscard]] double robot_authority() const {
+    return steps > 0 ? robot_authority_sum / steps : 0.0;
+  }
+  // ... and the paper's count, the share of steps with beta != 1.
+  [[nodiscard]] double intervention_share() const {
     return steps > 0 ? static_cast<double>(intervened) / steps : 0.0;
   }
   [[nodiscard]] double assisted_fraction() const {

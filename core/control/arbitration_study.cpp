@@ -77,7 +77,14 @@ int ArbitrationStudyResult::total_intervened() const {
   return n;
 }
 
-double ArbitrationStudyResult::intervention_fraction() const {
+double ArbitrationStudyResult::robot_authority() const {
+  double sum = 0.0;
+  for (const ArbitrationTrial& t : trials) sum += t.robot_authority_sum;
+  const int n = total_steps();
+  return n > 0 ? sum / n : 0.0;
+}
+
+double ArbitrationStudyResult::intervention_share() const {
   const int n = total_steps();
   return n > 0 ? static_cast<double>(total_intervened()) / n : 0.0;
 }
@@ -247,6 +254,7 @@ ArbitrationStudyResult run_kinematic_arbitration_study(const std::vector<Eigen::
       record.p_WS = p_WS;
       record.result = arbitrator.step({p_WS, p_WG, record.a_H, record.a_R, record.tau_s});
       if (record.result.intervened()) ++trial.intervened;
+      trial.robot_authority_sum += record.result.robot_authority();
       if (record.result.assisted) ++trial.assisted;
       p_WS = record.result.p_WS_next;
       trial.trajectory_W.push_back(p_WS);

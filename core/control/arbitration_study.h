@@ -1,7 +1,7 @@
 #pragma once
 // The reach-and-grasp study of adaptive-arbitration-expertise §V, run headless with scripted
 // users instead of participants: the same user stream under each arbitration method, for
-// the metrics of Figs. 5-7 (completion time, steps, intervention %).
+// the metrics of Figs. 5-7 (completion time, steps, robot authority and intervention share).
 //
 // A scripted user sees the hand and the goal and presses one discrete action per step,
 // after a response delay drawn from its profile (Alg. 1's tau); with its profile's
@@ -81,9 +81,11 @@ struct ArbitrationStudyResult {
   double time_s = 0.0;  // simulated
   [[nodiscard]] int total_steps() const;
   [[nodiscard]] int total_intervened() const;
-  [[nodiscard]] double intervention_fraction() const;  // steps with beta != 1 (Fig. 7)
-  [[nodiscard]] double assisted_fraction() const;      // steps the assistance changed
-  [[nodiscard]] double completion_time_s() const;      // sum over trials
+  // Fig. 7 over all steps of the run: the mean of 1 - beta, and the share with beta != 1.
+  [[nodiscard]] double robot_authority() const;
+  [[nodiscard]] double intervention_share() const;
+  [[nodiscard]] double assisted_fraction() const;  // steps the assistance changed
+  [[nodiscard]] double completion_time_s() const;  // sum over trials
 };
 
 // The whole pipeline: table scene, robot, Bullet, ArbitrationController.

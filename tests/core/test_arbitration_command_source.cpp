@@ -211,14 +211,20 @@ TEST(ArbitrationCommandSource, GraspingTheGoalFinishesTheTrialAndOpeningStartsTh
   EXPECT_GT(s.finished[0].completion_time_s, 0.0);
   EXPECT_EQ(s.series_trial, 0) << "the finished trial's steps stay on the plot";
   ASSERT_EQ(static_cast<int>(s.series.size()), presses);
-  // The intervention is the share of the plotted steps with beta != 1 (Fig. 7); an expert
-  // who is right and fast keeps most of the control.
+  // Intervention two ways (Fig. 7): the share of the plotted steps with beta != 1, and the
+  // robot's authority, the mean of 1 - beta; an expert who is right and fast keeps most of
+  // the control.
   const auto intervened =
       std::count_if(s.series.begin(), s.series.end(),
                     [](const ArbitrationSeriesPoint& p) { return p.beta != 1.0; });
-  EXPECT_DOUBLE_EQ(s.finished[0].intervention_fraction,
+  double authority = 0.0;
+  for (const ArbitrationSeriesPoint& p : s.series) authority += 1.0 - p.beta;
+  EXPECT_DOUBLE_EQ(s.finished[0].intervention_share,
                    static_cast<double>(intervened) / static_cast<double>(presses));
-  EXPECT_LT(s.finished[0].intervention_fraction, 0.25);
+  EXPECT_NEAR(s.finished[0].robot_authority, authority / presses, 1e-12);
+  EXPECT_LT(s.finished[0].intervention_share, 0.25);
+  EXPECT_LE(s.finished[0].robot_authority, s.finished[0].intervention_share)
+      << "1 - beta is at most 1 on each intervened step";
   // Algorithm 1: the first press came 0.1 s after the trial began, slow (tau >= 0.1 s):
   // medium; every later one right on arrival: high.
   EXPECT_EQ(s.series[0].e_x, rig.settings.expertise.medium);

@@ -40,26 +40,49 @@ TEST(CliArbitrationStudy, ABeginnerNeedsFewerStepsWithTheAdaptiveMethodThanDirec
   EXPECT_LT(adaptive, 0.6 * direct) << "adaptive " << adaptive << ", direct " << direct;
   EXPECT_LT(beginner["adaptive"]["completion_time_s"].get<double>(),
             beginner["direct"]["completion_time_s"].get<double>());
-  EXPECT_EQ(beginner["direct"]["intervention"], 0.0);
+  EXPECT_EQ(beginner["direct"]["robot_authority"], 0.0);
+  EXPECT_EQ(beginner["direct"]["intervention_share"], 0.0);
 }
 
-// Fig. 7's first finding: every blending method intervenes less for an expert than for a
-// beginner. (The "expert intervention no more than the baselines'" does not hold
-// for beta = (alpha + e_x) / 2, which is below 1 on every slow or wrong press:
-// docs/arbitration.md, "Intervention".)
+// Fig. 7 in the JSON, two ways, from the steps themselves: robot_authority is the mean of
+// 1 - beta over the series, intervention_share the share of its steps with beta != 1.
+void expect_intervention_matches_the_series(const nlohmann::json& m) {
+  double authority = 0.0;
+  int intervened = 0;
+  for (const nlohmann::json& s : m["series"]) {
+    authority += 1.0 - s["beta"].get<double>();
+    intervened += s["beta"].get<double>() != 1.0 ? 1 : 0;
+  }
+  const double n = static_cast<double>(m["series"].size());
+  ASSERT_EQ(m["steps"].get<int>(), static_cast<int>(n));
+  EXPECT_NEAR(m["robot_authority"].get<double>(), authority / n, 1e-12) << m["method"];
+  EXPECT_DOUBLE_EQ(m["intervention_share"].get<double>(), intervened / n) << m["method"];
+}
+
+// Fig. 7's first finding through the whole pipeline (one user seed; the multi-seed tests
+// below run the kinematic mode): every blending method assists an expert less than a
+// beginner, by either measure.
 TEST(CliArbitrationStudy, EveryBlendingMethodIntervenesLessForTheExpertThanForTheBeginner) {
   auto expert = study("expert");
   auto beginner = study("beginner");
   for (const char* m : {"sa", "discretized", "adaptive"}) {
-    EXPECT_LT(expert[m]["intervention"].get<double>(),
-              0.5 * beginner[m]["intervention"].get<double>())
+    EXPECT_LT(expert[m]["robot_authority"].get<double>(),
+              0.5 * beginner[m]["robot_authority"].get<double>())
+        << m;
+    EXPECT_LT(expert[m]["intervention_share"].get<double>(),
+              0.5 * beginner[m]["intervention_share"].get<double>())
         << m;
     EXPECT_LT(expert[m]["assisted"].get<double>(), 0.5 * beginner[m]["assisted"].get<double>())
         << m;
   }
-  EXPECT_EQ(expert["direct"]["intervention"], 0.0);
+  EXPECT_EQ(expert["direct"]["robot_authority"], 0.0);
+  EXPECT_EQ(expert["direct"]["intervention_share"], 0.0);
+  for (auto* group : {&expert, &beginner}) {
+    for (const auto& [name, m] : *group) expect_intervention_matches_the_series(m);
+  }
   // Every step of the series has beta in [0, 1]; the adaptive beta is (alpha + e_x) / 2 and
-  // is 1 only for a fast correct press that the agent would not improve (alpha = 1).
+  // is 1 only for a fast correct press that the agent would not improve (alpha = 1); the
+  // discretized beta is 1 exactly for the optimal action of the six.
   for (const auto& [name, m] : expert) {
     for (const nlohmann::json& s : m["series"]) {
       const double beta = s["beta"].get<double>();
@@ -70,6 +93,7 @@ TEST(CliArbitrationStudy, EveryBlendingMethodIntervenesLessForTheExpertThanForTh
         ASSERT_DOUBLE_EQ(beta, 0.5 * (alpha + e_x));
         ASSERT_EQ(beta == 1.0, e_x == 1.0 && alpha == 1.0);
       }
+      if (name == "discretized") ASSERT_EQ(beta == 1.0, s["optimal"].get<bool>());
     }
   }
 }
