@@ -69,6 +69,24 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// Fig. 7 by e_x level: each level's share of the steps, its own robot authority and
+// intervention share, and its part of the overall robot authority (the parts add up to it).
+nlohmann::json by_expertise_json(const std::vector<ExpertiseLevelStats>& levels) {
+  int total = 0;
+  for (const ExpertiseLevelStats& l : levels) total += l.steps;
+  nlohmann::json out = nlohmann::json::array();
+  for (const ExpertiseLevelStats& l : levels) {
+    const double n = l.steps;
+    out.push_back({{"e_x", l.e_x},
+                   {"steps", l.steps},
+                   {"step_share", total > 0 ? n / total : 0.0},
+                   {"robot_authority", n > 0 ? l.robot_authority_sum / n : 0.0},
+                   {"intervention_share", n > 0 ? l.intervened / n : 0.0},
+                   {"robot_authority_part", total > 0 ? l.robot_authority_sum / total : 0.0}});
+  }
+  return out;
+}
+
 double mean(const std::vector<double>& v) {
   double sum = 0.0;
   for (const double x : v) sum += x;
@@ -199,6 +217,7 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
       std::vector<Eigen::Vector3d> goals_W = kinematic->goals_W;
       goals_W.resize(static_cast<std::size_t>(goals));
       std::vector<double> steps, times, authority, share, assisted;
+      std::vector<ExpertiseLevelStats> levels;
       int failures = 0;
       for (long long r = 0; r < runs; ++r) {
         options.user_seed = static_cast<std::uint64_t>(user_seed + r);
@@ -210,6 +229,7 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
         authority.push_back(result.robot_authority());
         share.push_back(result.intervention_share());
         assisted.push_back(result.assisted_fraction());
+        add_by_expertise(result.steps, levels);
       }
       all_ok = all_ok && failures == 0;
       if (args.has("--json")) {
@@ -224,6 +244,7 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
                              {"median_intervention_share", median(share)},
                              {"median_steps", median(steps)},
                              {"median_time_s", median(times)},
+                             {"by_expertise", by_expertise_json(levels)},
                              {"per_run",
                               {{"user_seed_first", user_seed},
                                {"steps", steps},
@@ -250,6 +271,8 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
     if (args.has("--json")) {
       nlohmann::json trials = nlohmann::json::array();
       for (const ArbitrationTrial& t : result->trials) trials.push_back(trial_json(t));
+      std::vector<ExpertiseLevelStats> levels;
+      add_by_expertise(result->steps, levels);
       nlohmann::json series = nlohmann::json::array();
       for (const ArbitrationStepRecord& s : result->steps) {
         series.push_back({{"trial", s.trial},
@@ -271,6 +294,7 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
                            {"robot_authority", result->robot_authority()},
                            {"intervention_share", result->intervention_share()},
                            {"assisted", result->assisted_fraction()},
+                           {"by_expertise", by_expertise_json(levels)},
                            {"trials", trials},
                            {"series", series}});
     } else {

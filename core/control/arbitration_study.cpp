@@ -102,6 +102,23 @@ double ArbitrationStudyResult::completion_time_s() const {
   return s;
 }
 
+void add_by_expertise(const std::vector<ArbitrationStepRecord>& steps,
+                      std::vector<ExpertiseLevelStats>& levels) {
+  for (const ArbitrationStepRecord& r : steps) {
+    auto it = std::find_if(levels.begin(), levels.end(),
+                           [&](const ExpertiseLevelStats& l) { return l.e_x == r.result.e_x; });
+    if (it == levels.end()) {
+      it = levels.insert(
+          std::upper_bound(levels.begin(), levels.end(), r.result.e_x,
+                           [](double e_x, const ExpertiseLevelStats& l) { return e_x > l.e_x; }),
+          ExpertiseLevelStats{r.result.e_x});
+    }
+    ++it->steps;
+    if (r.result.intervened()) ++it->intervened;
+    it->robot_authority_sum += r.result.robot_authority();
+  }
+}
+
 Expected<ArbitrationStudyResult> run_arbitration_study(
     const Robot& robot, const Scene& scene, const ArbitrationStudyOptions& options,
     std::shared_ptr<const arb::ReachAgent> agent) {

@@ -88,6 +88,18 @@ struct ArbitrationStudyResult {
   [[nodiscard]] double completion_time_s() const;  // sum over trials
 };
 
+// Fig. 7 split by Algorithm 1's level: the steps with one e_x and their 1 - beta, to see
+// where the assistance goes (docs/arbitration.md).
+struct ExpertiseLevelStats {
+  double e_x = 1.0;
+  int steps = 0;
+  int intervened = 0;                // beta != 1
+  double robot_authority_sum = 0.0;  // sum of 1 - beta
+};
+// Adds `steps` to `levels` (one entry per e_x seen, highest first).
+void add_by_expertise(const std::vector<ArbitrationStepRecord>& steps,
+                      std::vector<ExpertiseLevelStats>& levels);
+
 // The whole pipeline: table scene, robot, Bullet, ArbitrationController.
 [[nodiscard]] Expected<ArbitrationStudyResult> run_arbitration_study(
     const Robot& robot, const Scene& scene, const ArbitrationStudyOptions& options,
