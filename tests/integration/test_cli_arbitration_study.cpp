@@ -6,6 +6,8 @@
 
 #include <map>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "integration/cli_process.h"
 
@@ -93,9 +95,93 @@ TEST(CliArbitrationStudy, EveryBlendingMethodIntervenesLessForTheExpertThanForTh
         ASSERT_DOUBLE_EQ(beta, 0.5 * (alpha + e_x));
         ASSERT_EQ(beta == 1.0, e_x == 1.0 && alpha == 1.0);
       }
-      if (name == "discretized") ASSERT_EQ(beta == 1.0, s["optimal"].get<bool>());
+      if (name == "discretized") {
+        ASSERT_EQ(beta == 1.0, s["optimal"].get<bool>());
+      }
     }
   }
+}
+
+// The kinematic mode over 20 user seeds (1..20), method name -> its summary.
+std::map<std::string, nlohmann::json> kinematic_study(const std::string& user,
+                                                      const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {
+      "arbitration-study", "--user", user, "--kinematic", "--runs", "20", "--json"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  const auto r = test::run_scstudio(argv, 120);
+  EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::map<std::string, nlohmann::json> by_method;
+  for (const nlohmann::json& m : j["methods"]) {
+    EXPECT_EQ(m["runs"], 20);
+    EXPECT_EQ(m["failures"], 0) << m["method"];
+    EXPECT_EQ(m["per_run"]["robot_authority"].size(), 20u);
+    // The split by e_x level covers every step of every run: its parts add up to the
+    // robot authority of all steps pooled.
+    double pooled = 0.0, steps = 0.0, parts = 0.0, step_shares = 0.0;
+    for (std::size_t k = 0; k < m["per_run"]["steps"].size(); ++k) {
+      const double n = m["per_run"]["steps"][k].get<double>();
+      pooled += n * m["per_run"]["robot_authority"][k].get<double>();
+      steps += n;
+    }
+    for (const nlohmann::json& level : m["by_expertise"]) {
+      parts += level["robot_authority_part"].get<double>();
+      step_shares += level["step_share"].get<double>();
+    }
+    EXPECT_NEAR(parts, pooled / steps, 1e-9) << m["method"];
+    EXPECT_NEAR(step_shares, 1.0, 1e-9) << m["method"];
+    by_method[m["method"].get<std::string>()] = m;
+  }
+  return by_method;
+}
+
+// Fig. 7's first finding over 20 user seeds, for both readings of Algorithm 2 and both
+// discretized rules: every blending method gives the expert far less assistance than the
+// beginner, as robot authority (mean 1 - beta) and as intervention share (beta != 1).
+TEST(CliArbitrationStudy,
+     OverTwentyUserSeedsEveryBlendingMethodAssistsTheExpertLessThanTheBeginner) {
+  for (const std::string variant : {"symmetric", "printed"}) {
+    for (const std::string rule : {"optimal_action", "reduces_distance"}) {
+      SCOPED_TRACE(variant + ", " + rule);
+      const std::vector<std::string> extra = {"--sa-variant", variant, "--discretized-rule", rule};
+      auto expert = kinematic_study("expert", extra);
+      auto beginner = kinematic_study("beginner", extra);
+      for (const char* m : {"sa", "discretized", "adaptive"}) {
+        for (const char* figure : {"robot_authority", "intervention_share"}) {
+          const double e = expert[m][figure].get<double>(), b = beginner[m][figure].get<double>();
+          EXPECT_GT(e, 0.0) << m << " " << figure << ": the expert errs sometimes";
+          EXPECT_LT(e, 0.5 * b) << m << " " << figure;
+        }
+      }
+      EXPECT_EQ(expert["direct"]["robot_authority"], 0.0);
+      EXPECT_EQ(beginner["direct"]["intervention_share"], 0.0);
+    }
+  }
+}
+
+// Figs. 5-6 over 20 user seeds: the blend saves a beginner steps. With our reading of
+// Algorithm 2 the adaptive method needs well under 0.6 of direct teleoperation's steps;
+// the printed reading saves far less (docs/arbitration.md: its beta sticks at 1), but
+// still some in every run.
+TEST(CliArbitrationStudy, OverTwentyUserSeedsABeginnerNeedsFewerStepsWithTheAdaptiveMethod) {
+  std::map<std::string, double> median_adaptive;
+  for (const std::string variant : {"symmetric", "printed"}) {
+    SCOPED_TRACE(variant);
+    auto beginner =
+        kinematic_study("beginner", {"--method", "direct,adaptive", "--sa-variant", variant});
+    const auto& direct = beginner["direct"]["per_run"]["steps"];
+    const auto& adaptive = beginner["adaptive"]["per_run"]["steps"];
+    ASSERT_EQ(direct.size(), adaptive.size());
+    for (std::size_t k = 0; k < direct.size(); ++k) {
+      EXPECT_LT(adaptive[k].get<double>(), direct[k].get<double>()) << "user seed " << k + 1;
+    }
+    if (variant == "symmetric") {
+      EXPECT_LT(beginner["adaptive"]["median_steps"].get<double>(),
+                0.6 * beginner["direct"]["median_steps"].get<double>());
+    }
+    median_adaptive[variant] = beginner["adaptive"]["median_steps"].get<double>();
+  }
+  EXPECT_LT(median_adaptive["symmetric"], median_adaptive["printed"]);
 }
 
 TEST(CliArbitrationStudy, SameSeedsSameRunAndTheGoalOrderFollowsTheSeed) {
@@ -129,6 +215,13 @@ TEST(CliArbitrationStudy, BadArgumentsAreExitCode2WithAMessage) {
   r = test::run_scstudio({"arbitration-study", "--user", "expert", "--agent", "oracle"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("unknown agent 'oracle' (dqn or greedy)"));
+  r = test::run_scstudio({"arbitration-study", "--user", "expert", "--sa-variant", "fixed"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--sa-variant must be symmetric or printed (got 'fixed')"));
+  r = test::run_scstudio({"arbitration-study", "--user", "expert", "--discretized-rule", "best"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--discretized-rule must be optimal_action or reduces_distance "
+                               "(got 'best')"));
 }
 
 }  // namespace
