@@ -28,6 +28,8 @@ QString method_label(arb::ArbitrationMethod m) {
   return QString::fromUtf8(arb::arbitration_method_label(m));
 }
 
+QString percent(double fraction) { return QString::number(100.0 * fraction, 'f', 0); }
+
 QPixmap swatch(const QColor& colour) {
   QPixmap pixmap(kSwatchPx, kSwatchPx);
   pixmap.fill(colour);
@@ -56,8 +58,9 @@ ArbitrationDock::ArbitrationDock(QWidget* parent) : QWidget(parent) {
   method_->setCurrentIndex(static_cast<int>(arb::ArbitrationMethod::kAdaptive));
   method_->setToolTip(
       tr("How the user's action a_H and the agent's a_R are blended, a_E = β a_H + (1 − β) a_R: "
-         "direct (β = 1), simulated annealing only (β = α), discretized (β = 1 if a_H is "
-         "correct, else 0), adaptive (β = (α + e_x) / 2). Takes effect at the next step."));
+         "direct (β = 1), simulated annealing only (β = α), discretized (β = 1 if a_H passes "
+         "the settings' rule, else 0), adaptive (β = (α + e_x) / 2). Takes effect at the next "
+         "step."));
   form->addRow(tr("Method"), method_);
   layout->addLayout(form);
 
@@ -93,30 +96,50 @@ ArbitrationDock::ArbitrationDock(QWidget* parent) : QWidget(parent) {
   agent_ = new QLabel(this);
   agent_->setObjectName(QStringLiteral("arbitration.agent"));
   layout->addWidget(agent_);
+  variant_ = new QLabel(this);
+  variant_->setObjectName(QStringLiteral("arbitration.variant"));
+  variant_->setWordWrap(true);
+  variant_->setToolTip(
+      tr("From the arbitration settings (assets/settings/arbitration.yaml): Algorithm 2 as we "
+         "read it (symmetric proposal, α in [0, 1]) or as printed (α only grows, β clipped), "
+         "and when the discretized baseline leaves the user in control (a_H the optimal action "
+         "of the six, or a_H reduces the distance)."));
+  layout->addWidget(variant_);
   values_ = new QLabel(this);
   values_->setObjectName(QStringLiteral("arbitration.values"));
   values_->setWordWrap(true);
   values_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(values_);
+  intervention_ = new QLabel(this);
+  intervention_->setObjectName(QStringLiteral("arbitration.intervention"));
+  intervention_->setWordWrap(true);
+  intervention_->setToolTip(
+      tr("Intervention (Fig. 7), two ways: robot authority, the mean of 1 − β over the steps "
+         "(the amount of assistance), and the intervention share, the steps with β ≠ 1 (any "
+         "assistance at all)."));
+  layout->addWidget(intervention_);
 
   plot_ = new ArbitrationPlot(this);
   layout->addWidget(plot_, 2);
 
-  trials_ = new QTableWidget(0, 5, this);
+  trials_ = new QTableWidget(0, kTrialColumnCount, this);
   trials_->setObjectName(QStringLiteral("arbitration.trials"));
   trials_->setHorizontalHeaderLabels(
-      {tr("Goal"), tr("Method"), tr("Time (s)"), tr("Steps"), tr("Interv. (%)")});
-  trials_->horizontalHeaderItem(kInterventionColumn)
-      ->setToolTip(tr("Intervention: the share of steps with β ≠ 1 (the agent's action in the "
-                      "blend)"));
+      {tr("Goal"), tr("Method"), tr("Time s"), tr("Steps"), tr("Robot %"), tr("β≠1 %")});
+  trials_->horizontalHeaderItem(kRobotAuthorityColumn)
+      ->setToolTip(tr("Robot authority: the mean of 1 − β over the trial's steps, the amount "
+                      "of assistance"));
+  trials_->horizontalHeaderItem(kInterventionShareColumn)
+      ->setToolTip(tr("Intervention share: the steps with β ≠ 1 (the agent's action in the "
+                      "blend at all)"));
   trials_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   trials_->setSelectionBehavior(QAbstractItemView::SelectRows);
   trials_->verticalHeader()->setVisible(false);
   trials_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   trials_->horizontalHeader()->setSectionResizeMode(kGoalColumn, QHeaderView::Stretch);
   trials_->setToolTip(
-      tr("Finished trials: completion time, steps taken and the share of steps where the "
-         "agent intervened (β ≠ 1)."));
+      tr("Finished trials: completion time, steps taken, the robot's authority (mean 1 − β) "
+         "and the share of steps where the agent intervened (β ≠ 1)."));
   layout->addWidget(trials_, 1);
 
   connect(method_, &QComboBox::currentIndexChanged, this,
@@ -179,7 +202,9 @@ void ArbitrationDock::show_status(const ArbitrationStatus* status) {
     goal_->setText(tr("Goal: —"));
     order_->clear();
     agent_->clear();
+    variant_->clear();
     values_->clear();
+    intervention_->clear();
     plot_->set_series({});
     plot_->set_message(status != nullptr && !status->error.empty()
                            ? tr("Nothing to plot: the task could not start.")
@@ -220,6 +245,9 @@ void ArbitrationDock::show_status(const ArbitrationStatus* status) {
   for (const std::string& g : s.goal_order) order << goal_text(g);
   order_->setText(tr("Order (seed %1): %2").arg(s.seed).arg(order.join(QStringLiteral(", "))));
   agent_->setText(tr("Agent a_R: %1").arg(qstr(s.agent)));
+  variant_->setText(tr("SA: %1 · discretized: %2")
+                        .arg(QString::fromLatin1(arb::annealing_variant_name(s.annealing_variant)),
+                             QString::fromLatin1(arb::discretized_rule_name(s.discretized_rule))));
   if (s.last_step) {
     const ArbitrationStepView& v = *s.last_step;
     values_->setText(tr("β = %1   e_x = %2   α = %3\nstep %4: a_H %5 (%6, τ = %7 s), a_R %8")
@@ -230,8 +258,13 @@ void ArbitrationDock::show_status(const ArbitrationStatus* status) {
                          .arg(action_text(v.a_H), v.correct ? tr("correct") : tr("wrong"))
                          .arg(v.tau_s, 0, 'f', 2)
                          .arg(action_text(v.a_R)));
+    intervention_->setText(
+        tr("This trial: robot authority %1 % (mean 1 − β), intervention "
+           "share %2 % (β ≠ 1)")
+            .arg(percent(s.trial_robot_authority), percent(s.trial_intervention_share)));
   } else {
     values_->setText(tr("β, e_x, α: no step yet"));
+    intervention_->setText(tr("This trial: robot authority —, intervention share —"));
   }
 
   plot_->set_message(tr("No steps yet in this trial: press a move key."));
@@ -247,11 +280,13 @@ void ArbitrationDock::show_status(const ArbitrationStatus* status) {
     trials_->setRowCount(rows);
     for (int r = 0; r < rows; ++r) {
       const ArbitrationTrialView& t = s.finished[static_cast<std::size_t>(r)];
-      const QString cells[] = {
-          goal_text(t.goal), QString::fromLatin1(arb::arbitration_method_name(t.method)),
-          QString::number(t.completion_time_s, 'f', 1), QString::number(t.steps),
-          QString::number(100.0 * t.intervention_fraction, 'f', 0)};
-      for (int c = 0; c < 5; ++c) {
+      const QString cells[] = {goal_text(t.goal),
+                               QString::fromLatin1(arb::arbitration_method_name(t.method)),
+                               QString::number(t.completion_time_s, 'f', 1),
+                               QString::number(t.steps),
+                               percent(t.robot_authority),
+                               percent(t.intervention_share)};
+      for (int c = 0; c < kTrialColumnCount; ++c) {
         auto* item = new QTableWidgetItem(cells[c]);
         if (c >= kTimeColumn) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
         if (c == kMethodColumn) item->setToolTip(method_label(t.method));

@@ -2,8 +2,10 @@
 // The "Arbitration" dock (adaptive-arbitration-expertise §V): the reach-and-grasp task with
 // the blend a_E = beta a_H + (1 - beta) a_R. The method (direct, SA only, discretized,
 // adaptive; switchable at run time), the goal to reach next with its colour, "trial k of
-// 4" and the recorded seed, the agent a_R, the live beta / e_x / alpha and the last a_H /
-// a_R, the plot of beta and e_x over steps (Fig. 4) and the finished trials' metrics.
+// 4" and the recorded seed, the agent a_R and the settings' SA variant and discretized rule,
+// the live beta / e_x / alpha and the last a_H / a_R, the current trial's intervention two
+// ways (Fig. 7: robot authority, the mean of 1 - beta; intervention share, beta != 1), the
+// plot of beta and e_x over steps (Fig. 4) and the finished trials' metrics.
 //
 // Reads ArbitrationCommandSource::status() on a ~10 Hz timer (refresh()); without a source
 // it says so and how to start one.
@@ -33,7 +35,9 @@ class ArbitrationDock : public QWidget {
     kMethodColumn,
     kTimeColumn,
     kStepsColumn,
-    kInterventionColumn
+    kRobotAuthorityColumn,     // mean of 1 - beta, %
+    kInterventionShareColumn,  // steps with beta != 1, %
+    kTrialColumnCount
   };
 
   explicit ArbitrationDock(QWidget* parent = nullptr);
@@ -57,7 +61,9 @@ class ArbitrationDock : public QWidget {
   [[nodiscard]] QLabel& goal_swatch() const { return *swatch_; }
   [[nodiscard]] QLabel& order_label() const { return *order_; }
   [[nodiscard]] QLabel& agent_label() const { return *agent_; }
+  [[nodiscard]] QLabel& variant_label() const { return *variant_; }
   [[nodiscard]] QLabel& values_label() const { return *values_; }
+  [[nodiscard]] QLabel& intervention_label() const { return *intervention_; }
   [[nodiscard]] QTableWidget& trials_table() const { return *trials_; }
   [[nodiscard]] ArbitrationPlot& plot() const { return *plot_; }
 
@@ -80,7 +86,9 @@ class ArbitrationDock : public QWidget {
   QLabel* goal_ = nullptr;
   QLabel* order_ = nullptr;
   QLabel* agent_ = nullptr;
+  QLabel* variant_ = nullptr;
   QLabel* values_ = nullptr;
+  QLabel* intervention_ = nullptr;
   ArbitrationPlot* plot_ = nullptr;
   QTableWidget* trials_ = nullptr;
   QTimer* timer_ = nullptr;

@@ -339,6 +339,61 @@ TEST_F(ArbitrationGui, OpeningTheGripperOnAGraspedGoalResetsTheSceneForTheNextTr
   EXPECT_TRUE(window_->log_text().contains(QStringLiteral("reset for the next trial")));
 }
 
+// Fig. 7 two ways, side by side: robot authority (mean 1 - beta) and intervention share
+// (beta != 1) in the live line and in their own table columns, told apart by values that
+// differ; and the settings' SA variant and discretized rule named.
+TEST_F(ArbitrationPlotTest, TheDockShowsRobotAuthorityAndInterventionShareApart) {
+  ui::ArbitrationDock dock;
+  ArbitrationStatus s;
+  s.running = true;
+  s.phase = ArbitrationController::Phase::kWaiting;
+  s.goal = "green_cube";
+  s.goal_order = {"red_cube", "green_cube", "blue_cube", "yellow_cube"};
+  s.trial = 1;
+  s.agent = "dqn";
+  s.annealing_variant = arb::AnnealingVariant::kPrinted;
+  s.discretized_rule = arb::DiscretizedRule::kReducesDistance;
+  ArbitrationStepView last;
+  last.step = 4;
+  last.beta = 0.5;
+  s.last_step = last;
+  s.series = {{1, 1.0, 1.0, ArbitrationMethod::kAdaptive},
+              {2, 0.5, 0.75, ArbitrationMethod::kAdaptive},
+              {3, 1.0, 1.0, ArbitrationMethod::kAdaptive},
+              {4, 0.5, 0.75, ArbitrationMethod::kAdaptive}};
+  s.series_trial = 1;
+  s.trial_robot_authority = 0.25;    // mean of 1 - beta over the four steps
+  s.trial_intervention_share = 0.5;  // two of four with beta != 1
+  s.finished = {{"red_cube", ArbitrationMethod::kAdaptive, 12.3, 10, 0.13, 0.6, true}};
+  dock.show_status(&s);
+
+  EXPECT_EQ(dock.intervention_label().text(),
+            QStringLiteral("This trial: robot authority 25 % (mean 1 − β), intervention share "
+                           "50 % (β ≠ 1)"));
+  QTableWidget& table = dock.trials_table();
+  ASSERT_EQ(table.rowCount(), 1);
+  ASSERT_EQ(table.columnCount(), ui::ArbitrationDock::kTrialColumnCount);
+  EXPECT_EQ(table.horizontalHeaderItem(ui::ArbitrationDock::kRobotAuthorityColumn)->text(),
+            QStringLiteral("Robot %"));
+  EXPECT_EQ(table.horizontalHeaderItem(ui::ArbitrationDock::kInterventionShareColumn)->text(),
+            QStringLiteral("β≠1 %"));
+  EXPECT_EQ(table.item(0, ui::ArbitrationDock::kRobotAuthorityColumn)->text(),
+            QStringLiteral("13"));
+  EXPECT_EQ(table.item(0, ui::ArbitrationDock::kInterventionShareColumn)->text(),
+            QStringLiteral("60"));
+  EXPECT_EQ(dock.variant_label().text(),
+            QStringLiteral("SA: printed · discretized: reduces_distance"));
+
+  // A fresh trial before its first step has no figures yet.
+  s.last_step.reset();
+  s.trial_robot_authority = s.trial_intervention_share = 0.0;
+  dock.show_status(&s);
+  EXPECT_EQ(dock.intervention_label().text(),
+            QStringLiteral("This trial: robot authority —, intervention share —"));
+  dock.show_status(nullptr);
+  EXPECT_TRUE(dock.intervention_label().text().isEmpty());
+}
+
 TEST_F(ArbitrationGui, AFinishedTrialAppearsInTheTable) {
   // The task driven headless (fast), the dock reading it as it reads the GUI's runner.
   const RobotSpec* spec = RobotRegistry::builtin().find("panda");
@@ -391,8 +446,23 @@ TEST_F(ArbitrationGui, AFinishedTrialAppearsInTheTable) {
   EXPECT_EQ(cell(ui::ArbitrationDock::kTimeColumn),
             QString::number(s.finished[0].completion_time_s, 'f', 1));
   EXPECT_GT(cell(ui::ArbitrationDock::kTimeColumn).toDouble(), 0.0);
-  EXPECT_EQ(cell(ui::ArbitrationDock::kInterventionColumn),
-            QString::number(100.0 * s.finished[0].intervention_fraction, 'f', 0));
+  EXPECT_EQ(cell(ui::ArbitrationDock::kRobotAuthorityColumn),
+            QString::number(100.0 * s.finished[0].robot_authority, 'f', 0));
+  EXPECT_EQ(cell(ui::ArbitrationDock::kInterventionShareColumn),
+            QString::number(100.0 * s.finished[0].intervention_share, 'f', 0));
+  // Both figures come from the plotted betas: mean 1 - beta, and the share beta != 1.
+  double authority = 0.0;
+  int intervened = 0;
+  for (const ArbitrationSeriesPoint& p : dock.plot().series()) {
+    authority += 1.0 - p.beta;
+    intervened += p.beta != 1.0 ? 1 : 0;
+  }
+  const double n = static_cast<double>(dock.plot().series().size());
+  EXPECT_NEAR(s.finished[0].robot_authority, authority / n, 1e-12);
+  EXPECT_DOUBLE_EQ(s.finished[0].intervention_share, intervened / n);
+  EXPECT_TRUE(dock.intervention_label().text().contains(
+      QStringLiteral("robot authority %1 %").arg(100.0 * authority / n, 0, 'f', 0)))
+      << dock.intervention_label().text().toStdString();
   EXPECT_TRUE(dock.message_label().text().contains(QStringLiteral("Open the gripper")))
       << dock.message_label().text().toStdString();
   EXPECT_TRUE(dock.goal_label().text().contains(QStringLiteral("trial 1 of 4 (grasped)")))
