@@ -77,7 +77,14 @@ int ArbitrationStudyResult::total_intervened() const {
   return n;
 }
 
-double ArbitrationStudyResult::intervention_fraction() const {
+double ArbitrationStudyResult::robot_authority() const {
+  double sum = 0.0;
+  for (const ArbitrationTrial& t : trials) sum += t.robot_authority_sum;
+  const int n = total_steps();
+  return n > 0 ? sum / n : 0.0;
+}
+
+double ArbitrationStudyResult::intervention_share() const {
   const int n = total_steps();
   return n > 0 ? static_cast<double>(total_intervened()) / n : 0.0;
 }
@@ -93,6 +100,23 @@ double ArbitrationStudyResult::completion_time_s() const {
   double s = 0.0;
   for (const ArbitrationTrial& t : trials) s += std::max(0.0, t.completion_time_s());
   return s;
+}
+
+void add_by_expertise(const std::vector<ArbitrationStepRecord>& steps,
+                      std::vector<ExpertiseLevelStats>& levels) {
+  for (const ArbitrationStepRecord& r : steps) {
+    auto it = std::find_if(levels.begin(), levels.end(),
+                           [&](const ExpertiseLevelStats& l) { return l.e_x == r.result.e_x; });
+    if (it == levels.end()) {
+      it = levels.insert(
+          std::upper_bound(levels.begin(), levels.end(), r.result.e_x,
+                           [](double e_x, const ExpertiseLevelStats& l) { return e_x > l.e_x; }),
+          ExpertiseLevelStats{r.result.e_x});
+    }
+    ++it->steps;
+    if (r.result.intervened()) ++it->intervened;
+    it->robot_authority_sum += r.result.robot_authority();
+  }
 }
 
 Expected<ArbitrationStudyResult> run_arbitration_study(
@@ -247,6 +271,7 @@ ArbitrationStudyResult run_kinematic_arbitration_study(const std::vector<Eigen::
       record.p_WS = p_WS;
       record.result = arbitrator.step({p_WS, p_WG, record.a_H, record.a_R, record.tau_s});
       if (record.result.intervened()) ++trial.intervened;
+      trial.robot_authority_sum += record.result.robot_authority();
       if (record.result.assisted) ++trial.assisted;
       p_WS = record.result.p_WS_next;
       trial.trajectory_W.push_back(p_WS);
