@@ -57,6 +57,12 @@ Eigen::VectorXd RobotModel::upper_limits() const {
   return hi;
 }
 
+void RobotModel::apply_mimic(Eigen::VectorXd* q) const {
+  for (const Joint& j : joints) {
+    if (j.mimic && j.q_index >= 0) (*q)[j.q_index] = joint_position(j, *q);
+  }
+}
+
 std::vector<int> RobotModel::path_to_link(int link) const {
   std::vector<int> path;
   if (link < 0 || link >= static_cast<int>(links.size())) return path;

@@ -47,6 +47,14 @@ struct Link {
   std::vector<Geometry> collisions;
 };
 
+// A joint that follows another (URDF <mimic>, e.g. coupled fingers): its position is
+// multiplier * q_master + offset, never a value of its own.
+struct Mimic {
+  int master_joint = -1;  // index into RobotModel::joints; never itself a mimic joint
+  double multiplier = 1.0;
+  double offset = 0.0;  // rad or m
+};
+
 struct Joint {
   std::string name;
   JointType type = JointType::kFixed;
@@ -59,6 +67,9 @@ struct Joint {
   double velocity_limit = 0.0;  // rad/s or m/s; 0 = unspecified
   double effort_limit = 0.0;    // Nm or N
   int q_index = -1;             // index into the configuration vector; -1 if fixed
+  // A mimic joint keeps its entry in q (configuration vectors stay the same size), but
+  // that entry is derived: kinematics and the simulation use the master's.
+  std::optional<Mimic> mimic;
 };
 
 struct RobotModel {
@@ -77,6 +88,17 @@ struct RobotModel {
   [[nodiscard]] Eigen::VectorXd upper_limits() const;
   // Joint indices on the path root -> link, root side first. Empty if link is the root.
   [[nodiscard]] std::vector<int> path_to_link(int link) const;
+  // Position of joint `joint` in configuration q: a mimic joint's from its master, a
+  // fixed joint's 0.
+  [[nodiscard]] double joint_position(const Joint& joint, const Eigen::VectorXd& q) const {
+    if (joint.mimic) {
+      const Joint& master = joints[static_cast<std::size_t>(joint.mimic->master_joint)];
+      return joint.mimic->multiplier * q[master.q_index] + joint.mimic->offset;
+    }
+    return joint.q_index >= 0 ? q[joint.q_index] : 0.0;
+  }
+  // Sets the entries of mimic joints in q from their masters.
+  void apply_mimic(Eigen::VectorXd* q) const;
 };
 
 }  // namespace scs

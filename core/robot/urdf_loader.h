@@ -27,7 +27,14 @@ class PackageMap {
 
 struct UrdfLoadOptions {
   PackageMap packages;
-  bool require_meshes = true;  // missing mesh files are an error
+  // Strict: a missing mesh file and a moving link without mass are errors. Otherwise each
+  // is a warning in RobotModel::warnings and loading continues: a missing visual mesh is
+  // drawn from the link's collision shapes (else as a magenta placeholder box), a missing
+  // collision mesh collides as the link's visual shapes (else as a 5 cm box), and a moving
+  // link without <inertial> gets mass and inertia from its collision shapes (else its
+  // visual shapes) at kLinkDensity_kg_m3 (link_inertia.h). An unknown package:// is an
+  // error in both modes.
+  bool strict = false;
 };
 
 [[nodiscard]] Expected<RobotModel> load_urdf_file(const std::string& path,
