@@ -32,8 +32,8 @@ void Kinematics::forward(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d
   (*X_WL)[0] = X_WB_;
   for (std::size_t i = 1; i < links.size(); ++i) {
     const Joint& j = model_->joints[static_cast<std::size_t>(links[i].parent_joint)];
-    const double qj = j.q_index >= 0 ? q[j.q_index] : 0.0;
-    (*X_WL)[i] = (*X_WL)[static_cast<std::size_t>(j.parent_link)] * j.X_PJ * joint_motion(j, qj);
+    (*X_WL)[i] = (*X_WL)[static_cast<std::size_t>(j.parent_link)] * j.X_PJ *
+                 joint_motion(j, model_->joint_position(j, q));
   }
 }
 
@@ -48,7 +48,7 @@ Eigen::Isometry3d Kinematics::link_pose(const Eigen::VectorXd& q, int link) cons
   Eigen::Isometry3d X = X_WB_;
   for (int ji : model_->path_to_link(link)) {
     const Joint& j = model_->joints[static_cast<std::size_t>(ji)];
-    X = X * j.X_PJ * joint_motion(j, j.q_index >= 0 ? q[j.q_index] : 0.0);
+    X = X * j.X_PJ * joint_motion(j, model_->joint_position(j, q));
   }
   return X;
 }
@@ -60,15 +60,22 @@ void Kinematics::jacobian(const std::vector<Eigen::Isometry3d>& X_WL, int link,
   for (int ji : model_->path_to_link(link)) {
     const Joint& j = model_->joints[static_cast<std::size_t>(ji)];
     if (j.q_index < 0) continue;
+    // A mimic joint moves with its master: d(mult * q_m + offset)/dq_m adds to that column.
+    int col = j.q_index;
+    double scale = 1.0;
+    if (j.mimic) {
+      col = model_->joints[static_cast<std::size_t>(j.mimic->master_joint)].q_index;
+      scale = j.mimic->multiplier;
+    }
     // The joint frame J moves with the child; its axis and origin are the child's
     // frame composed back with the joint motion, which leaves both unchanged.
     const Eigen::Isometry3d X_WJ = X_WL[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
     const Eigen::Vector3d z_W = X_WJ.linear() * j.axis_J;
     if (j.type == JointType::kPrismatic) {
-      J_WQ->col(j.q_index).head<3>() = z_W;
+      J_WQ->col(col).head<3>() += scale * z_W;
     } else {
-      J_WQ->col(j.q_index).head<3>() = z_W.cross(p_WQ - X_WJ.translation());
-      J_WQ->col(j.q_index).tail<3>() = z_W;
+      J_WQ->col(col).head<3>() += scale * z_W.cross(p_WQ - X_WJ.translation());
+      J_WQ->col(col).tail<3>() += scale * z_W;
     }
   }
 }

@@ -21,13 +21,15 @@ class Kinematics {
   [[nodiscard]] const RobotModel& model() const { return *model_; }
   [[nodiscard]] int dof() const { return model_->dof; }
 
-  // X_WL for every link, indexed like model.links. q has model.dof entries.
+  // X_WL for every link, indexed like model.links. q has model.dof entries; the entries
+  // of mimic joints are not read (their masters' are).
   void forward(const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>* X_WL) const;
   [[nodiscard]] std::vector<Eigen::Isometry3d> forward(const Eigen::VectorXd& q) const;
   [[nodiscard]] Eigen::Isometry3d link_pose(const Eigen::VectorXd& q, int link) const;
 
   // 6 x dof geometric Jacobian of the point Q fixed in `link` (p_LQ in link frame),
-  // given frames from forward(). Columns of joints not on the path are zero.
+  // given frames from forward(). Columns of joints not on the path are zero; a mimic
+  // joint's motion is in its master's column (times the multiplier), its own is zero.
   void jacobian(const std::vector<Eigen::Isometry3d>& X_WL, int link, const Eigen::Vector3d& p_LQ,
                 Matrix6Xd* J_WQ) const;
   [[nodiscard]] Matrix6Xd jacobian(const Eigen::VectorXd& q, int link,

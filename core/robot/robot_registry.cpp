@@ -249,8 +249,9 @@ Expected<Robot> load_robot_from_urdf(const std::string& urdf_path, const UrdfLoa
   for (int ji : m.movable_joints()) {
     if (arm.count(ji)) continue;
     const Joint& j = m.joints[static_cast<std::size_t>(ji)];
-    spec.gripper.joints.push_back(j.name);
     spec.gripper.finger_links.push_back(m.links[static_cast<std::size_t>(j.child_link)].name);
+    if (j.mimic) continue;  // follows its master (the simulation drives it so)
+    spec.gripper.joints.push_back(j.name);
     spec.gripper.open_position = j.upper;
     spec.gripper.closed_position = j.lower;
   }

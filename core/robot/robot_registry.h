@@ -51,7 +51,8 @@ struct Robot {
                                          const UrdfLoadOptions& options = {});
 // A URDF without robot.yaml: the flange is `ee_link`, or if empty the deepest link
 // common to all branches (e.g. panda_hand); the arm is the movable joints up to it
-// and any other movable joints form the gripper.
+// and any other movable joints form the gripper (mimic joints follow their masters; their
+// links still count as fingers).
 [[nodiscard]] Expected<Robot> load_robot_from_urdf(const std::string& urdf_path,
                                                    const UrdfLoadOptions& options = {},
                                                    const std::string& ee_link = "");

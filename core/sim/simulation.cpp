@@ -270,6 +270,12 @@ struct Simulation::Impl {
   std::vector<int> gripper_q;               // q indices of gripper joints
   std::vector<char> is_gripper_q;           // per q index
   std::vector<double> q_lo, q_hi, v_limit;  // per q index; v_limit 0 = none
+  // Mimic joints (q index, master's q index, multiplier, offset): driven to follow.
+  struct MimicServo {
+    int q = -1, master_q = -1;
+    double multiplier = 1.0, offset = 0.0;
+  };
+  std::vector<MimicServo> mimic_servos;
   int hand_body = 0;
   int flange_link = 0;
   int finger_count = 0;
@@ -630,6 +636,7 @@ struct Simulation::Impl {
   void set_initial_configuration() {
     q = Eigen::VectorXd::Zero(model.dof);
     if (robot.q_initial.size() == model.dof) q = robot.q_initial;
+    model.apply_mimic(&q);
     const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
     for (int i = 0; i < model.dof; ++i) {
       if (!std::isfinite(q[i])) q[i] = 0.0;
@@ -728,6 +735,19 @@ struct Simulation::Impl {
       if (is_gripper_q[i]) {
         effort[i] = std::min(effort[i], options.gripper_force_N);
         bandwidth[i] = options.gripper_bandwidth_rad_s;
+      }
+    }
+    // A mimic joint of a gripper joint is part of the gripper (its force, its bandwidth).
+    for (const Joint& joint : model.joints) {
+      if (!joint.mimic || joint.q_index < 0) continue;
+      const int master_q =
+          model.joints[static_cast<std::size_t>(joint.mimic->master_joint)].q_index;
+      mimic_servos.push_back(
+          {joint.q_index, master_q, joint.mimic->multiplier, joint.mimic->offset});
+      const auto k = static_cast<std::size_t>(joint.q_index);
+      if (is_gripper_q[static_cast<std::size_t>(master_q)] && !is_gripper_q[k]) {
+        effort[k] = std::min(effort[k], options.gripper_force_N);
+        bandwidth[k] = options.gripper_bandwidth_rad_s;
       }
     }
     q_target = q;
@@ -858,6 +878,13 @@ struct Simulation::Impl {
         velocity = 0.0;
       }
       q_goal[k] = std::clamp(target, q_lo[k], q_hi[k]);
+      qd_goal[k] = v_limit[k] > 0.0 ? std::clamp(velocity, -v_limit[k], v_limit[k]) : velocity;
+    }
+    // A mimic joint follows its master's goal, whatever its own target says.
+    for (const MimicServo& m : mimic_servos) {
+      const auto k = static_cast<std::size_t>(m.q), mk = static_cast<std::size_t>(m.master_q);
+      q_goal[k] = std::clamp(m.multiplier * q_goal[mk] + m.offset, q_lo[k], q_hi[k]);
+      const double velocity = m.multiplier * qd_goal[mk];
       qd_goal[k] = v_limit[k] > 0.0 ? std::clamp(velocity, -v_limit[k], v_limit[k]) : velocity;
     }
   }
@@ -1409,16 +1436,18 @@ void Simulation::set_joint_positions(const Eigen::VectorXd& q) {
   }
   // A teleported hand would yank a held object through its attachment: let go first.
   s.release_grasp(true);
+  Eigen::VectorXd q_set = q;
+  s.model.apply_mimic(&q_set);
   for (int i = 0; i < s.model.dof; ++i) {
     const int link =
         s.bodies[static_cast<std::size_t>(s.q_body[static_cast<std::size_t>(i)])].mb_link;
-    s.mb->setJointPos(link, q[i]);
+    s.mb->setJointPos(link, q_set[i]);
     s.mb->setJointVel(link, 0.0);
   }
   s.mb->forwardKinematics(s.scratch_rot, s.scratch_pos);
   s.mb->updateCollisionObjectWorldTransforms(s.scratch_rot, s.scratch_pos);
   for (auto& c : s.colliders) s.world->updateSingleAabb(c.get());
-  s.q_target = q;
+  s.q_target = q_set;
   s.qd_target.setZero();
   s.update_goals();
   s.read_robot_state();
