@@ -276,7 +276,10 @@ Loaded load_ok(const std::string& xml, const std::string& dir = test::make_temp_
 
 const Inertial& arm_inertial(const Loaded& l) {
   static const Inertial kNone;
-  const Link& arm = l.model.links[static_cast<std::size_t>(l.model.link_index("arm"))];
+  const int i = l.model.link_index("arm");
+  EXPECT_GE(i, 0);
+  if (i < 0) return kNone;
+  const Link& arm = l.model.links[static_cast<std::size_t>(i)];
   EXPECT_TRUE(arm.inertial.has_value());
   return arm.inertial ? *arm.inertial : kNone;
 }
@@ -375,6 +378,7 @@ TEST(UrdfLoaderNoInertial, WithoutCollisionTheVisualGeometryIsUsed) {
 
 TEST(UrdfLoaderNoInertial, WithoutAnyGeometryItIsAWarningAndLoadingContinues) {
   const Loaded l = load_ok(arm_robot(""));
+  ASSERT_EQ(l.model.links.size(), 2u);
   EXPECT_FALSE(l.model.links[1].inertial.has_value());
   EXPECT_THAT(
       l.model.warnings,
@@ -411,6 +415,7 @@ TEST(UrdfLoaderMissingMesh, AMissingVisualMeshIsDrawnFromTheCollisionGeometry) {
                                             "</material>") +
                                      collision("<cylinder radius=\"0.04\" length=\"0.3\"/>")),
                            dir);
+  ASSERT_EQ(l.model.links.size(), 2u);
   const Link& arm = l.model.links[1];
   ASSERT_EQ(arm.visuals.size(), 1u);
   EXPECT_EQ(arm.visuals[0].type, Geometry::Type::kCylinder);
@@ -429,6 +434,7 @@ TEST(UrdfLoaderMissingMesh, WithoutCollisionGeometryItIsAMarkedPlaceholder) {
   const Loaded l = load_ok(arm_robot(std::string(kInertial) + visual("<mesh filename=\"arm.stl\"/>",
                                                                      "<origin xyz=\"0 0 0.2\"/>")),
                            dir);
+  ASSERT_EQ(l.model.links.size(), 2u);
   const Link& arm = l.model.links[1];
   ASSERT_EQ(arm.visuals.size(), 1u);
   const Geometry& g = arm.visuals[0];
@@ -451,6 +457,7 @@ TEST(UrdfLoaderMissingMesh, AMissingCollisionMeshFallsBackToTheVisualOne) {
       load_ok(arm_robot(std::string(kInertial) + visual("<box size=\"0.1 0.1 0.3\"/>") +
                         collision("<mesh filename=\"arm_collision.stl\"/>")),
               dir);
+  ASSERT_EQ(l.model.links.size(), 2u);
   const Link& arm = l.model.links[1];
   ASSERT_EQ(arm.collisions.size(), 1u);
   EXPECT_EQ(arm.collisions[0].type, Geometry::Type::kBox);
@@ -469,6 +476,7 @@ TEST(UrdfLoaderMissingMesh, BothMissingGiveTwoWarningsAndPlaceholders) {
       load_ok(arm_robot(std::string(kInertial) + visual("<mesh filename=\"gone.dae\"/>") +
                         collision("<mesh filename=\"gone.dae\"/>")),
               dir);
+  ASSERT_EQ(l.model.links.size(), 2u);
   const Link& arm = l.model.links[1];
   ASSERT_EQ(arm.visuals.size(), 1u);
   ASSERT_EQ(arm.collisions.size(), 1u);
