@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <mutex>
 #include <string_view>
 #include <utility>
@@ -88,7 +89,11 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   }
 }
 
+// 32 hex digits, or one of the two names SDL's mapping parser takes in place of a GUID:
+// "xinput" (any XInput device; the community database has such a line for Linux) and
+// "default" (every gamepad without a mapping of its own).
 bool is_guid(std::string_view s) {
+  if (iequals(s, "xinput") || iequals(s, "default")) return true;
   return s.size() == 32 && std::all_of(s.begin(), s.end(), [](char c) {
            return std::isxdigit(static_cast<unsigned char>(c)) != 0;
          });
@@ -128,9 +133,34 @@ bool is_controller_element(std::string_view k) {
   return false;
 }
 
+// Buttons of newer SDLs (SDL 3's extra buttons) that the community database already uses.
+// SDL 2.26 ignores them; any other unknown name is more likely a typo and gets a warning.
+bool is_newer_sdl_element(std::string_view k) {
+  for (const char* n : {"misc2", "misc3", "misc4", "misc5", "misc6"}) {
+    if (iequals(k, n)) return true;
+  }
+  return false;
+}
+
 // Fields of a mapping line that are not controls.
 bool is_meta_field(std::string_view k) {
   return k == "platform" || k == "crc" || k == "hint" || k == "sdk>=" || k == "sdk<=";
+}
+
+// "3 of them name elements SDL 2.26.5 does not know, which it ignores: misc2 (3), misc3 (1)"
+std::string newer_elements_note(int mappings, const std::map<std::string, int>& elements) {
+  SDL_version v;
+  SDL_GetVersion(&v);
+  std::string out = std::to_string(mappings) +
+                    (mappings == 1 ? " of them names" : " of them name") + " elements SDL " +
+                    std::to_string(v.major) + "." + std::to_string(v.minor) + "." +
+                    std::to_string(v.patch) + " does not know, which it ignores: ";
+  bool first = true;
+  for (const auto& [name, count] : elements) {
+    out += (first ? "" : ", ") + name + " (" + std::to_string(count) + ")";
+    first = false;
+  }
+  return out;
 }
 
 struct DeviceSlot {
@@ -185,7 +215,10 @@ int SdlGamepadSource::Impl::load_mapping_file(const std::string& path, bool opti
     return 0;
   }
   const char* platform = SDL_GetPlatform();
-  int loaded = 0, other_platform = 0, errors = 0;
+  int loaded = 0, other_platform = 0, errors = 0, with_newer = 0;
+  // Newer SDLs' elements (misc2..misc6), which this SDL ignores: element -> mappings naming
+  // it. Summarised in the info line, not one warning each.
+  std::map<std::string, int> newer;
   std::string raw;
   int line_no = 0;
   while (std::getline(in, raw)) {
@@ -198,7 +231,7 @@ int SdlGamepadSource::Impl::load_mapping_file(const std::string& path, bool opti
     if (!fields.empty() && trim(fields.back()).empty()) fields.pop_back();  // trailing comma
     bool shape_ok = fields.size() >= 3 && is_guid(trim(fields[0])) && !trim(fields[1]).empty();
     std::string_view line_platform;
-    std::vector<std::string> unknown;
+    std::vector<std::string> unknown, unknown_element;
     for (std::size_t i = 2; shape_ok && i < fields.size(); ++i) {
       const std::string_view f = trim(fields[i]);
       const std::size_t colon = f.find(':');
@@ -209,8 +242,11 @@ int SdlGamepadSource::Impl::load_mapping_file(const std::string& path, bool opti
       const std::string_view key = f.substr(0, colon), value = f.substr(colon + 1);
       if (key == "platform") {
         line_platform = value;
-      } else if (!is_meta_field(key) &&
-                 (!is_controller_element(key) || !is_joystick_element(value))) {
+      } else if (is_meta_field(key) || (is_controller_element(key) && is_joystick_element(value))) {
+        continue;
+      } else if (is_newer_sdl_element(key) && is_joystick_element(value)) {
+        unknown_element.emplace_back(key);  // the community database's, for newer SDLs
+      } else {
         unknown.emplace_back(f);
       }
     }
@@ -235,12 +271,18 @@ int SdlGamepadSource::Impl::load_mapping_file(const std::string& path, bool opti
       continue;
     }
     ++loaded;
+    if (!unknown_element.empty()) ++with_newer;
+    std::sort(unknown_element.begin(), unknown_element.end());
+    unknown_element.erase(std::unique(unknown_element.begin(), unknown_element.end()),
+                          unknown_element.end());
+    for (const std::string& e : unknown_element) ++newer[e];
   }
   std::string summary = "mappings: " + std::to_string(loaded) + " from " + path;
   if (other_platform > 0) {
     summary += " (" + std::to_string(other_platform) + " for other platforms skipped)";
   }
   if (errors > 0) summary += ", " + std::to_string(errors) + " bad line(s) skipped";
+  if (with_newer > 0) summary += "; " + newer_elements_note(with_newer, newer);
   message(std::move(summary));
   return loaded;
 }

@@ -37,7 +37,9 @@ class SdlGamepadSource final : public InputSource {
   void poll(std::int64_t tick, double t_s, InputFrame& frame) override;
 
   // Informational and warning lines since the last call, oldest first; thread-safe
-  // ("mappings: 12 from FILE", "FILE:3: not a mapping (expected GUID,name,mappings),
+  // ("mappings: 12 from FILE", with "; 2 of them name elements SDL 2.26.5 does not know,
+  // which it ignores: misc2 (2)" when newer SDLs' elements are in it,
+  // "FILE:3: not a mapping (expected GUID,name,mappings),
   // skipped", "connected 'Pad' (gamepad, id 2)", "disconnected 'Pad' (gamepad, id 2)").
   // A joystick without a mapping is announced with the GUID to write one for.
   [[nodiscard]] std::vector<std::string> take_messages();

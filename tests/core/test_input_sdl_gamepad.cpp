@@ -628,6 +628,56 @@ TEST(SdlGamepadMappings, MalformedLinesAreReportedWithFileAndLineAndTheRestStill
   EXPECT_EQ(state->name, "Mapped Raw Stick");
 }
 
+TEST(SdlGamepadMappings, CommunityDatabaseLinesLoadAsSdlTakesThemWithOneInfoLine) {
+  auto sdl = make_source();
+  ASSERT_TRUE(sdl);
+  // Lines as SDL_GameControllerDB's gamecontrollerdb.txt has them: other platforms, the
+  // Linux "xinput" line (a GUID SDL's parser takes), and mappings naming SDL 3's extra
+  // buttons (misc2...), which this SDL ignores.
+  const std::string file = test::make_temp_dir("scs-sdl-map") + "/gamecontrollerdb.txt";
+  test::write_file(
+      file,
+      "# Game Controller DB for SDL in 2.0.16 format\n"
+      "# Windows\n"
+      "03000000c82d00000360000000000000,8BitDo Pro 2,a:b1,b:b0,back:b10,dpdown:h0.4,"
+      "dpleft:h0.8,dpright:h0.2,dpup:h0.1,guide:b12,leftshoulder:b6,leftstick:b13,"
+      "lefttrigger:b8,leftx:a0,lefty:a1,rightshoulder:b7,rightstick:b14,righttrigger:b9,"
+      "rightx:a3,righty:a4,start:b11,x:b4,y:b3,platform:Windows,\n"
+      "\n"
+      "# Linux\n"
+      "03000000c82d00000031000011010000,8BitDo Wireless Adapter (DInput),a:b0,b:b1,back:b10,"
+      "dpdown:h0.4,dpleft:h0.8,dpright:h0.2,dpup:h0.1,guide:b2,leftshoulder:b6,leftstick:b13,"
+      "lefttrigger:b8,leftx:a0,lefty:a1,rightshoulder:b7,rightstick:b14,righttrigger:b9,"
+      "rightx:a2,righty:a3,start:b11,x:b3,y:b4,platform:Linux,\n"
+      "xinput,XInput Controller,a:b0,b:b1,back:b6,dpdown:h0.4,dpleft:h0.8,dpright:h0.2,"
+      "dpup:h0.1,guide:b8,leftshoulder:b4,leftstick:b9,lefttrigger:a2,leftx:a0,lefty:a1,"
+      "rightshoulder:b5,rightstick:b10,righttrigger:a5,rightx:a3,righty:a4,start:b7,x:b2,y:b3,"
+      "platform:Linux,\n"
+      "030000004c050000e60c000011010000,PS5 Controller,a:b1,b:b2,back:b8,dpdown:h0.4,"
+      "dpleft:h0.8,dpright:h0.2,dpup:h0.1,guide:b12,leftshoulder:b4,leftstick:b10,"
+      "lefttrigger:a3,leftx:a0,lefty:a1,misc1:b13,misc2:b14,rightshoulder:b5,rightstick:b11,"
+      "righttrigger:a4,rightx:a2,righty:a5,start:b9,x:b0,y:b3,platform:Linux,\n"
+      "03000000de2800000512000011010000,Steam Deck,a:b3,b:b4,back:b11,dpdown:b17,dpleft:b18,"
+      "dpright:b19,dpup:b16,guide:b13,leftshoulder:b7,leftstick:b14,lefttrigger:a9,leftx:a0,"
+      "lefty:a1,misc1:b2,misc2:b21,misc3:b22,paddle1:b21,paddle2:b20,rightshoulder:b8,"
+      "rightstick:b15,righttrigger:a8,rightx:a2,righty:a3,start:b12,x:b5,y:b6,platform:Linux,\n");
+
+  auto source = make_source(test_options(file));
+  ASSERT_TRUE(source);
+  SDL_version v;
+  SDL_GetVersion(&v);
+  const std::string sdl_version =
+      std::to_string(v.major) + "." + std::to_string(v.minor) + "." + std::to_string(v.patch);
+  // No warnings: the summary is the one line, and info (it says nothing went wrong).
+  EXPECT_THAT(
+      source->take_messages(),
+      ElementsAre(bundled_summary(),
+                  "mappings: 4 from " + file +
+                      " (1 for other platforms skipped); 2 of them name elements SDL " +
+                      sdl_version + " does not know, which it ignores: misc2 (2), misc3 (1)"));
+  EXPECT_EQ(source->mappings_loaded(), 2 + 4);  // the xinput line included
+}
+
 TEST(SdlGamepadMappings, BundledDefaultFileLoadsWithoutErrorsAndMapsItsTestSticks) {
   EXPECT_EQ(SdlGamepadSource::default_mapping_path(), assets_dir() + "/input/gamecontrollerdb.txt");
   ASSERT_TRUE(std::filesystem::exists(SdlGamepadSource::default_mapping_path()));
