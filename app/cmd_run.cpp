@@ -95,6 +95,7 @@ int cmd_run(const std::vector<std::string>& argv) {
     std::cerr << "error: " << robot.error().str() << "\n";
     return kExitBadInput;
   }
+  print_robot_warnings(*robot);
   auto scene = resolve_scene(scene_arg);
   if (!scene) {
     std::cerr << "error: " << scene.error().str() << "\n";

@@ -173,6 +173,7 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
     std::cerr << "scstudio screenshot: " << robot.error().str() << "\n";
     return kExitBadInput;
   }
+  print_robot_warnings(*robot);
   bool no_scene = false;
   const auto scene =
       resolve_scene_arg(args.value("--scene").value_or("table"), "screenshot", &no_scene);

@@ -14,14 +14,19 @@ namespace scs::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: scstudio urdf-info FILE|ROBOT_ID [--package-path NAME=DIR]... [--ee LINK] [--json]\n"
+    "usage: scstudio urdf-info FILE|ROBOT_ID [--package-path NAME=DIR]... [--ee LINK] [--strict]\n"
+    "                          [--json]\n"
     "\n"
     "Prints a robot description's name, degrees of freedom, joints with limits, links and\n"
-    "the end-effector pose at the zero configuration. Exit code 2 on bad input.\n"
+    "the end-effector pose at the zero configuration, then the loader's warnings (a missing\n"
+    "mesh file, a moving link without <inertial>: loading continues with a fallback, see\n"
+    "docs/architecture.md). Exit code 2 on bad input.\n"
     "  --package-path NAME=DIR  where package://NAME/ points (repeatable; ROS_PACKAGE_PATH\n"
     "                           is searched too)\n"
     "  --ee LINK                end-effector link (default: the robot's flange, or for a bare\n"
     "                           URDF the deepest link common to all branches)\n"
+    "  --strict                 a missing mesh file or a moving link without mass is an\n"
+    "                           error (exit code 2) instead of a warning\n"
     "  --json                   machine-readable output\n";
 
 nlohmann::json limit_json(double v) {
@@ -40,7 +45,7 @@ std::string pose_text(const Eigen::Isometry3d& X) {
 }
 
 int cmd_urdf_info(const std::vector<std::string>& argv) {
-  Args args(argv, {"--package-path", "--ee"}, {"--json", "--help"});
+  Args args(argv, {"--package-path", "--ee"}, {"--json", "--strict", "--help"});
   if (args.has("--help")) {
     std::cout << kUsage;
     return kExitOk;
@@ -51,8 +56,9 @@ int cmd_urdf_info(const std::vector<std::string>& argv) {
               << kUsage;
     return kExitBadInput;
   }
-  const auto options = urdf_options_from(args, "urdf-info");
+  auto options = urdf_options_from(args, "urdf-info");
   if (!options) return kExitBadInput;
+  options->strict = args.has("--strict");
   auto robot = resolve_robot(args.positionals()[0], *options, args.value("--ee").value_or(""));
   if (!robot) {
     std::cerr << "error: " << robot.error().str() << "\n";

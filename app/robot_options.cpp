@@ -18,6 +18,10 @@ std::optional<UrdfLoadOptions> urdf_options_from(const Args& args, const std::st
   return options;
 }
 
+void print_robot_warnings(const Robot& robot) {
+  for (const std::string& w : robot.model.warnings) std::cerr << "warning: " << w << "\n";
+}
+
 Expected<Scene> resolve_scene(const std::string& name_or_path) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(name_or_path, ec)) return load_scene_file(name_or_path);
@@ -35,6 +39,7 @@ std::optional<RobotAndScene> robot_and_scene_from(const Args& args, const std::s
     std::cerr << "error: " << robot.error().str() << "\n";
     return std::nullopt;
   }
+  print_robot_warnings(*robot);
   Expected<Scene> scene = resolve_scene(args.value("--scene").value_or(default_scene));
   if (!scene) {
     std::cerr << "error: " << scene.error().str() << "\n";

@@ -16,6 +16,10 @@ namespace scs::app {
 [[nodiscard]] std::optional<UrdfLoadOptions> urdf_options_from(const Args& args,
                                                                const std::string& cmd);
 
+// The loader's warnings (a missing mesh, a computed mass) as "warning: ..." lines on stderr:
+// its fallbacks are not silent.
+void print_robot_warnings(const Robot& robot);
+
 // A scene file path, else a shipped scene's name.
 [[nodiscard]] Expected<Scene> resolve_scene(const std::string& name_or_path);
 

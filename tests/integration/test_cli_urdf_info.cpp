@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "integration/cli_process.h"
@@ -27,6 +28,7 @@ TEST(CliUrdfInfo, ExternalPandaReportsSevenRevoluteTwoPrismatic) {
   EXPECT_THAT(r.out, HasSubstr("dof: 9 (7 revolute, 0 continuous, 2 prismatic"));
   EXPECT_THAT(r.out, HasSubstr("panda_joint4"));
   EXPECT_EQ(r.err, "");
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("warning")));  // loads as it is, no fallback
 }
 
 TEST(CliUrdfInfo, ExternalKinovaJsonListsJointsAndEndEffectorPose) {
@@ -42,6 +44,7 @@ TEST(CliUrdfInfo, ExternalKinovaJsonListsJointsAndEndEffectorPose) {
   EXPECT_EQ(j["joints"].size(), 6u);
   EXPECT_TRUE(j["joints"][0]["lower"].is_null());  // continuous: unlimited
   EXPECT_EQ(j["end_effector"]["pose_at_zero"]["xyz"].size(), 3u);
+  EXPECT_TRUE(j["warnings"].empty());
 }
 
 TEST(CliUrdfInfo, ShippedRobotByIdUsesItsFlange) {
@@ -66,6 +69,7 @@ struct BadCase {
   const char* name;
   std::string xml;
   const char* expected;
+  bool strict_only = false;  // without --strict a warning, and the robot loads
 };
 
 std::string robot_with(const std::string& joint_type, const std::string& mass,
@@ -85,6 +89,14 @@ std::string robot_with(const std::string& joint_type, const std::string& mass,
          "velocity=\"1\"/></joint>\n</robot>\n";
 }
 
+// The same robot, its moving link without <inertial>.
+std::string no_inertial_robot(const std::string& geometry) {
+  std::string xml = robot_with("revolute", "1", geometry);
+  const auto from = xml.find("    <inertial>");
+  xml.erase(from, xml.find("</inertial>\n") + 12 - from);
+  return xml;
+}
+
 TEST(CliUrdfInfo, EachBadInputGetsASpecificMessageAndExitCode2) {
   const std::string box = "<box size=\"1 1 1\"/>";
   const std::vector<BadCase> cases = {
@@ -93,23 +105,56 @@ TEST(CliUrdfInfo, EachBadInputGetsASpecificMessageAndExitCode2) {
       {"joint_type", robot_with("hinge", "1", box),
        ":8: unknown joint type 'hinge' (joint 'j'@type)"},
       {"mesh", robot_with("revolute", "1", "<mesh filename=\"gone.stl\"/>"),
-       ":6: mesh file not found"},
+       ":6: mesh file not found", true},
       {"number", robot_with("revolute", "one", box),
        ":5: bad number 'one' (link 'arm' > inertial > mass@value)"},
       {"package", robot_with("revolute", "1", "<mesh filename=\"package://ghost/m.stl\"/>"),
        ":6: package 'ghost' not found"},
       {"zero_mass", robot_with("revolute", "0", box), "has mass 0"},
+      {"no_inertial", no_inertial_robot(box),
+       ":4: moving link (joint 'j') has no mass: add an <inertial> with a positive mass "
+       "(link 'arm')",
+       true},
   };
   const auto dir = test::make_temp_dir("cli-bad");
   for (const BadCase& c : cases) {
     const std::string path = dir + "/" + c.name + ".urdf";
     test::write_file(path, c.xml);
-    const auto r = test::run_scstudio({"urdf-info", path});
-    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.out << r.err;
-    EXPECT_THAT(r.err, HasSubstr(path)) << c.name;
-    EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.name;
-    EXPECT_EQ(r.out, "") << c.name;
+    for (const bool strict : {true, false}) {
+      if (!strict && c.strict_only) continue;
+      std::vector<std::string> args = {"urdf-info", path};
+      if (strict) args.emplace_back("--strict");
+      const auto r = test::run_scstudio(args);
+      EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.out << r.err;
+      EXPECT_THAT(r.err, HasSubstr(path)) << c.name;
+      EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.name;
+      EXPECT_EQ(r.out, "") << c.name;
+    }
   }
+}
+
+TEST(CliUrdfInfo, WithoutStrictAMissingMeshAndAMissingInertialAreWarningsAndExitIs0) {
+  const auto dir = test::make_temp_dir("cli-warn");
+  const std::string path = dir + "/robot.urdf";
+  test::write_file(path, no_inertial_robot("<mesh filename=\"gone.stl\"/>"));
+  const auto r = test::run_scstudio({"urdf-info", path});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_THAT(r.out, HasSubstr("dof: 1 (1 revolute"));
+  const std::string mesh = std::filesystem::weakly_canonical(dir + "/gone.stl").string();
+  // The mesh first (the link is read), then the mass computed from the placeholder drawn
+  // in its place: 5 cm of water.
+  EXPECT_THAT(r.out, HasSubstr("warning: " + path + ":5: visual mesh file not found: " + mesh +
+                               " (from 'gone.stl'); the link is drawn as a magenta placeholder "
+                               "box (link 'arm' > visual > mesh@filename)\n"
+                               "warning: " +
+                               path +
+                               ":4: moving link (joint 'j') has no <inertial>; mass 0.125 kg "
+                               "and inertia computed from its visual geometry (box) at 1000 "
+                               "kg/m^3 (link 'arm')\n"));
+  const auto j = test::run_scstudio({"urdf-info", path, "--json"});
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  EXPECT_EQ(nlohmann::json::parse(j.out)["warnings"].size(), 2u);
 }
 
 TEST(CliUrdfInfo, UnknownEndEffectorLinkIsBadInput) {
