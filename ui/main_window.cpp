@@ -50,6 +50,7 @@ const QString kGeometryKey = QStringLiteral("main_window/geometry");
 const QString kStateKey = QStringLiteral("main_window/state");
 const QString kLastRobotDirKey = QStringLiteral("paths/last_robot_dir");
 const QString kLastSceneDirKey = QStringLiteral("paths/last_scene_dir");
+const QString kStrictUrdfKey = QStringLiteral("robots/strict_urdf_loading");
 
 QSettings app_settings() {
   return QSettings(QStringLiteral("scstudio"), QStringLiteral("scstudio"));
@@ -319,6 +320,20 @@ void MainWindow::create_actions_and_menus() {
   open_robot->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_O));
   open_robot->setStatusTip(tr("Load a robot description (URDF file)"));
   connect(open_robot, &QAction::triggered, this, &MainWindow::open_robot_dialog);
+
+  // The loader's fallbacks (docs/architecture.md, URDF loading) unless the user wants refusals.
+  QAction* strict_urdf = file_menu->addAction(tr("S&trict URDF Loading"));
+  strict_urdf->setObjectName(QStringLiteral("action.strict_urdf"));
+  strict_urdf->setCheckable(true);
+  strict_urdf->setChecked(app_settings().value(kStrictUrdfKey, false).toBool());
+  strict_urdf->setStatusTip(
+      tr("Refuse a robot with a missing mesh file or a moving link without mass instead of "
+         "loading it with a fallback and a warning"));
+  load_options_.strict = strict_urdf->isChecked();
+  connect(strict_urdf, &QAction::toggled, this, [this](bool on) {
+    load_options_.strict = on;
+    app_settings().setValue(kStrictUrdfKey, on);
+  });
 
   QAction* open_scene = file_menu->addAction(tr("Open &Scene…"));
   open_scene->setObjectName(QStringLiteral("action.open_scene"));

@@ -1,4 +1,5 @@
 // Loading robots: file menu path, errors through the reporter hook, drag and drop.
+#include <QAction>
 #include <QDropEvent>
 #include <QMimeData>
 #include <QSignalSpy>
@@ -82,15 +83,61 @@ TEST_F(MainWindowLoading, MalformedUrdfIsReportedAndThePreviousRobotStays) {
   EXPECT_TRUE(w.robot_file().endsWith(QStringLiteral("good.urdf")));
 }
 
-TEST_F(MainWindowLoading, InvalidRobotErrorNamesTheElement) {
-  ui::MainWindow& w = make_window();
-  // Well-formed XML, but the moving link has no mass: the loader's own validation.
+// small_urdf without link1's <inertial>: the loader computes one, or refuses when strict.
+std::string massless_urdf() {
   std::string urdf = small_urdf("massless");
   const std::string inertial_begin = "<inertial>";
   const auto from = urdf.find(inertial_begin);
   const auto to = urdf.find("</inertial>") + std::string("</inertial>").size();
   urdf.erase(from, to - from);
-  const std::string path = write("massless.urdf", urdf);
+  return urdf;
+}
+
+QAction* strict_urdf_action(ui::MainWindow& w) {
+  return w.findChild<QAction*>(QStringLiteral("action.strict_urdf"));
+}
+
+TEST_F(MainWindowLoading, AMovingLinkWithoutInertialLoadsWithAWarningInTheLog) {
+  ui::MainWindow& w = make_window();
+  ASSERT_NE(strict_urdf_action(w), nullptr);
+  EXPECT_FALSE(strict_urdf_action(w)->isChecked());  // the default: RViz-like, fallbacks
+  const std::string path = write("massless.urdf", massless_urdf());
+
+  ASSERT_TRUE(w.load_robot_file(q(path)));
+  EXPECT_TRUE(errors_.empty());
+  ASSERT_NE(w.robot(), nullptr);
+  EXPECT_TRUE(w.log_text().contains(
+      q(path + ":6: moving link (joint 'joint1') has no <inertial>; mass 1.508 kg and inertia "
+               "computed from its visual geometry (cylinder) at 1000 kg/m^3 (link 'link1')")))
+      << w.log_text().toStdString();
+}
+
+TEST_F(MainWindowLoading, StrictUrdfLoadingIsRememberedAndRefusesAsBefore) {
+  {
+    ui::MainWindow& first = make_window();
+    strict_urdf_action(first)->trigger();
+    EXPECT_TRUE(strict_urdf_action(first)->isChecked());
+  }
+  // A window opened later (the next start) keeps it, and loading honours it.
+  ui::MainWindow& w = make_window();
+  ASSERT_TRUE(strict_urdf_action(w)->isChecked());
+  const std::string path = write("massless.urdf", massless_urdf());
+
+  EXPECT_FALSE(w.load_robot_file(q(path)));
+  ASSERT_EQ(errors_.size(), 1u);
+  EXPECT_TRUE(errors_[0].text.contains(
+      q(path + ":6: moving link (joint 'joint1') has no mass: add an <inertial> with a positive "
+               "mass (link 'link1')")))
+      << errors_[0].text.toStdString();
+  EXPECT_EQ(w.robot(), nullptr);
+  EXPECT_EQ(w.windowTitle(), QStringLiteral("Shared Control Studio"));
+}
+
+TEST_F(MainWindowLoading, InvalidRobotErrorNamesTheElement) {
+  ui::MainWindow& w = make_window();
+  // Well-formed XML, but the moving link has no mass: the loader's own validation.
+  strict_urdf_action(w)->setChecked(true);
+  const std::string path = write("massless.urdf", massless_urdf());
 
   EXPECT_FALSE(w.load_robot_file(q(path)));
   ASSERT_EQ(errors_.size(), 1u);
