@@ -782,7 +782,9 @@ bool MainWindow::adopt_robot(Expected<Robot> result, const QString& file) {
   log(LogLevel::kInfo,
       tr("Loaded robot %1 (%2 DoF) from %3").arg(name).arg(robot_->model.dof).arg(file));
   for (const std::string& warning : robot_->model.warnings) {
-    log(LogLevel::kWarning, tr("%1: %2").arg(file, qstr(warning)));
+    // The loader's own warnings start with file:line already; urdfdom's do not.
+    const QString w = qstr(warning);
+    log(LogLevel::kWarning, w.startsWith(file) ? w : tr("%1: %2").arg(file, w));
   }
   statusBar()->showMessage(tr("Loaded robot %1").arg(name), 5000);
   Q_EMIT robot_loaded(name);

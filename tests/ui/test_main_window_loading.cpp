@@ -110,6 +110,7 @@ TEST_F(MainWindowLoading, AMovingLinkWithoutInertialLoadsWithAWarningInTheLog) {
       q(path + ":6: moving link (joint 'joint1') has no <inertial>; mass 1.508 kg and inertia "
                "computed from its visual geometry (cylinder) at 1000 kg/m^3 (link 'link1')")))
       << w.log_text().toStdString();
+  EXPECT_FALSE(w.log_text().contains(q(path + ": " + path))) << "the file named once";
 }
 
 TEST_F(MainWindowLoading, StrictUrdfLoadingIsRememberedAndRefusesAsBefore) {
