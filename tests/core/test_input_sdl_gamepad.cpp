@@ -631,9 +631,10 @@ TEST(SdlGamepadMappings, MalformedLinesAreReportedWithFileAndLineAndTheRestStill
 TEST(SdlGamepadMappings, CommunityDatabaseLinesLoadAsSdlTakesThemWithOneInfoLine) {
   auto sdl = make_source();
   ASSERT_TRUE(sdl);
-  // Lines as SDL_GameControllerDB's gamecontrollerdb.txt has them: other platforms, the
-  // Linux "xinput" line (a GUID SDL's parser takes), and mappings naming SDL 3's extra
-  // buttons (misc2...), which this SDL ignores.
+  // Lines of SDL_GameControllerDB's gamecontrollerdb.txt: a Windows one, two Linux ones as
+  // they are there (the "xinput" line: a GUID SDL's parser takes), and two Linux mappings
+  // written like the database's newer entries, naming SDL 3's extra buttons (misc2...),
+  // which this SDL ignores.
   const std::string file = test::make_temp_dir("scs-sdl-map") + "/gamecontrollerdb.txt";
   test::write_file(
       file,
