@@ -66,17 +66,18 @@ objects:
     frames:
       top: {xyz: [0, 0, 0.05]}
 
-  # Open box under the Home pose (frame at the centre of its floor).
+  # Open basket under the Home pose (frame at the centre of its floor), 32 x 26 cm and 8 cm
+  # deep like a shopping basket: room for both objects side by side with a hand between.
   - name: basket
-    mass: 0.3
+    mass: 0.4
     pose: {xyz: [0.32, -0.12, 0]}
     rgba: [0.55, 0.35, 0.20, 1]
     friction: 0.8
     parts:
-      - {name: bottom, shape: box, size: [0.20, 0.20, 0.01], pose: {xyz: [0, 0, 0.005]}}
-      - {name: wall_front, shape: box, size: [0.01, 0.20, 0.08], pose: {xyz: [-0.095, 0, 0.04]}}
-      - {name: wall_back, shape: box, size: [0.01, 0.20, 0.08], pose: {xyz: [0.095, 0, 0.04]}}
-      - {name: wall_left, shape: box, size: [0.18, 0.01, 0.08], pose: {xyz: [0, 0.095, 0.04]}}
-      - {name: wall_right, shape: box, size: [0.18, 0.01, 0.08], pose: {xyz: [0, -0.095, 0.04]}}
+      - {name: bottom, shape: box, size: [0.32, 0.26, 0.01], pose: {xyz: [0, 0, 0.005]}}
+      - {name: wall_front, shape: box, size: [0.01, 0.26, 0.08], pose: {xyz: [-0.155, 0, 0.04]}}
+      - {name: wall_back, shape: box, size: [0.01, 0.26, 0.08], pose: {xyz: [0.155, 0, 0.04]}}
+      - {name: wall_left, shape: box, size: [0.30, 0.01, 0.08], pose: {xyz: [0, 0.125, 0.04]}}
+      - {name: wall_right, shape: box, size: [0.30, 0.01, 0.08], pose: {xyz: [0, -0.125, 0.04]}}
     frames:
       drop: {xyz: [0, 0, 0.15]}

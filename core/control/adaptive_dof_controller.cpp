@@ -59,9 +59,13 @@ AdaptiveDofController::AdaptiveDofController(AdaptiveDofControllerOptions option
 }
 
 void AdaptiveDofController::reset() {
+  start_new_trial();
+  perception_->memory().clear();
+}
+
+void AdaptiveDofController::start_new_trial() {
   modes_.reset();
   mixture_.reset();
-  perception_->memory().clear();
   have_last_pose_ = false;
   situation_.t_standstill_s = situation_.d_since_grasp_m = situation_.t_since_grasp_s = 0.0;
 }

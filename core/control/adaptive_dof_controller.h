@@ -53,6 +53,10 @@ class AdaptiveDofController final : public CommandSource {
 
   // A new trial: counters, axes and remembered objects start afresh.
   void reset();
+  // The robot was put back at its start between two retrievals of one session: counters,
+  // axes and the motion history start afresh; the camera keeps what it remembers (the
+  // system runs on, only the arm was reset).
+  void start_new_trial();
 
   // The 2-axis input and buttons come from here instead of the pipeline when set (tests,
   // scripted users); cleared after the tick that uses it.
