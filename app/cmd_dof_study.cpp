@@ -16,24 +16,83 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: scstudio dof-study --control classic|adaptive [--robot R] [--scene NAME|FILE]\n"
-    "                          [--objects A,B] [--timeout S] [--json]\n"
+    "                          [--objects A,B] [--user-seed N] [--timeout S] [--json]\n"
     "\n"
-    "Runs the Shelf task (adaptive-dof-heuristic-behaviors §5) with a scripted user: each\n"
-    "object from the shelf into the basket, driving the 2-axis input in classic cardinal\n"
-    "modes or in the adaptive DoF control. Prints the study's counters: mode switches and\n"
-    "UI selection gestures.\n"
-    "  --control C   classic (cardinal modes cycled with a button) or adaptive\n"
-    "  --robot R     a shipped robot id or a URDF file (default: jaco, the paper's robot)\n"
-    "  --scene S     default: shelf\n"
-    "  --objects L   the objects to put into the basket, in order (default: shelf_can)\n"
-    "  --timeout S   simulated seconds for the whole task (default 120)\n"
-    "  --json        success, time, counters and the subgoal log\n";
+    "Runs the Shelf task (adaptive-dof-heuristic-behaviors §5) with a scripted user: the\n"
+    "objects from the shelf into the basket one after the other, the robot put back at its\n"
+    "start pose after each, driving the 2-axis input in classic cardinal modes or in the\n"
+    "adaptive DoF control. Prints per object (as the paper's Figs. 5-7) the time from the\n"
+    "first motion to the start of opening at the basket, the mode switches and the UI\n"
+    "selection gestures, and their sums.\n"
+    "  --control C    classic (cardinal modes cycled with a button) or adaptive\n"
+    "  --robot R      a shipped robot id or a URDF file (default: jaco, the paper's robot)\n"
+    "  --scene S      default: shelf\n"
+    "  --objects L    the objects to retrieve, in order (default: shelf_can,shelf_box)\n"
+    "  --user-seed N  which scripted participant, and its reactions (default 1)\n"
+    "  --timeout S    simulated seconds for the whole task (default 240)\n"
+    "  --json         success, counters per object and summed, and the subgoal log\n";
+
+nlohmann::json counters_json(const adof::DofModeCounters& c) {
+  return {{"mode_switches", c.mode_switches},     {"selection_gestures", c.selection_gestures},
+          {"mode_changes", c.mode_changes},       {"accepts", c.accepts},
+          {"time_adaptive_s", c.time_adaptive_s}, {"time_cardinal_s", c.time_cardinal_s}};
+}
+
+nlohmann::json result_json(const std::string& control, const Robot& robot,
+                           const DofStudyOptions& options, const DofStudyResult& r) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.objects.size(); ++k) {
+    const DofObjectResult& o = r.objects[k];
+    nlohmann::json j = counters_json(o.counters);
+    j["object"] = o.object;
+    j["order"] = k + 1;
+    j["retrieved"] = o.retrieved;
+    j["placed"] = o.placed;
+    j["time_s"] = o.time_s;
+    j["max_contact_force_N"] = o.max_contact_force_N;
+    j["final_xyz"] = {o.p_W_final.x(), o.p_W_final.y(), o.p_W_final.z()};
+    objects.push_back(j);
+  }
+  nlohmann::json j = counters_json(r.counters);
+  j["control"] = control;
+  j["robot"] = robot.spec.id;
+  j["user_seed"] = options.user_seed;
+  j["success"] = r.success;
+  j["failure"] = r.failure;
+  j["session_time_s"] = r.time_s;
+  double task_time_s = 0.0;
+  for (const DofObjectResult& o : r.objects) task_time_s += o.time_s;
+  j["time_s"] = task_time_s;
+  j["placed"] = r.placed;
+  j["objects"] = objects;
+  j["log"] = r.log;
+  return j;
+}
+
+void print_result(const std::string& control, const Robot& robot, const DofStudyResult& r) {
+  for (const std::string& line : r.log) std::cout << "  " << line << "\n";
+  std::cout << std::fixed << std::setprecision(1);
+  double task_time_s = 0.0;
+  for (std::size_t k = 0; k < r.objects.size(); ++k) {
+    const DofObjectResult& o = r.objects[k];
+    task_time_s += o.time_s;
+    std::cout << "object " << k + 1 << " (" << o.object
+              << "): " << (o.placed ? "in the basket" : "not in the basket") << ", " << o.time_s
+              << " s, mode switches " << o.counters.mode_switches << ", selection gestures "
+              << o.counters.selection_gestures << "\n";
+  }
+  std::cout << control << " on " << robot.spec.id << ": "
+            << (r.success ? "done" : "FAILED (" + r.failure + ")") << ", " << task_time_s
+            << " s, mode switches " << r.counters.mode_switches << ", selection gestures "
+            << r.counters.selection_gestures << "\n";
+}
 
 }  // namespace
 
 int cmd_dof_study(const std::vector<std::string>& argv) {
   Args args(argv,
-            {"--control", "--robot", "--scene", "--objects", "--timeout", "--package-path", "--ee"},
+            {"--control", "--robot", "--scene", "--objects", "--user-seed", "--timeout",
+             "--package-path", "--ee"},
             {"--json", "--help"});
   if (args.has("--help")) {
     std::cout << kUsage;
@@ -77,6 +136,13 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
     }
     options.timeout_s = *s;
   }
+  const long long user_seed = args.integer("--user-seed", 1);
+  if (!args.ok() || user_seed < 0) {
+    std::cerr << "scstudio dof-study: "
+              << (args.ok() ? std::string("--user-seed must be >= 0") : args.error()) << "\n";
+    return kExitBadInput;
+  }
+  options.user_seed = static_cast<std::uint64_t>(user_seed);
   std::optional<RobotAndScene> world = robot_and_scene_from(args, "dof-study", "jaco", "shelf");
   if (!world) return kExitBadInput;
   const Robot& robot = world->robot;
@@ -86,28 +152,10 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
     std::cerr << "error: " << r.error().str() << "\n";
     return kExitBadInput;
   }
-  const adof::DofModeCounters& c = r->counters;
   if (args.has("--json")) {
-    nlohmann::json j{{"control", control},
-                     {"robot", robot.spec.id},
-                     {"success", r->success},
-                     {"failure", r->failure},
-                     {"time_s", r->time_s},
-                     {"placed", r->placed},
-                     {"mode_switches", c.mode_switches},
-                     {"selection_gestures", c.selection_gestures},
-                     {"mode_changes", c.mode_changes},
-                     {"accepts", c.accepts},
-                     {"time_adaptive_s", c.time_adaptive_s},
-                     {"time_cardinal_s", c.time_cardinal_s},
-                     {"log", r->log}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << result_json(control, robot, options, *r).dump(2) << "\n";
   } else {
-    for (const std::string& line : r->log) std::cout << "  " << line << "\n";
-    std::cout << std::fixed << std::setprecision(1) << control << " on " << robot.spec.id << ": "
-              << (r->success ? "done" : "FAILED (" + r->failure + ")") << " in " << r->time_s
-              << " s, mode switches " << c.mode_switches << ", selection gestures "
-              << c.selection_gestures << "\n";
+    print_result(control, robot, *r);
   }
   return r->success ? kExitOk : kExitCheckFailed;
 }

@@ -1,51 +1,349 @@
 #include "core/control/dof_study.h"
 
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <numbers>
 #include <sstream>
 
 #include "core/control/adaptive_dof_controller.h"
 #include "core/control/control_loop.h"
+#include "core/control/dof_scripted_user.h"
 
 namespace scs {
 
 namespace {
 
-using adof::DofSet;
 using adof::Motion;
+
+constexpr double kAboveObject_m = 0.12;      // the user's approach height over an object
+constexpr double kLift_m = 0.15;             // and how high it lifts it
+constexpr double kRimClearance_m = 0.04;     // the held object's bottom over the basket's rim
+constexpr double kFloorClearance_m = 0.015;  // ... and over its floor, where it lets go
+constexpr double kHandClearance_m = 0.06;    // a spot this far from the basket's walls
+constexpr double kGripHold_s = 0.5;          // a grasp (release) counts after this long
+constexpr double kSettle_s = 1.0;            // at the end, before the objects are judged
+// Over an object the user lines the hand up this closely before going down to it, and on
+// the way down it stops to line up again once it is off by more: the Jaco's open fingers
+// clear a 5 cm box by a few millimetres only. (The user stops at 1.5 times this, lines up to
+// within it, and goes on; it nudges the hand by a few millimetres at least, helps_min.)
+constexpr double kLineUp_m = 0.005;
+// Going down onto an object the user stops where the hand comes to sit on it (it sees the
+// hand touch: the Jaco's palm meets a 10 cm can's top 1.5 cm before its tool frame gets
+// to the can's centre).
+constexpr double kTouch_N = 3.0;
+// ... and eases off until it rests on it lightly: the arm's target is a little inside the
+// object by then, and the servos would press it onto the shelf with a hundred newtons.
+constexpr double kResting_N = 1.0;
+constexpr double kEaseOff_m = 0.01;
 
 struct Subgoal {
   enum class Kind { kMove, kClose, kOpen } kind = Kind::kMove;
-  Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();  // kMove: where the TCP should be
+  // Where a move goes: fixed when planned, or decided on arrival at it (over the basket the
+  // user looks for a free spot then, with the object in hand).
+  enum class Where { kFixed, kEaseOff, kAboveSpot, kIntoSpot } where = Where::kFixed;
+  Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();
   std::string what;
+  double xy_tolerance_m = 0.0;  // a move is reached within this horizontally (0: reached_m)
+  bool stay_lined_up = false;   // going down onto an object: see kLineUp_m
 };
 
-// What a DoF set can do for the wanted motion: the least-squares input (clipped), the
-// motion it gives, and how well that points (cosine in the mixture's metric).
-struct Fit {
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  double cos = -1.0;
-  double amount = 0.0;  // |the motion it gives| in the metric
+// Points on a part's surface that bound it (box corners, cylinder rims, sphere poles), in O.
+void part_points_O(const Geometry& g, std::vector<Eigen::Vector3d>* out) {
+  std::vector<Eigen::Vector3d> local;
+  if (g.type == Geometry::Type::kBox) {
+    for (int i = 0; i < 8; ++i) {
+      local.emplace_back((i & 1 ? 0.5 : -0.5) * g.box_size_m.x(),
+                         (i & 2 ? 0.5 : -0.5) * g.box_size_m.y(),
+                         (i & 4 ? 0.5 : -0.5) * g.box_size_m.z());
+    }
+  } else if (g.type == Geometry::Type::kCylinder) {
+    for (int i = 0; i < 16; ++i) {
+      const double a = 2.0 * std::numbers::pi * (i % 8) / 8.0;
+      local.emplace_back(g.radius_m * std::cos(a), g.radius_m * std::sin(a),
+                         (i < 8 ? 0.5 : -0.5) * g.length_m);
+    }
+  } else if (g.type == Geometry::Type::kSphere) {
+    for (int i = 0; i < 6; ++i) {
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      p[i % 3] = (i < 3 ? 1.0 : -1.0) * g.radius_m;
+      local.push_back(p);
+    }
+  } else {
+    local.emplace_back(Eigen::Vector3d::Zero());  // a mesh: its origin, roughly
+  }
+  for (const Eigen::Vector3d& p : local) out->push_back(g.X_LG * p);
+}
+
+// The lowest point of an object as it stands now (the user sees how far it hangs below
+// the hand).
+double lowest_z_W(const SceneObject& o, const Eigen::Isometry3d& X_WO) {
+  std::vector<Eigen::Vector3d> points;
+  for (const Geometry& g : o.parts) part_points_O(g, &points);
+  double z = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& p : points) z = std::min(z, (X_WO * p).z());
+  return z;
+}
+
+// The basket as the user sees it, in its frame O: its footprint, the top of its floor (the
+// lowest part) and its rim (the highest top).
+struct BasketShape {
+  Eigen::Vector2d lo_O = Eigen::Vector2d::Zero(), hi_O = Eigen::Vector2d::Zero();
+  double floor_z_O = 0.0, rim_z_O = 0.0;
 };
 
-Fit fit(const DofSet& d, const Motion& u_wanted, const Motion& metric) {
-  Fit f;
-  if (d.empty() || !(u_wanted.norm() > 0.0)) return f;
-  Eigen::Matrix<double, 7, Eigen::Dynamic> A(7, d.m);
-  for (int j = 0; j < d.m; ++j)
-    A.col(j) = metric.cwiseProduct(d.columns_E[static_cast<std::size_t>(j)]);
-  const Motion b = metric.cwiseProduct(u_wanted);
-  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
-  for (int j = 0; j < d.m; ++j) f.c[j] = std::clamp(c[j], -1.0, 1.0);
-  const Motion produced = A * f.c.head(d.m);
-  f.amount = produced.norm();
-  if (f.amount > 1e-12) f.cos = produced.dot(b) / (f.amount * b.norm());
-  return f;
+BasketShape basket_shape(const SceneObject& basket) {
+  BasketShape b;
+  b.lo_O.setConstant(std::numeric_limits<double>::infinity());
+  b.hi_O = -b.lo_O;
+  b.floor_z_O = std::numeric_limits<double>::infinity();
+  b.rim_z_O = -b.floor_z_O;
+  for (const Geometry& g : basket.parts) {
+    std::vector<Eigen::Vector3d> points;
+    part_points_O(g, &points);
+    double top = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& p : points) {
+      b.lo_O = b.lo_O.cwiseMin(p.head<2>());
+      b.hi_O = b.hi_O.cwiseMax(p.head<2>());
+      top = std::max(top, p.z());
+    }
+    b.floor_z_O = std::min(b.floor_z_O, top);
+    b.rim_z_O = std::max(b.rim_z_O, top);
+  }
+  return b;
+}
+
+class ShelfSession {
+ public:
+  ShelfSession(ControlLoop& loop, AdaptiveDofController& controller, DofScriptedUser& user,
+               const DofStudyOptions& options)
+      : loop_(loop),
+        sim_(loop.sim()),
+        controller_(controller),
+        user_(user),
+        options_(options),
+        basket_index_(sim_.object_index(options.basket)),
+        basket_(basket_shape(*sim_.scene().find(options.basket))),
+        max_ticks_(std::llround(options.timeout_s / sim_.dt_s())),
+        R_W0_(loop.tcp_pose().linear()) {
+    const double L = controller.mixture().settings().metric.rotation_length_m;
+    metric_ << 1, 1, 1, L, L, L, controller.mixture().settings().metric.gripper_length_m;
+  }
+
+  // One retrieval; false when the session ran out of time or the physics failed.
+  bool retrieve(const std::string& object, DofObjectResult* out);
+  // Nobody touches anything for a moment; then where everything ended is judged.
+  void settle();
+  [[nodiscard]] bool in_basket(int object) const;
+
+  std::vector<std::string> log;
+  std::string failure;
+
+ private:
+  std::vector<Subgoal> plan_for(const std::string& object);
+  void resolve(Subgoal& g);
+  // One tick towards g; true once g is done.
+  bool step(const Subgoal& g, DofObjectResult* out);
+  [[nodiscard]] Eigen::Vector2d free_spot_O() const;
+
+  ControlLoop& loop_;
+  Simulation& sim_;
+  AdaptiveDofController& controller_;
+  DofScriptedUser& user_;
+  const DofStudyOptions& options_;
+  int basket_index_;
+  BasketShape basket_;
+  long long max_ticks_;
+  long long tick_ = 0;
+  Eigen::Matrix3d R_W0_;  // the user keeps the hand as it was held at the start
+  Motion metric_;
+  double grip_since_s_ = -1.0;
+  bool lining_up_ = false;
+  double first_motion_s_ = -1.0;
+  Eigen::Vector2d spot_O_ = Eigen::Vector2d::Zero();
+};
+
+std::vector<Subgoal> ShelfSession::plan_for(const std::string& object) {
+  const Eigen::Vector3d p_WO = sim_.object_pose(sim_.object_index(object)).translation();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  return {
+      {Subgoal::Kind::kMove, Subgoal::Where::kFixed,
+       p_WO + (kAboveObject_m + user_.height_jitter_m()) * up, "above " + object, kLineUp_m},
+      {Subgoal::Kind::kMove, Subgoal::Where::kFixed, p_WO, "at " + object, 0.0, true},
+      {Subgoal::Kind::kMove, Subgoal::Where::kEaseOff, {}, "resting on " + object},
+      {Subgoal::Kind::kClose, Subgoal::Where::kFixed, {}, "grasp " + object},
+      {Subgoal::Kind::kMove, Subgoal::Where::kFixed, p_WO + kLift_m * up, "lift " + object},
+      {Subgoal::Kind::kMove, Subgoal::Where::kAboveSpot, {}, "above the basket"},
+      {Subgoal::Kind::kMove, Subgoal::Where::kIntoSpot, {}, "into the basket"},
+      {Subgoal::Kind::kOpen, Subgoal::Where::kFixed, {}, "release " + object},
+  };
+}
+
+bool ShelfSession::in_basket(int object) const {
+  const Eigen::Isometry3d X_WB = sim_.object_pose(basket_index_);
+  const Eigen::Vector3d p_BO = X_WB.inverse() * sim_.object_pose(object).translation();
+  return (p_BO.head<2>().array() > basket_.lo_O.array()).all() &&
+         (p_BO.head<2>().array() < basket_.hi_O.array()).all() && p_BO.z() > basket_.floor_z_O &&
+         p_BO.z() < basket_.rim_z_O + 0.05;
+}
+
+Eigen::Vector2d ShelfSession::free_spot_O() const {
+  // Spots on a 1 cm grid the hand can reach between the walls; the one farthest from what is
+  // in the basket already (ties: nearer the middle).
+  std::vector<Eigen::Vector2d> others;
+  const Eigen::Isometry3d X_BW = sim_.object_pose(basket_index_).inverse();
+  for (int i = 0; i < sim_.object_count(); ++i) {
+    if (i == basket_index_ || i == sim_.grasped_object() || sim_.scene().objects[i].is_static())
+      continue;
+    if (in_basket(i)) others.push_back((X_BW * sim_.object_pose(i).translation()).head<2>());
+  }
+  const Eigen::Vector2d mid = 0.5 * (basket_.lo_O + basket_.hi_O);
+  const Eigen::Vector2d lo = (basket_.lo_O.array() + kHandClearance_m).cwiseMin(mid.array());
+  const Eigen::Vector2d hi = (basket_.hi_O.array() - kHandClearance_m).cwiseMax(mid.array());
+  Eigen::Vector2d best = mid;
+  double best_free = -1.0, best_mid = 0.0;
+  for (double x = lo.x(); x <= hi.x() + 1e-9; x += 0.01) {
+    for (double y = lo.y(); y <= hi.y() + 1e-9; y += 0.01) {
+      const Eigen::Vector2d p(x, y);
+      double free = 1.0;  // metres: an empty basket is free everywhere
+      for (const Eigen::Vector2d& o : others) free = std::min(free, (p - o).norm());
+      const double to_mid = (p - mid).norm();
+      if (free > best_free + 1e-3 || (std::abs(free - best_free) <= 1e-3 && to_mid < best_mid)) {
+        best = p;
+        best_free = free;
+        best_mid = to_mid;
+      }
+    }
+  }
+  return best;
+}
+
+void ShelfSession::resolve(Subgoal& g) {
+  if (g.where == Subgoal::Where::kFixed) return;
+  if (g.where == Subgoal::Where::kEaseOff) {
+    g.p_WT = loop_.tcp_pose().translation() + Eigen::Vector3d(0, 0, kEaseOff_m);
+    return;
+  }
+  const Eigen::Isometry3d X_WB = sim_.object_pose(basket_index_);
+  if (g.where == Subgoal::Where::kAboveSpot) spot_O_ = free_spot_O();
+  // How far the held object hangs below the hand (the hand alone if it slipped).
+  const int held = sim_.grasped_object();
+  const double tcp_z = loop_.tcp_pose().translation().z();
+  const double hang_m =
+      held < 0 ? 0.0 : tcp_z - lowest_z_W(sim_.scene().objects[held], sim_.object_pose(held));
+  const double z_O = g.where == Subgoal::Where::kAboveSpot
+                         ? basket_.rim_z_O + kRimClearance_m + hang_m
+                         : basket_.floor_z_O + kFloorClearance_m + hang_m;
+  g.p_WT = X_WB * Eigen::Vector3d(spot_O_.x(), spot_O_.y(), z_O);
+  if (g.where == Subgoal::Where::kAboveSpot) g.p_WT.z() += user_.height_jitter_m();
+}
+
+bool ShelfSession::step(const Subgoal& g, DofObjectResult* out) {
+  const double t = sim_.time_s();
+  const Eigen::Isometry3d X_WT = loop_.tcp_pose();
+  const Eigen::Matrix3d R_EW = X_WT.linear().transpose();
+  const double speed = controller_.options().speed_m_s;
+  // The wanted motion, in E and in the controller's units (u = twist / speed), and what is
+  // left to do (the error, same units: metres, radians, gripper travel).
+  Motion u_wanted = Motion::Zero(), left = Motion::Zero();
+  if (g.kind == Subgoal::Kind::kMove) {
+    Eigen::Vector3d e_W = g.p_WT - X_WT.translation();
+    const double xy_m = g.xy_tolerance_m > 0.0 ? g.xy_tolerance_m : options_.reached_m;
+    if (e_W.head<2>().norm() < xy_m && e_W.norm() < options_.reached_m) return true;
+    if (g.stay_lined_up && sim_.contact_force_W().norm() > kTouch_N) return true;
+    if (g.where == Subgoal::Where::kEaseOff && sim_.contact_force_W().norm() < kResting_N) {
+      return true;
+    }
+    if (g.stay_lined_up) {
+      const double off_m = e_W.head<2>().norm();
+      lining_up_ = off_m > (lining_up_ ? 1.0 : 1.5) * kLineUp_m;
+      if (lining_up_) e_W.z() = 0.0;  // first back over it, then on down
+    }
+    Eigen::Vector3d v_W = 2.0 * e_W;
+    if (v_W.norm() > speed) v_W *= speed / v_W.norm();
+    const Eigen::AngleAxisd tilt(R_W0_ * X_WT.linear().transpose());
+    const Eigen::Vector3d r_W = tilt.angle() * tilt.axis();
+    u_wanted.head<3>() = R_EW * v_W / speed;
+    u_wanted.segment<3>(3) = R_EW * (0.5 * r_W) / speed;
+    left.head<3>() = R_EW * e_W;
+    left.segment<3>(3) = R_EW * r_W;
+  } else {
+    const bool closing = g.kind == Subgoal::Kind::kClose;
+    const bool there = closing ? sim_.grasped_object() >= 0 : sim_.grasped_object() < 0;
+    if (there && grip_since_s_ < 0.0) grip_since_s_ = t;
+    if (!there) grip_since_s_ = -1.0;
+    if (there && t - grip_since_s_ > kGripHold_s) return true;
+    u_wanted[adof::kGripper] = closing ? 1.0 : -1.0;
+    left[adof::kGripper] = there ? 0.0 : (closing ? 0.05 : -0.05);
+  }
+  const adof::DofCommand user_cmd = user_.act(t, controller_.modes(), u_wanted, left);
+  controller_.set_command_override(user_cmd);
+  const Command cmd = controller_.next_command(tick_, t, loop_);
+  if (first_motion_s_ < 0.0 && (!cmd.is_zero() || cmd.gripper != GripperCommand::kNone)) {
+    first_motion_s_ = t;
+  }
+  if (g.kind == Subgoal::Kind::kOpen && cmd.gripper == GripperCommand::kOpen &&
+      out->time_s == 0.0) {
+    out->time_s = t - first_motion_s_;  // Fig. 5: up to the start of opening
+  }
+  const SampleRecord sample = loop_.tick(cmd);
+  ++tick_;
+  out->max_contact_force_N = std::max(out->max_contact_force_N, sim_.contact_force_W().norm());
+  for (const SimEvent& e : sample.events) {
+    if (e.kind == SimEvent::Kind::kStateRestored) failure = "physics blew up";
+  }
+  return false;
+}
+
+bool ShelfSession::retrieve(const std::string& object, DofObjectResult* out) {
+  out->object = object;
+  first_motion_s_ = -1.0;
+  std::vector<Subgoal> plan = plan_for(object);
+  for (Subgoal& g : plan) {
+    resolve(g);
+    grip_since_s_ = -1.0;
+    lining_up_ = false;
+    while (!step(g, out)) {
+      if (!failure.empty()) return false;
+      if (tick_ >= max_ticks_) {
+        failure = "timeout at '" + g.what + "'";
+        return false;
+      }
+    }
+    std::ostringstream line;
+    line << sim_.time_s() << " s: " << g.what;
+    log.push_back(line.str());
+  }
+  out->retrieved = true;
+  return true;
+}
+
+void ShelfSession::settle() {
+  const long long ticks = std::llround(kSettle_s / sim_.dt_s());
+  for (long long i = 0; i < ticks && failure.empty(); ++i) {
+    for (const SimEvent& e : loop_.tick(Command{}).events) {
+      if (e.kind == SimEvent::Kind::kStateRestored) failure = "physics blew up";
+    }
+  }
 }
 
 }  // namespace
+
+adof::DofModeCounters sum_counters(const adof::DofModeCounters& a, const adof::DofModeCounters& b) {
+  adof::DofModeCounters s = a;
+  s.mode_switches += b.mode_switches;
+  s.selection_gestures += b.selection_gestures;
+  s.mode_changes += b.mode_changes;
+  s.accepts += b.accepts;
+  s.time_s += b.time_s;
+  s.time_adaptive_s += b.time_adaptive_s;
+  s.time_cardinal_s.resize(std::max(a.time_cardinal_s.size(), b.time_cardinal_s.size()), 0.0);
+  for (std::size_t i = 0; i < b.time_cardinal_s.size(); ++i) {
+    s.time_cardinal_s[i] += b.time_cardinal_s[i];
+  }
+  return s;
+}
 
 Expected<DofStudyResult> run_dof_study(const Robot& robot, const Scene& scene,
                                        const DofStudyOptions& options) {
@@ -71,113 +369,34 @@ Expected<DofStudyResult> run_dof_study(const Robot& robot, const Scene& scene,
   Motion metric;
   metric << 1, 1, 1, settings.metric.rotation_length_m, settings.metric.rotation_length_m,
       settings.metric.rotation_length_m, settings.metric.gripper_length_m;
-  const double speed = controller.options().speed_m_s;
-
-  const Simulation& sim = loop.sim();
-  const Eigen::Matrix3d R_W0 = loop.tcp_pose().linear();  // the user keeps the hand like this
-  const Eigen::Vector3d p_W_drop =
-      sim.object_pose(sim.object_index(options.basket)).translation() + Eigen::Vector3d(0, 0, 0.22);
-  std::vector<Subgoal> plan;
-  for (const std::string& name : options.objects) {
-    const Eigen::Vector3d p_WO = sim.object_pose(sim.object_index(name)).translation();
-    plan.push_back({Subgoal::Kind::kMove, p_WO + Eigen::Vector3d(0, 0, 0.12), "above " + name});
-    plan.push_back({Subgoal::Kind::kMove, p_WO, "at " + name});
-    plan.push_back({Subgoal::Kind::kClose, {}, "grasp " + name});
-    plan.push_back({Subgoal::Kind::kMove, p_WO + Eigen::Vector3d(0, 0, 0.15), "lift " + name});
-    plan.push_back({Subgoal::Kind::kMove, p_W_drop, "above the basket"});
-    plan.push_back({Subgoal::Kind::kOpen, {}, "release " + name});
-  }
+  DofScriptedUser user(draw_dof_user(options.user_seed), metric, options.user_seed);
+  ShelfSession session(loop, controller, user, options);
 
   DofStudyResult result;
-  const double dt = sim.dt_s();
-  const long long max_ticks = std::llround(options.timeout_s / dt);
-  std::size_t goal = 0;
-  double next_press_s = 0.0, grip_since_s = -1.0;
-  for (long long tick = 0; tick < max_ticks && goal < plan.size(); ++tick) {
-    const double t = sim.time_s();
-    const Subgoal& g = plan[goal];
-    const Eigen::Isometry3d X_WT = loop.tcp_pose();
-    const Eigen::Matrix3d R_EW = X_WT.linear().transpose();
-
-    // The wanted motion, in E and in the controller's units (u = twist / speed), and what
-    // is left to do (the error, same units: metres, radians, gripper travel).
-    Motion u_wanted = Motion::Zero(), left = Motion::Zero();
-    bool done = false;
-    if (g.kind == Subgoal::Kind::kMove) {
-      const Eigen::Vector3d e_W = g.p_WT - X_WT.translation();
-      done = e_W.norm() < options.reached_m;
-      Eigen::Vector3d v_W = 2.0 * e_W;
-      if (v_W.norm() > speed) v_W *= speed / v_W.norm();
-      const Eigen::AngleAxisd tilt(R_W0 * X_WT.linear().transpose());
-      const Eigen::Vector3d r_W = tilt.angle() * tilt.axis();
-      u_wanted.head<3>() = R_EW * v_W / speed;
-      u_wanted.segment<3>(3) = R_EW * (0.5 * r_W) / speed;
-      left.head<3>() = R_EW * e_W;
-      left.segment<3>(3) = R_EW * r_W;
-    } else {
-      const bool closing = g.kind == Subgoal::Kind::kClose;
-      const bool there = closing ? sim.grasped_object() >= 0 : sim.grasped_object() < 0;
-      if (there && grip_since_s < 0.0) grip_since_s = t;
-      if (!there) grip_since_s = -1.0;
-      done = there && t - grip_since_s > 0.5;
-      u_wanted[adof::kGripper] = closing ? 1.0 : -1.0;
-      left[adof::kGripper] = there ? 0.0 : (closing ? 0.05 : -0.05);
+  for (std::size_t k = 0; k < options.objects.size(); ++k) {
+    if (k > 0) {
+      // The experimenter puts the robot back at its start pose (the hand is open).
+      loop.sim().set_joint_positions(loop.home());
+      loop.reset_target_to_actual();
+      controller.start_new_trial();
     }
-    if (done) {
-      std::ostringstream line;
-      line << t << " s: " << g.what;
-      result.log.push_back(line.str());
-      ++goal;
-      grip_since_s = -1.0;
-      continue;
-    }
-
-    // The user's choice, from what the glasses show. A DoF "helps" while the part of what
-    // is left that it can do is over 4 mm (or its metric equivalent) and it points the
-    // right way; the user sticks with a DoF while it helps, as people do.
-    const adof::DofModeController& modes = controller.modes();
-    const auto helps = [&](const DofSet& d) {
-      const Fit f = fit(d, left, metric);
-      return f.cos > 0.3 && f.amount > 0.004 ? f.amount * f.cos : 0.0;
-    };
-    adof::DofCommand command;
-    const double now = helps(modes.controlled());
-    double best = 0.0;
-    for (std::size_t k = 0; k < modes.modes().size(); ++k) {
-      const double h = helps(DofSet::of_mode(modes.modes()[k], modes.settings().cardinal_scale));
-      best = std::max(best, h);
-    }
-    const bool can_press = t >= next_press_s;
-    const bool adaptive = options.scheme == adof::DofScheme::kAdaptive;
-    const double suggested = adaptive && modes.suggestion_shown() ? helps(modes.suggestion()) : 0.0;
-    const Fit suggested_fit = fit(modes.suggestion(), left, metric);
-    if (suggested > 0.0 && suggested_fit.cos >= options.good_cos && suggested > 2.0 * now) {
-      // The flick: a suggestion that does the job (and clearly better than what it drives).
-      if (can_press) command.accept = true;
-    } else if (now > 0.0) {
-      command.c = fit(modes.controlled(), u_wanted, metric).c;  // drive
-    } else if (can_press && best > 0.0) {
-      command.next_mode = true;  // towards the mode that helps most (from adaptive: the first)
-    }
-    if (command.accept || command.next_mode) next_press_s = t + options.press_interval_s;
-    controller.set_command_override(command);
-    const Command cmd = controller.next_command(tick, t, loop);
-    const SampleRecord sample = loop.tick(cmd);
-    for (const SimEvent& e : sample.events) {
-      if (e.kind == SimEvent::Kind::kStateRestored) result.failure = "physics blew up";
-    }
-    if (!result.failure.empty()) break;
+    DofObjectResult object;
+    const bool ok = session.retrieve(options.objects[k], &object);
+    object.counters = controller.counters();
+    result.objects.push_back(object);
+    if (!ok) break;
   }
-  result.time_s = sim.time_s();
-  result.counters = controller.counters();
-  const Eigen::Vector3d p_WB = sim.object_pose(sim.object_index(options.basket)).translation();
-  for (const std::string& name : options.objects) {
-    const Eigen::Vector3d p = sim.object_pose(sim.object_index(name)).translation();
-    if ((p - p_WB).head<2>().norm() < 0.09 && p.z() < p_WB.z() + 0.12) ++result.placed;
+  if (session.failure.empty()) session.settle();
+  result.time_s = loop.sim().time_s();
+  for (DofObjectResult& o : result.objects) {
+    const int index = loop.sim().object_index(o.object);
+    o.p_W_final = loop.sim().object_pose(index).translation();
+    o.placed = session.in_basket(index);
+    result.placed += o.placed ? 1 : 0;
+    result.counters = sum_counters(result.counters, o.counters);
   }
-  if (result.failure.empty() && goal < plan.size()) {
-    result.failure = "timeout at '" + plan[goal].what + "'";
-  }
+  result.log = session.log;
+  result.failure = session.failure;
   if (result.failure.empty() && result.placed != static_cast<int>(options.objects.size())) {
     result.failure = "only " + std::to_string(result.placed) + " object(s) in the basket";
   }

@@ -1,19 +1,23 @@
 #pragma once
-// The Shelf task of adaptive-dof-heuristic-behaviors §5, run headless by a scripted user in
-// classic (cardinal modes) or adaptive DoF control, for the study's counters (Figs. 6-7).
+// The Shelf task of adaptive-dof-heuristic-behaviors §5, run headless by a scripted user
+// (core/control/dof_scripted_user.h) in classic (cardinal modes) or adaptive DoF control,
+// for the study's figures, separated by object as the paper's are: the time from the
+// robot's first motion to the start of opening the fingers at the basket (Fig. 5), mode
+// switches (Fig. 6) and UI selection gestures (Fig. 7).
 //
-// The scripted user sees what a participant sees on the glasses: the controlled DoF, the
-// suggestion when it is shown, the mode list. It knows where it wants the hand to go next
-// (above the object, down to it, close, lift, above the basket, open) and:
-//   classic:  drives the current mode if it moves the hand well towards that goal, else
-//             presses "next mode" (one press per press_interval_s) towards the mode that
-//             does best;
-//   adaptive: drives the controlled DoF if it is good, accepts the suggestion if that is
-//             good, else falls back to the best cardinal mode the same way.
-// "Good": the motion the DoF can give (least squares for the wanted velocity, inputs
-// clipped to [-1, 1]) points within ~45 deg of the wanted one.
-// Deterministic: no randomness, fixed-step simulation.
+// The task as the paper ran it: two objects stand on the shelf; the user retrieves them to
+// the basket one after the other, in the order given; after each retrieval the robot is put
+// back at its start pose (the experimenter's reset, "to make the trials comparable"), and
+// the mode logic starts a new trial. The system runs on: the camera keeps what it has seen.
+//
+// Per object the user looks where it is now and plans: above it (lined up), down to it
+// (lining up again when it drifts off; stopping where the hand comes to sit on it, and
+// easing off until it rests there lightly), close, lift, above a free spot in the basket (the one
+// farthest from what is already in it), down until the object is just above the basket's floor,
+// open. How high it holds the hand over the object and the basket is the user's own (its seed).
+// Deterministic for a seed.
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,24 +30,41 @@ namespace scs {
 
 struct DofStudyOptions {
   adof::DofScheme scheme = adof::DofScheme::kAdaptive;
-  std::vector<std::string> objects = {"shelf_can"};  // put into the basket, in this order
+  std::vector<std::string> objects = {"shelf_can", "shelf_box"};  // retrieved in this order
   std::string basket = "basket";
-  double timeout_s = 120.0;       // simulated, for the whole task
-  double press_interval_s = 0.3;  // the user's fastest button presses
-  double good_cos = 0.7;          // a DoF is driven if its motion is this close to the goal
-  double reached_m = 0.012;       // a position subgoal is reached within this
+  std::uint64_t user_seed = 1;  // which participant, and their reactions (dof_scripted_user.h)
+  double timeout_s = 240.0;     // simulated, for the whole task
+  double reached_m = 0.012;     // a position subgoal is reached within this
+};
+
+// One object's retrieval (one trial).
+struct DofObjectResult {
+  std::string object;
+  bool retrieved = false;  // the user got through its plan (released it in the basket)
+  bool placed = false;     // it is in the basket at the end of the task
+  // The paper's completion time (Fig. 5): the robot's first motion to the start of opening
+  // the fingers at the basket. 0 if it never got there.
+  double time_s = 0.0;
+  adof::DofModeCounters counters;    // this trial's (Figs. 6-7)
+  double max_contact_force_N = 0.0;  // the surroundings on the hand and the held object
+  Eigen::Vector3d p_W_final = Eigen::Vector3d::Zero();  // where it ended
 };
 
 struct DofStudyResult {
   bool success = false;
-  std::string failure;  // empty on success
-  double time_s = 0.0;  // simulated
-  adof::DofModeCounters counters;
-  int placed = 0;                // objects that ended in the basket
-  std::vector<std::string> log;  // one line per subgoal reached
+  std::string failure;                   // empty on success
+  double time_s = 0.0;                   // simulated, the whole session (resets included)
+  adof::DofModeCounters counters;        // the trials' counters summed
+  int placed = 0;                        // objects that ended in the basket
+  std::vector<DofObjectResult> objects;  // in the order retrieved
+  std::vector<std::string> log;          // one line per subgoal reached
 };
 
 [[nodiscard]] Expected<DofStudyResult> run_dof_study(const Robot& robot, const Scene& scene,
                                                      const DofStudyOptions& options);
+
+// a + b: counts and times added (per cardinal mode, too).
+[[nodiscard]] adof::DofModeCounters sum_counters(const adof::DofModeCounters& a,
+                                                 const adof::DofModeCounters& b);
 
 }  // namespace scs

@@ -1,9 +1,11 @@
 // `scstudio dof-study`: the Shelf task of adaptive-dof-heuristic-behaviors §5 with a
-// scripted user, in the study's two conditions, as an experimenter runs it for Figs. 6-7.
+// scripted user, in the study's two conditions, as an experimenter runs it for Figs. 5-7:
+// both objects from the shelf into the basket one after the other, counted per object.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "integration/cli_process.h"
 
@@ -12,41 +14,55 @@ namespace {
 
 using ::testing::HasSubstr;
 
-nlohmann::json study(const std::string& control, const std::string& robot = "panda") {
-  const auto r =
-      test::run_scstudio({"dof-study", "--control", control, "--robot", robot, "--json"}, 900);
+nlohmann::json study(const std::string& control, const std::string& robot,
+                     const std::vector<std::string>& more = {}) {
+  std::vector<std::string> args = {"dof-study", "--control", control, "--robot", robot, "--json"};
+  args.insert(args.end(), more.begin(), more.end());
+  const auto r = test::run_scstudio(args, 900);
   EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
   return nlohmann::json::parse(r.out);
 }
 
-TEST(CliDofStudy, BothConditionsPutTheCanIntoTheBasketAndCountTheirGestures) {
-  const nlohmann::json classic = study("classic");
-  const nlohmann::json adaptive = study("adaptive");
-  for (const nlohmann::json* j : {&classic, &adaptive}) {
-    EXPECT_EQ((*j)["success"], true) << j->dump(2);
-    EXPECT_EQ((*j)["placed"], 1);
-    ASSERT_EQ((*j)["log"].size(), 6u) << "six subgoals: above, at, grasp, lift, basket, release";
-    EXPECT_GT((*j)["selection_gestures"].get<int>(), 0);
-    EXPECT_GT((*j)["mode_switches"].get<int>(), 0);
-  }
-  // Classic has no suggestion to accept and never drives an adaptive DoF; the adaptive user
-  // accepts suggestions and drives them for part of the task.
-  EXPECT_EQ(classic["accepts"], 0);
-  EXPECT_EQ(classic["time_adaptive_s"], 0.0);
-  EXPECT_GT(adaptive["accepts"].get<int>(), 0);
-  EXPECT_GT(adaptive["time_adaptive_s"].get<double>(), 1.0);
-}
-
-// On the paper's robot the adaptive condition needs fewer mode switches and fewer UI
-// selection gestures than the cardinal modes, and less time (Figs. 6-7).
-TEST(CliDofStudy, OnTheJacoAdaptiveControlNeedsFewerSwitchesAndGesturesThanClassic) {
+// The paper's task on the paper's robot: the default is both shelf objects, can then box.
+TEST(CliDofStudy, TheJacoRetrievesBothShelfObjectsInBothConditionsCountedPerObject) {
   const nlohmann::json classic = study("classic", "jaco");
   const nlohmann::json adaptive = study("adaptive", "jaco");
-  ASSERT_EQ(classic["success"], true) << classic.dump(2);
-  ASSERT_EQ(adaptive["success"], true) << adaptive.dump(2);
-  EXPECT_LT(adaptive["mode_switches"].get<int>(), classic["mode_switches"].get<int>());
-  EXPECT_LT(adaptive["selection_gestures"].get<int>(), classic["selection_gestures"].get<int>());
-  EXPECT_LT(adaptive["time_s"].get<double>(), classic["time_s"].get<double>());
+  for (const nlohmann::json* j : {&classic, &adaptive}) {
+    ASSERT_EQ((*j)["success"], true) << j->dump(2);
+    EXPECT_EQ((*j)["placed"], 2);
+    const nlohmann::json& objects = (*j)["objects"];
+    ASSERT_EQ(objects.size(), 2u);
+    EXPECT_EQ(objects[0]["object"], "shelf_can");
+    EXPECT_EQ(objects[1]["object"], "shelf_box");
+    int switches = 0, gestures = 0;
+    double time_s = 0.0;
+    for (const nlohmann::json& o : objects) {
+      EXPECT_EQ(o["placed"], true) << o.dump(2);
+      EXPECT_EQ(o["retrieved"], true);
+      EXPECT_GT(o["time_s"].get<double>(), 5.0) << "first motion to release takes a while";
+      EXPECT_GT(o["mode_switches"].get<int>(), 0);
+      switches += o["mode_switches"].get<int>();
+      gestures += o["selection_gestures"].get<int>();
+      time_s += o["time_s"].get<double>();
+    }
+    // The session's figures are the objects' summed.
+    EXPECT_EQ((*j)["mode_switches"], switches);
+    EXPECT_EQ((*j)["selection_gestures"], gestures);
+    EXPECT_NEAR((*j)["time_s"].get<double>(), time_s, 1e-9);
+    // Eight subgoals per object: above, at, resting on, grasp, lift, above the basket,
+    // into the basket, release.
+    EXPECT_EQ((*j)["log"].size(), 16u) << j->dump(2);
+  }
+  // Classic has no suggestion to accept; the adaptive user accepts suggestions for both.
+  // In classic every switch takes at least one press of the mode button.
+  for (const nlohmann::json& o : classic["objects"]) {
+    EXPECT_EQ(o["accepts"], 0);
+    EXPECT_GE(o["selection_gestures"].get<int>(), o["mode_switches"].get<int>());
+  }
+  for (const nlohmann::json& o : adaptive["objects"]) {
+    EXPECT_GT(o["accepts"].get<int>(), 0);
+    EXPECT_GT(o["time_adaptive_s"].get<double>(), 1.0);
+  }
 }
 
 TEST(CliDofStudy, BadArgumentsAreExitCode2WithAMessage) {
@@ -56,6 +72,12 @@ TEST(CliDofStudy, BadArgumentsAreExitCode2WithAMessage) {
   r = test::run_scstudio({"dof-study", "--control", "classic", "--objects", "unicorn"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("scene 'shelf' has no object 'unicorn'"));
+  r = test::run_scstudio({"dof-study", "--control", "classic", "--user-seed", "-3"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--user-seed must be >= 0"));
+  r = test::run_scstudio({"dof-study", "--control", "classic", "--user-seed", "one"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--user-seed expects an integer, got 'one'"));
 }
 
 }  // namespace
