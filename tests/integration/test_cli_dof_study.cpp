@@ -65,6 +65,29 @@ TEST(CliDofStudy, TheJacoRetrievesBothShelfObjectsInBothConditionsCountedPerObje
   }
 }
 
+// Fig. 7's claim over several participants (user seeds): the adaptive control needs fewer
+// UI selection gestures than the cardinal modes. Measured on the Panda, where it holds for
+// both objects and every seed tried (docs/adaptive-dof.md); the test runs the first object
+// only (Fig. 7's first bars), one seed per test, to keep its time down. The mode-switch
+// claim of Fig. 6 does not hold for the scripted user and is not asserted (see the doc).
+class CliDofStudySeeds : public ::testing::TestWithParam<int> {};
+
+TEST_P(CliDofStudySeeds, AdaptiveControlNeedsFewerSelectionGesturesForTheFirstObject) {
+  const std::vector<std::string> first = {"--objects", "shelf_can", "--user-seed",
+                                          std::to_string(GetParam())};
+  const nlohmann::json classic = study("classic", "panda", first);
+  const nlohmann::json adaptive = study("adaptive", "panda", first);
+  ASSERT_EQ(classic["success"], true) << classic.dump(2);
+  ASSERT_EQ(adaptive["success"], true) << adaptive.dump(2);
+  EXPECT_EQ(classic["user_seed"], GetParam());
+  EXPECT_LT(adaptive["objects"][0]["selection_gestures"].get<int>(),
+            classic["objects"][0]["selection_gestures"].get<int>())
+      << "classic " << classic["objects"][0].dump(2) << "\nadaptive "
+      << adaptive["objects"][0].dump(2);
+}
+
+INSTANTIATE_TEST_SUITE_P(UserSeeds, CliDofStudySeeds, ::testing::Values(2, 3, 4, 5));
+
 TEST(CliDofStudy, BadArgumentsAreExitCode2WithAMessage) {
   auto r = test::run_scstudio({"dof-study", "--control", "telepathy"});
   EXPECT_EQ(r.exit_code, 2);
