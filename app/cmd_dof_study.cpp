@@ -82,9 +82,9 @@ void print_result(const std::string& control, const Robot& robot, const DofStudy
               << o.counters.selection_gestures << "\n";
   }
   std::cout << control << " on " << robot.spec.id << ": "
-            << (r.success ? "done" : "FAILED (" + r.failure + ")") << ", " << task_time_s
-            << " s, mode switches " << r.counters.mode_switches << ", selection gestures "
-            << r.counters.selection_gestures << "\n";
+            << (r.success ? "done" : "FAILED (" + r.failure + ")") << "; the objects together "
+            << task_time_s << " s, mode switches " << r.counters.mode_switches
+            << ", selection gestures " << r.counters.selection_gestures << "\n";
 }
 
 }  // namespace
