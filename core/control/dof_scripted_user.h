@@ -5,7 +5,9 @@
 // between driving the 2-axis input, pressing "next mode" and (adaptive) accepting the
 // suggestion:
 //   drive    the controlled DoF while it still helps (what it can do of what is left is
-//            more than `helps_min` and points within acos(helps_cos) of it);
+//            more than `helps_min` and points within acos(helps_cos) of it, and it does not
+//            take the hand down while it has to go up: people keep clear of what stands
+//            below the hand);
 //   accept   a shown suggestion that points within acos(good_cos) of what is left and
 //            helps `accept_ratio` times as much as the DoF driven;
 //   next     otherwise, one press at a time, until the controlled DoF helps (classic, and
@@ -42,9 +44,10 @@ struct DofUserProfile {
 
 // What a DoF set can do for a wanted motion (see above).
 struct DofFit {
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();  // the input, each in [-1, 1]
-  double cos = -1.0;                            // of the motion it gives to the wanted one
-  double amount = 0.0;                          // |the motion it gives| in the metric
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();   // the input, each in [-1, 1]
+  double cos = -1.0;                             // of the motion it gives to the wanted one
+  double amount = 0.0;                           // |the motion it gives| in the metric
+  adof::Motion produced = adof::Motion::Zero();  // the motion it gives, in the metric
 };
 [[nodiscard]] DofFit fit_dof(const adof::DofSet& d, const adof::Motion& u_wanted,
                              const adof::Motion& metric);
@@ -55,9 +58,11 @@ class DofScriptedUser {
   DofScriptedUser(DofUserProfile profile, const adof::Motion& metric, std::uint64_t seed);
 
   // This tick's input. `u_wanted`: the motion the user wants now (in E, controller units);
-  // `left`: what is left to do (in E: metres, radians, gripper travel).
+  // `left`: what is left to do (in E: metres, radians, gripper travel); `up_E`: the
+  // world's up in E.
   [[nodiscard]] adof::DofCommand act(double t_s, const adof::DofModeController& modes,
-                                     const adof::Motion& u_wanted, const adof::Motion& left);
+                                     const adof::Motion& u_wanted, const adof::Motion& left,
+                                     const Eigen::Vector3d& up_E = Eigen::Vector3d::Zero());
 
   // How much higher (lower) than planned this user holds the hand before going down.
   [[nodiscard]] double height_jitter_m();
@@ -65,7 +70,8 @@ class DofScriptedUser {
   [[nodiscard]] const DofUserProfile& profile() const { return profile_; }
 
  private:
-  [[nodiscard]] double helps(const adof::DofSet& d, const adof::Motion& left) const;
+  [[nodiscard]] double helps(const adof::DofSet& d, const adof::Motion& left,
+                             const Eigen::Vector3d& up_E) const;
 
   DofUserProfile profile_;
   adof::Motion metric_;

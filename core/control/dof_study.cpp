@@ -277,7 +277,8 @@ bool ShelfSession::step(const Subgoal& g, DofObjectResult* out) {
     u_wanted[adof::kGripper] = closing ? 1.0 : -1.0;
     left[adof::kGripper] = there ? 0.0 : (closing ? 0.05 : -0.05);
   }
-  const adof::DofCommand user_cmd = user_.act(t, controller_.modes(), u_wanted, left);
+  const adof::DofCommand user_cmd =
+      user_.act(t, controller_.modes(), u_wanted, left, R_EW * Eigen::Vector3d::UnitZ());
   controller_.set_command_override(user_cmd);
   const Command cmd = controller_.next_command(tick_, t, loop_);
   if (first_motion_s_ < 0.0 && (!cmd.is_zero() || cmd.gripper != GripperCommand::kNone)) {

@@ -122,6 +122,26 @@ TEST(DofScriptedUser, AcceptsAShownSuggestionThatDoesTheJobAndNotAPoorOne) {
   EXPECT_FALSE(accepts(translation(0, 1, 0))) << "one axis of three: no better than x";
 }
 
+TEST(DofScriptedUser, DoesNotTakeTheHandDownWhileItHasToGoUp) {
+  // A tool-down hand: E's z points down, so up is -z. The DoF in control goes forward and
+  // down; the user wants forward 5 cm and up 2 cm.
+  const Eigen::Vector3d up_E(0, 0, -1);
+  const Motion left = translation(0.05, 0, -0.02), wanted = translation(0.5, 0, -0.2);
+  const auto command = [&](const Eigen::Vector3d& up) {
+    DofModeController modes(DofScheme::kAdaptive);
+    const std::vector<Motion> forward_and_down = {translation(1, 0, 0.5).normalized()};
+    modes.step(DofCommand{}, forward_and_down, 0.01);  // adopted as the first suggestion
+    DofScriptedUser user(prompt_user(), kMetric, 1);
+    return user.act(0.0, modes, wanted, left, up);
+  };
+  const DofCommand careful = command(up_E);
+  EXPECT_TRUE(careful.next_mode) << "falls back to a mode that does not lower the hand";
+  EXPECT_EQ(careful.c, Eigen::Vector2d::Zero());
+  const DofCommand blind = command(Eigen::Vector3d::Zero());  // no idea where up is
+  EXPECT_FALSE(blind.next_mode);
+  EXPECT_GT(blind.c[0], 0.0) << "without the rule the DoF helps: mostly forward";
+}
+
 TEST(DofScriptedUser, TheSeedDrawsTheParticipantWithinItsRanges) {
   std::set<double> intervals;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
