@@ -45,9 +45,8 @@ DofFit fit_dof(const DofSet& d, const Motion& u_wanted, const Motion& metric) {
 DofScriptedUser::DofScriptedUser(DofUserProfile profile, const Motion& metric, std::uint64_t seed)
     : profile_(std::move(profile)), metric_(metric), rng_(seed) {}
 
-double DofScriptedUser::helps(const DofSet& d, const Motion& left,
+double DofScriptedUser::helps(const DofFit& f, const Motion& left,
                               const Eigen::Vector3d& up_E) const {
-  const DofFit f = fit_dof(d, left, metric_);
   // Down by more than a couple of millimetres while it has to go up by more than helps_min.
   const bool lowers = left.head<3>().dot(up_E) > profile_.helps_min &&
                       f.produced.head<3>().dot(up_E) < -0.5 * profile_.helps_min;
@@ -63,19 +62,19 @@ double DofScriptedUser::height_jitter_m() {
 adof::DofCommand DofScriptedUser::act(double t_s, const adof::DofModeController& modes,
                                       const Motion& u_wanted, const Motion& left,
                                       const Eigen::Vector3d& up_E) {
-  const double now = helps(modes.controlled(), left, up_E);
+  const double now = helps(fit_dof(modes.controlled(), left, metric_), left, up_E);
   const bool adaptive = modes.scheme() == adof::DofScheme::kAdaptive;
   double suggested = 0.0;
   if (adaptive && modes.suggestion_shown()) {
     // The flick: a suggestion that does the job, and clearly better than what it drives.
-    const double h = helps(modes.suggestion(), left, up_E);
-    const bool good = fit_dof(modes.suggestion(), left, metric_).cos >= profile_.good_cos;
-    if (good && h > profile_.accept_ratio * now) suggested = h;
+    const DofFit f = fit_dof(modes.suggestion(), left, metric_);
+    const double h = helps(f, left, up_E);
+    if (f.cos >= profile_.good_cos && h > profile_.accept_ratio * now) suggested = h;
   }
   double best = 0.0;  // some cardinal mode helps: pressing on gets there
   for (const adof::CardinalMode& mode : modes.modes()) {
     const DofSet d = DofSet::of_mode(mode, modes.settings().cardinal_scale);
-    best = std::max(best, helps(d, left, up_E));
+    best = std::max(best, helps(fit_dof(d, left, metric_), left, up_E));
   }
   const bool accept = suggested > 0.0;
   const bool next = !accept && now <= 0.0 && best > 0.0;

@@ -70,7 +70,8 @@ class DofScriptedUser {
   [[nodiscard]] const DofUserProfile& profile() const { return profile_; }
 
  private:
-  [[nodiscard]] double helps(const adof::DofSet& d, const adof::Motion& left,
+  // How much a DoF with fit `f` (for `left`) helps; 0: it does not.
+  [[nodiscard]] double helps(const DofFit& f, const adof::Motion& left,
                              const Eigen::Vector3d& up_E) const;
 
   DofUserProfile profile_;
