@@ -10,6 +10,7 @@
 #include "core/robot/urdf_loader.h"
 #include "core/sim/scene.h"
 #include "core/sim/simulation.h"
+#include "support/external_data.h"
 #include "support/test_paths.h"
 
 namespace scs {
@@ -70,6 +71,7 @@ TEST(MimicJoints, AreReadWithTheirMasterMultiplierAndOffset) {
 }
 
 TEST(MimicJoints, TheExternalPandasSecondFingerFollowsTheFirstOneToOne) {
+  SCS_NEEDS_EXTERNAL_DATA();
   UrdfLoadOptions o;
   o.packages.add("example-robot-data", test::example_robot_data_dir());
   auto m = load_urdf_file(test::external_robots_dir() + "/panda_description/urdf/panda.urdf", o);
