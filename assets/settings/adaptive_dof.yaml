@@ -39,7 +39,7 @@ rotate_upright:   # eq. (24)
   weight_per_rad: 0.5             # omega = this * (|roll| + |pitch|), 1/rad
   x_E_along_vertical: 1           # upright: E's x points up (1) or down (-1), E's z level
 
-liftoff:          # eq. (25), the sign fixed as ../shared/papers/NOTES.md says
+liftoff:          # eq. (25), positive and fading (docs/paper-readings.md)
   weight: 0.05                    # omega = this * exp(-t_g / decay_time_s) * exp(-d_g / decay_distance_m)
   decay_time_s: 3.0
   decay_distance_m: 0.15

@@ -41,8 +41,8 @@ struct RotateUprightSettings {
   bool operator==(const RotateUprightSettings&) const = default;
 };
 
-// eq. (25) with the sign fixed (NOTES.md): omega = weight * exp(-t_g / decay_time_s) *
-// exp(-d_g / decay_distance_m) while holding, 0 otherwise.
+// eq. (25) with the sign fixed (docs/paper-readings.md): omega = weight * exp(-t_g / decay_time_s)
+// * exp(-d_g / decay_distance_m) while holding, 0 otherwise.
 struct LiftoffSettings {
   double weight = 0.05;
   double decay_time_s = 3.0;

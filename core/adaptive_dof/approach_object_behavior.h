@@ -8,13 +8,13 @@
 
 namespace scs::adof {
 
-// lambda(o) of eq. (28) as a sigma point (NOTES.md): the rotation vector, axis times angle
-// in E, that turns E's z-axis onto the direction of p_EO. Its norm is the angle of (28).
-// Zero for p_EO = 0; for an object straight behind, the rotation about E's x (yaw).
+// lambda(o) of eq. (28) as a sigma point (docs/paper-readings.md): the rotation vector, axis times
+// angle in E, that turns E's z-axis onto the direction of p_EO. Its norm is the angle of (28). Zero
+// for p_EO = 0; for an object straight behind, the rotation about E's x (yaw).
 [[nodiscard]] Eigen::Vector3d rotation_towards(const Eigen::Vector3d& p_EO);
 
-// The forgetting factor of eq. (29), read as NOTES.md says: 1 while seen, decaying with
-// the time since: exp(-t_o / forget_time_s).
+// The forgetting factor of eq. (29), read as docs/paper-readings.md says: 1 while seen, decaying
+// with the time since: exp(-t_o / forget_time_s).
 [[nodiscard]] double forgetting(double t_since_seen_s, const ApproachObjectSettings& s);
 
 // theta_v of eq. (29): weight_scale * forgetting * max(0, v_max - |v|) *

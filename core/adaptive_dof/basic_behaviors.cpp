@@ -83,7 +83,7 @@ void LiftoffBehavior::evaluate(const DofSituation& situation, SigmaPointSets& ou
   const Eigen::Vector3d v_E = situation.X_WE.rotation().transpose() *
                               (situation.X_WB.translation() - situation.X_WE.translation());
   const Eigen::Vector3d q_E = vertical_in_E(situation) + s_.base_gain * v_E;  // eq. (25)
-  // Sign fixed as NOTES.md says: positive, fading with time and distance since the grasp.
+  // Sign fixed (docs/paper-readings.md): positive, fading with time and distance since the grasp.
   const double weight =
       situation.holding
           ? s_.weight * std::exp(-std::max(0.0, situation.t_since_grasp_s) / s_.decay_time_s) *

@@ -72,7 +72,7 @@ class RotateUprightBehavior final : public Behavior {
 };
 
 // eq. (25): {Trans(vertical) + base_gain * v_{EE<-Base}} in E while holding, with a positive
-// weight that decays with t_g and d_g (NOTES.md); weight 0 otherwise.
+// weight that decays with t_g and d_g (docs/paper-readings.md); weight 0 otherwise.
 class LiftoffBehavior final : public Behavior {
  public:
   explicit LiftoffBehavior(const LiftoffSettings& s) : s_(s) {}

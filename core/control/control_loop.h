@@ -1,5 +1,5 @@
 #pragma once
-// One tick of the control loop (DESIGN.md): command -> TCP target -> IK -> joint
+// One tick of the control loop (docs/architecture.md): command -> TCP target -> IK -> joint
 // targets -> one 1 kHz physics step -> a sample for the log. Pure and deterministic:
 // the same command stream gives the same samples, bit for bit.
 #include <Eigen/Core>

@@ -6,7 +6,7 @@
 // it never blocks the sim, and the sim never waits for a frame.
 //
 // Pacing decides only *when* a tick runs, never what it computes: ticks see the same
-// commands in the same order at any speed, so a run is reproducible (DESIGN.md).
+// commands in the same order at any speed, so a run is reproducible (docs/architecture.md).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <atomic>

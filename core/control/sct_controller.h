@@ -1,5 +1,5 @@
 #pragma once
-// Shared control through a template (sct-integrated-autonomy §III, DESIGN.md control
+// Shared control through a template (sct-integrated-autonomy §III, the control
 // loop): the input command x drives the SCT engine, whose H_t is the TCP target of the
 // tick; the IK and the simulation follow. The gripper obeys the user's buttons and the
 // states' on-enter actions. With no command the target stays put: the robot holds still.

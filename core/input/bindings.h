@@ -5,7 +5,7 @@
 // every loader of user files: `file:line:col: message (key path)`, unknown keys are
 // errors with a "did you mean".
 //
-// Channels the control methods read (DESIGN.md):
+// Channels the control methods read (docs/architecture.md, the control loop):
 //   x         3 axes, the SCT command x in R^3
 //   c         1 or 2 axes, the DoF-mode command c in R^m
 //   rotation  3 axes (optional), angular command for direct teleoperation

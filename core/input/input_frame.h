@@ -1,6 +1,6 @@
 #pragma once
-// What every input device looks like to the rest of the studio (DESIGN.md control loop):
-// one InputFrame per control tick with the state of each connected device, in a uniform
+// What every input device looks like to the rest of the studio (docs/architecture.md, the control
+// loop): one InputFrame per control tick with the state of each connected device, in a uniform
 // shape that bindings map to commands and that a recording stores and replays exactly.
 //
 // Names are SDL's, so one bindings file covers a gamepad read through SDL and a keyboard

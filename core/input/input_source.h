@@ -1,5 +1,5 @@
 #pragma once
-// Input devices behind one small interface (DESIGN.md: interfaces in front of things
+// Input devices behind one small interface (interfaces in front of things
 // tests must fake). A source adds its devices' state and hot-plug events to the frame of
 // one control tick; the pipeline polls every source once per tick, on the tick's thread.
 #include <cstdint>

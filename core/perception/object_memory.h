@@ -1,7 +1,8 @@
 #pragma once
 // Object memory of adaptive-dof-heuristic-behaviors §4.2: every graspable object is stored
 // persistently, so it is remembered when it leaves the camera's view, and its weight
-// decreases with the time t since it was last seen ("forgetting"; NOTES.md, eq. (29)):
+// decreases with the time t since it was last seen ("forgetting", eq. (29);
+// docs/paper-readings.md):
 //   weight = exp(-t / t_o),
 // until it drops below drop_weight and the object is forgotten. Detections are associated
 // by their segment id (the stand-in for tracking a SAM segment); a detection without id

@@ -67,8 +67,8 @@ struct DetectorSettings {
 };
 
 struct MemorySettings {
-  // t_o: weight = exp(-t_since_seen / t_o) (§4.2 "forgetting"; NOTES.md: the factor of
-  // eq. (29) decreases with the time since the object was last seen).
+  // t_o: weight = exp(-t_since_seen / t_o) (§4.2 "forgetting"; docs/paper-readings.md: the factor
+  // of eq. (29) decreases with the time since the object was last seen).
   double forget_time_constant_s = 10.0;
   double drop_weight = 0.05;       // forgotten below this weight (t_o ln 20 = 30 s)
   double merge_distance_m = 0.05;  // a detection without id joins a remembered object

@@ -715,7 +715,7 @@ StepResult SctEngine::step(const Eigen::Vector3d& x, const WorldState& world) {
   }
   StepResult r;
   r.user_silenced = moving_to_.has_value();
-  // Safety rule (sct §III, DESIGN.md): without a command nothing moves, automatic motions
+  // Safety rule (sct §III): without a command nothing moves, automatic motions
   // included. They advance only while a command comes in (its direction is ignored):
   // the user holds any direction, or the automaton, which always commands, is on.
   const bool commanded = !x.isZero(0.0);

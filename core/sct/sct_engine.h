@@ -117,8 +117,8 @@ class SctEngine {
   [[nodiscard]] double violation(int s, const Eigen::Isometry3d& H) const;
   // The metric D of transition `k` of state `s` at TCP pose H.
   [[nodiscard]] double metric(int s, int k, const Eigen::Isometry3d& H) const;
-  // The automaton's loss for transition k (sct NOTES): below-thresholds the metric itself,
-  // above-thresholds threshold - metric, force transitions the angle between the motion
+  // The automaton's loss for transition k (docs/paper-readings.md): below-thresholds the metric
+  // itself, above-thresholds threshold - metric, force transitions the angle between the motion
   // H_prev -> H of the controlled frame and the expected motion.
   [[nodiscard]] double loss(int s, int k, const Eigen::Isometry3d& H,
                             const Eigen::Isometry3d& H_prev) const;

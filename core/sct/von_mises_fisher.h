@@ -23,18 +23,18 @@
 // first for w, then for the azimuth of v. Uniforms are made from the top 53 bits of a draw,
 // not by std::uniform_real_distribution, whose mapping differs between standard libraries:
 // the engine's sequence is fixed by the standard, so the same seed gives the same samples
-// on every platform (DESIGN.md: seeded RNGs, bit-identical runs). No global state.
+// on every platform (seeded RNGs, bit-identical runs: docs/architecture.md). No global state.
 //
-// Estimation (Alg. 1 lines 10-11, footnote 6; papers/NOTES.md). kappa from a mean
+// Estimation (Alg. 1 lines 10-11, footnote 6; docs/paper-readings.md). kappa from a mean
 // resultant length R̄ by Banerjee et al. (2005)'s approximation (the one Dhillon & Sra cite)
 //   kappa ≈ R̄ (p - R̄^2) / (1 - R̄^2),  p = 3,
 // optionally refined by Newton steps on the exact p = 3 likelihood equation A_3(kappa) = R̄
-// (Sra 2012). The default is no Newton step: it is what the paper and NOTES.md prescribe;
-// for p = 3 it overestimates by at most +5 % (at kappa ≈ 5; < 1 % below kappa = 1 and
-// above 100; tests measure it), far below the sampling error of kappa from the 20 elite
-// samples of a tick, and the automaton's kappa is an exploration width clipped to
-// [0.1, 100]. For analysis tools, 3 Newton steps give the maximum-likelihood kappa to
-// 1e-10 relative (2 steps: 6e-6, 4: rounding).
+// (Sra 2012). The default is no Newton step: it is what the paper prescribes as we read it
+// (docs/paper-readings.md); for p = 3 it overestimates by at most +5 % (at kappa ≈ 5; < 1 % below
+// kappa = 1 and above 100; tests measure it), far below the sampling error of kappa from the 20
+// elite samples of a tick, and the automaton's kappa is an exploration width clipped to [0.1, 100].
+// For analysis tools, 3 Newton steps give the maximum-likelihood kappa to 1e-10 relative (2 steps:
+// 6e-6, 4: rounding).
 //
 // Clipping kappa (Alg. 1 line 12) is the caller's: the estimators return the unclipped
 // value (possibly 0 or +inf); clamp_kappa() is the clip with the paper's bounds.
@@ -81,10 +81,10 @@ void sample_vmf(const Eigen::Vector3d& mu, double kappa, std::mt19937_64& rng,
 // (1 - A_3^2) / n). Empty: 0; one sample: +inf.
 [[nodiscard]] double estimate_kappa(std::span<const Eigen::Vector3d> samples, int newton_steps = 0);
 
-// Alg. 1 line 10, footnote 6 via NOTES.md: kappa from the spread of the samples about the
-// mean `mu` that generated them, rbar = mean of mu^T x_i (mu is normalised here). Samples
-// that cluster away from mu give a small kappa (0 once the mean cosine is <= 0). Empty: 0.
-// Throws std::invalid_argument if mu is zero or not finite.
+// Alg. 1 line 10, footnote 6 (docs/paper-readings.md): kappa from the spread of the samples about
+// the mean `mu` that generated them, rbar = mean of mu^T x_i (mu is normalised here). Samples that
+// cluster away from mu give a small kappa (0 once the mean cosine is <= 0). Empty: 0. Throws
+// std::invalid_argument if mu is zero or not finite.
 [[nodiscard]] double estimate_kappa_given_mean(std::span<const Eigen::Vector3d> samples,
                                                const Eigen::Vector3d& mu, int newton_steps = 0);
 

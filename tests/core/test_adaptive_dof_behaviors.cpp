@@ -175,7 +175,7 @@ TEST(AdaptiveDofBehaviors, LiftoffLiftsAndRetreatsTowardsTheBaseWhileHolding) {
   // Trans(vertical) = E's x; v_{EE<-Base} = (0, 0, 0.1) - (0.6, 0, 0.4) = (-0.6, 0, -0.3) in
   // W, which is -0.3 along x_E and -0.6 along z_E.
   expect_motion(out.point(out.sets()[0], 0), m(1.0 - 0.3, 0, -0.6, 0, 0, 0));
-  // Positive and decaying in t_g and d_g (the sign of eq. (25) fixed, NOTES.md).
+  // Positive and decaying in t_g and d_g (the sign of eq. (25) fixed, docs/paper-readings.md).
   s.t_since_grasp_s = 3.0;
   s.d_since_grasp_m = 0.15;
   out = evaluate(b, s);
@@ -252,7 +252,7 @@ TEST(AdaptiveDofBehaviors, ApproachObjectGivesATurnAndATranslationPerTarget) {
 TEST(AdaptiveDofBehaviors, ApproachObjectForgetsUnseenTargetsAndIgnoresOnesOutOfReach) {
   ApproachObjectSettings a;  // reach 0.9 m, forget over 10 s
   EXPECT_DOUBLE_EQ(forgetting(0.0, a), 1.0);
-  EXPECT_GT(forgetting(1.0, a), forgetting(5.0, a));  // decreasing with t_o (NOTES.md)
+  EXPECT_GT(forgetting(1.0, a), forgetting(5.0, a));  // decreasing with t_o (forgetting)
   EXPECT_NEAR(forgetting(a.forget_time_s, a), std::exp(-1.0), kTol);
   EXPECT_EQ(theta_v(1.2, 0.0, 0.0, a), 0.0);                        // beyond v_max: 0, not negative
   EXPECT_GT(theta_v(0.2, 0.0, 0.0, a), theta_v(0.5, 0.0, 0.0, a));  // closer: likelier
