@@ -9,6 +9,10 @@ find_package(assimp REQUIRED)
 # Level of detail for large visual meshes (core/geometry).
 find_package(meshoptimizer REQUIRED)
 find_package(Threads REQUIRED)
+# The study log (core/study): one SQLite database per study.
+find_package(SQLite3 REQUIRED)
+# SHA-256 of protocol texts (a study refuses a protocol changed since it began).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # Gamepads, joysticks and key names (core/input).
 find_package(SDL2 REQUIRED CONFIG)
 # Double precision Bullet: joint positions are compared with Eigen's doubles.

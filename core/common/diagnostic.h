@@ -38,4 +38,19 @@ class [[nodiscard]] Expected {
   std::variant<T, Diagnostic> v_;
 };
 
+// Success or a diagnostic, for operations that produce nothing (`return {};` is success).
+template <>
+class [[nodiscard]] Expected<void> {
+ public:
+  Expected() = default;
+  Expected(Diagnostic error) : error_(std::move(error)), ok_(false) {}  // NOLINT
+  [[nodiscard]] bool ok() const { return ok_; }
+  explicit operator bool() const { return ok_; }
+  [[nodiscard]] const Diagnostic& error() const { return error_; }
+
+ private:
+  Diagnostic error_;
+  bool ok_ = true;
+};
+
 }  // namespace scs
