@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/study/protocol.h"
+#include "support/test_paths.h"
 
 namespace scs::study {
 namespace {
@@ -211,6 +212,18 @@ TEST(StudyProtocol, EachMistakeGetsItsExactMessageLineColumnAndKey) {
   };
   for (const Mistake& m : cases) EXPECT_EQ(error_of(m.yaml), m.message) << m.what;
   EXPECT_GE(cases.size(), 15u);
+}
+
+TEST(StudyProtocol, TheExampleInTheDocsLoads) {
+  const std::string doc = test::read_file(test::assets_dir() + "/../docs/study-protocol.md");
+  const std::size_t begin = doc.find("```yaml\n");
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = doc.find("```", begin + 8);
+  const Expected<Protocol> p =
+      load_protocol_string(doc.substr(begin + 8, end - begin - 8), "docs/study-protocol.md");
+  ASSERT_TRUE(p.ok()) << p.error().str();
+  EXPECT_EQ(p->conditions[0].task.objects.size(), 2u);
+  EXPECT_EQ(p->questionnaire("preference")->items.size(), 3u);
 }
 
 TEST(StudyProtocol, AMissingFileAndAnUnknownNameAreReported) {
