@@ -12,7 +12,8 @@ file(GLOB SCS_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/co
 add_executable(scstudio_core_tests ${SCS_CORE_TEST_SOURCES} support/test_paths.cpp)
 target_include_directories(scstudio_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scstudio_core_tests PRIVATE scstudio_core scs_options GTest::gtest_main
-                                                  GTest::gmock SDL2::SDL2 SQLite::SQLite3)
+                                                  GTest::gmock SDL2::SDL2 SQLite::SQLite3
+                                                  nlohmann_json::nlohmann_json)
 gtest_discover_tests(scstudio_core_tests PROPERTIES LABELS core
                      DISCOVERY_TIMEOUT 60)
 
