@@ -1,5 +1,7 @@
 // scstudio bench render: the renderer's frame rate on this machine, real frames of the
 // real scene with the camera orbiting and the arm moving.
+// scstudio bench gui: the same for the real main window, with the simulation running
+// (ui/gui_bench.h does the driving and measuring).
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +13,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "app/args.h"
 #include "app/commands.h"
@@ -22,11 +25,28 @@
 #include "render/gui_application.h"
 #include "render/renderer.h"
 #include "render/scene_view.h"
+#include "ui/gui_bench.h"
 #endif
 
 namespace scs::app {
 
 namespace {
+
+constexpr const char* kGuiUsage =
+    "usage: scstudio bench gui [--seconds S] [--warmup S] [--template T [--autonomy]]\n"
+    "                          [--control direct|classic|adaptive-dof|arbitration]\n"
+    "                          [--robot ID] [--scene NAME] [--size WxH] [--json]\n"
+    "\n"
+    "Opens the real main window (default 1280x720, every dock open, the docks of the running\n"
+    "control raised) and drives it: by default the table scene with the grasp template and\n"
+    "its automaton driving (a new trial when the goal is reached); with --template T and no\n"
+    "--autonomy, or with --control, a scripted user holds W, A, S, D in turn. The camera\n"
+    "turns a quarter orbit over the run. After the warm-up (default 2 s) it measures for S\n"
+    "seconds (default 10) and reports `fps` (median over the seconds of the frames the\n"
+    "viewport presented in each), `fps_p10`, the simulation's `real_time_factor`, and\n"
+    "`busiest_frame_ms` (the most CPU time the GUI thread spent between two presented\n"
+    "frames). Needs an X display with a 24-bit screen larger than the window, e.g.\n"
+    "  xvfb-run -a --server-args='-screen 0 1600x1000x24' scstudio bench gui --json\n";
 
 constexpr const char* kUsage =
     "usage: scstudio bench render [--robot panda|jaco|FILE.urdf] [--scene NAME|FILE|none]\n"
@@ -47,7 +67,8 @@ constexpr const char* kUsage =
     "                     GPU, 1 on a software rasteriser\n"
     "  --shadows MODE     auto (default: shadow-map on a GPU, planar in software), off,\n"
     "                     planar, shadow-map; --shadow-map N: its size in texels (2048)\n"
-    "  --min-fps F        exit 1 if the median frame rate is below F\n";
+    "  --min-fps F        exit 1 if the median frame rate is below F\n"
+    "\n";
 
 }  // namespace
 
@@ -276,23 +297,133 @@ int bench_render(const std::vector<std::string>& argv) {
   return kExitOk;
 }
 
+std::optional<double> seconds_arg(const Args& args, const std::string& flag, double fallback) {
+  const auto v = args.value(flag);
+  if (!v) return fallback;
+  char* end = nullptr;
+  const double s = std::strtod(v->c_str(), &end);
+  if (end == v->c_str() || *end != '\0' || !std::isfinite(s)) return std::nullopt;
+  return s;
+}
+
+nlohmann::json gui_json(const ui::GuiBenchResult& r, const ui::GuiBenchOptions& o) {
+  nlohmann::json j;
+  j["benchmark"] = "gui";
+  j["control"] = r.control;
+  j["robot"] = o.robot;
+  j["scene"] = o.scene;
+  j["seconds"] = o.seconds;
+  j["fps"] = r.fps;
+  j["fps_p10"] = r.fps_p10;
+  j["frames_per_second"] = r.frames_per_second;
+  j["frames"] = r.frames;
+  j["real_time_factor"] = r.real_time_factor;
+  j["dropped_s"] = r.dropped_s;
+  j["sim_thread_load"] = r.sim_thread_load;
+  j["busiest_frame_ms"] = r.busiest_frame_ms;
+  j["median_frame_busy_ms"] = r.median_frame_busy_ms;
+  j["median_paint_ms"] = r.median_paint_ms;
+  j["window"] = {{"width", r.window_width_px}, {"height", r.window_height_px}};
+  j["viewport"] = {{"width", r.viewport_width_px}, {"height", r.viewport_height_px}};
+  j["msaa_samples"] = r.msaa_samples;
+  j["shadows"] = r.shadows;
+  j["gl"] = r.gl;
+  j["docks_shown"] = r.docks_shown;
+  j["docks_visible"] = r.docks_visible;
+  j["status_bar"] = {{"fps", r.status_fps}, {"rtf", r.status_rtf}};
+  j["errors"] = r.errors;
+  double load[3] = {0.0, 0.0, 0.0};
+  if (getloadavg(load, 3) == 3) j["load_average"] = {load[0], load[1], load[2]};
+  return j;
+}
+
+void print_gui(const ui::GuiBenchResult& r) {
+  std::cout << "gui benchmark: " << r.control << ", window " << r.window_width_px << "x"
+            << r.window_height_px << " (viewport " << r.viewport_width_px << "x"
+            << r.viewport_height_px << ")\n"
+            << "  " << r.gl << "\n"
+            << "  msaa " << r.msaa_samples << "x, shadows " << r.shadows << "\n"
+            << "  fps (median of per-second counts): " << r.fps << ", p10 " << r.fps_p10 << " ("
+            << r.frames << " frames)\n"
+            << "  real-time factor: " << r.real_time_factor << " (dropped " << r.dropped_s
+            << " s; sim thread busy " << 100.0 * r.sim_thread_load << " %)\n"
+            << "  GUI thread per frame: busiest " << r.busiest_frame_ms << " ms, median "
+            << r.median_frame_busy_ms << " ms CPU; paintGL median " << r.median_paint_ms << " ms\n"
+            << "  status bar: " << r.status_fps << " | " << r.status_rtf << "\n";
+  for (const std::string& e : r.errors) std::cout << "  error: " << e << "\n";
+}
+
+int bench_gui(const std::vector<std::string>& argv) {
+  Args args(argv,
+            {"--seconds", "--warmup", "--template", "--control", "--robot", "--scene", "--size"},
+            {"--autonomy", "--json", "--help"});
+  if (args.has("--help")) {
+    std::cout << kGuiUsage;
+    return kExitOk;
+  }
+  const auto fail = [](const std::string& message) {
+    std::cerr << "scstudio bench gui: " << message << "\n" << kGuiUsage;
+    return kExitBadInput;
+  };
+  if (!args.ok()) return fail(args.error());
+  if (!args.positionals().empty())
+    return fail("unexpected argument '" + args.positionals()[0] + "'");
+  ui::GuiBenchOptions o;
+  const auto seconds = seconds_arg(args, "--seconds", o.seconds);
+  const auto warmup = seconds_arg(args, "--warmup", o.warmup_s);
+  if (!seconds || *seconds < 1.0 || *seconds > 3600.0) return fail("need --seconds in [1, 3600]");
+  if (!warmup || *warmup < 0.0 || *warmup > 600.0) return fail("need --warmup in [0, 600]");
+  o.seconds = *seconds;
+  o.warmup_s = *warmup;
+  o.robot = args.value("--robot").value_or(o.robot);
+  o.scene = args.value("--scene").value_or(o.scene);
+  if (const auto c = args.value("--control")) {
+    if (args.has("--template") || args.has("--autonomy")) {
+      return fail("--control runs instead of a template: no --template or --autonomy with it");
+    }
+    o.control = *c;
+    o.template_name.clear();
+    o.autonomy = false;
+  } else if (const auto t = args.value("--template")) {
+    o.template_name = *t;
+    o.autonomy = args.has("--autonomy");
+  }
+  const std::string size_text = args.value("--size").value_or("1280x720");
+  if (!parse_size(size_text, &o.width_px, &o.height_px)) {
+    return fail("bad --size '" + size_text + "' (expected WxH, each 16..8192)");
+  }
+  Expected<ui::GuiBenchResult> r = ui::run_gui_bench(o);
+  if (!r.ok()) {
+    std::cerr << "scstudio bench gui: " << r.error().message << "\n";
+    return kExitCheckFailed;
+  }
+  if (args.has("--json")) {
+    std::cout << gui_json(*r, o).dump(2) << "\n";
+  } else {
+    print_gui(*r);
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 #endif
 
 int cmd_bench(const std::vector<std::string>& args) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::cout << kUsage;
+    std::cout << kUsage << kGuiUsage;
     return args.empty() ? kExitBadInput : kExitOk;
   }
-  if (args[0] != "render") {
-    std::cerr << "scstudio bench: unknown benchmark '" << args[0] << "' (expected: render)\n";
+  if (args[0] != "render" && args[0] != "gui") {
+    std::cerr << "scstudio bench: unknown benchmark '" << args[0] << "' (expected: render, gui)\n";
     return kExitBadInput;
   }
 #ifdef SCS_WITH_GUI
-  return bench_render(std::vector<std::string>(args.begin() + 1, args.end()));
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  return args[0] == "gui" ? bench_gui(rest) : bench_render(rest);
 #else
-  std::cerr << "scstudio bench render: built without the GUI/renderer (SCS_BUILD_GUI=OFF)\n";
+  std::cerr << "scstudio bench " << args[0]
+            << ": built without the GUI/renderer (SCS_BUILD_GUI=OFF)\n";
   return kExitBadInput;
 #endif
 }

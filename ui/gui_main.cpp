@@ -51,17 +51,19 @@ double seconds_since_process_start() {
   return age_at_anchor_s + std::chrono::duration<double>(Clock::now() - anchor).count();
 }
 
+// Without the multisampling: that is the widget's own framebuffer's business, and a
+// multisampled window surface only makes compositing the window slower.
+void set_default_surface_format() {
+  QSurfaceFormat format = ViewportWidget::surface_format();
+  format.setSamples(-1);
+  QSurfaceFormat::setDefaultFormat(format);
+}
+
 int run_gui(int argc, char** argv, const GuiOptions& options) {
   (void)seconds_since_process_start();  // anchor the startup clock early
   // Before the QApplication: a core-profile default lets the widget's context share with
   // the window compositor's (Qt's advice for QOpenGLWidget with a core profile).
-  // Without the multisampling, though: that is the widget's own framebuffer's business, and
-  // a multisampled window surface only makes compositing the window slower.
-  if (options.viewport != GuiOptions::ViewportKind::kPlaceholder) {
-    QSurfaceFormat format = ViewportWidget::surface_format();
-    format.setSamples(-1);
-    QSurfaceFormat::setDefaultFormat(format);
-  }
+  if (options.viewport != GuiOptions::ViewportKind::kPlaceholder) set_default_surface_format();
   // QApplication keeps a reference to argc, so it must outlive the application object.
   int qt_argc = argc;
   QApplication app(qt_argc, argv);

@@ -20,6 +20,10 @@ struct GuiOptions {
 // Returns the exit code of QApplication::exec().
 int run_gui(int argc, char** argv, const GuiOptions& options);
 
+// The process-wide default surface format for the OpenGL viewport; call before the
+// QApplication is created.
+void set_default_surface_format();
+
 // Seconds since this process started (from /proc on Linux; else since the first call).
 [[nodiscard]] double seconds_since_process_start();
 

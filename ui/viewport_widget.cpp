@@ -2,6 +2,7 @@
 
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
+#include <algorithm>
 
 namespace scs::ui {
 
@@ -41,6 +42,12 @@ void ViewportWidget::initializeGL() {
   connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &ViewportWidget::release_gl,
           Qt::UniqueConnection);
   const QSurfaceFormat got = context()->format();
+  QOpenGLFunctions* f = context()->functions();
+  const auto gl_string = [f](GLenum name) {
+    const auto* s = reinterpret_cast<const char*>(f->glGetString(name));
+    return std::string(s != nullptr ? s : "?");
+  };
+  gl_description_ = "OpenGL " + gl_string(GL_VERSION) + ", " + gl_string(GL_RENDERER);
   auto renderer = std::make_unique<render::Renderer>();
   std::string error;
   if (!renderer->initialize(&error)) {
@@ -81,6 +88,10 @@ void ViewportWidget::show_frame(const render::FrameState& frame, const render::C
   update();
 }
 
+std::string ViewportWidget::shadows() const {
+  return renderer_ ? render::to_string(renderer_->stats().shadows) : "";
+}
+
 double ViewportWidget::fps() { return fps_.fps(static_cast<double>(clock_.nsecsElapsed()) * 1e-9); }
 
 void ViewportWidget::paintGL() {
@@ -91,11 +102,19 @@ void ViewportWidget::paintGL() {
     gl->glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     return;
   }
+  const qint64 t0_ns = clock_.nsecsElapsed();
   if (content_dirty_) upload_content();
+  if (samples_ == 0) {
+    GLint samples = 0;
+    context()->functions()->glGetIntegerv(GL_SAMPLES, &samples);
+    samples_ = std::max(1, static_cast<int>(samples));
+  }
   const qreal dpr = devicePixelRatioF();
   renderer_->render(*frame_, camera_, aids_, static_cast<int>(width() * dpr),
                     static_cast<int>(height() * dpr), defaultFramebufferObject());
-  fps_.frame(static_cast<double>(clock_.nsecsElapsed()) * 1e-9);
+  const qint64 t1_ns = clock_.nsecsElapsed();
+  last_paint_ms_ = static_cast<double>(t1_ns - t0_ns) * 1e-6;
+  fps_.frame(static_cast<double>(t1_ns) * 1e-9);
   frame_drawn();
 }
 

@@ -7,6 +7,7 @@
 #include <QSurfaceFormat>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "render/renderer.h"
 #include "ui/fps_counter.h"
@@ -31,6 +32,13 @@ class ViewportWidget : public QOpenGLWidget, public Viewport {
   [[nodiscard]] double fps() override;
 
   [[nodiscard]] bool renderer_ready() const { return renderer_ != nullptr; }
+  // What the view draws with (for `bench gui`): samples of the context's framebuffer, the
+  // shadows of the last frame, "OpenGL 4.5 ..., llvmpipe ..." (empty before initializeGL).
+  [[nodiscard]] int msaa_samples() const { return samples_; }
+  [[nodiscard]] std::string shadows() const;
+  [[nodiscard]] const std::string& gl_description() const { return gl_description_; }
+  // Wall time of the last paintGL, the renderer's frame included.
+  [[nodiscard]] double last_paint_ms() const { return last_paint_ms_; }
 
  protected:
   void initializeGL() override;
@@ -50,6 +58,9 @@ class ViewportWidget : public QOpenGLWidget, public Viewport {
   render::VisualAids aids_;
   QElapsedTimer clock_;
   FpsCounter fps_;
+  std::string gl_description_;
+  double last_paint_ms_ = 0.0;
+  int samples_ = 0;  // GL_SAMPLES of the framebuffer drawn into (0 = not drawn yet)
 };
 
 }  // namespace scs::ui

@@ -198,7 +198,9 @@ void RealtimeRunner::thread_main() {
   const auto period_ns = std::max<std::int64_t>(1, std::llround(options_.wake_period_s * 1e9));
   while (!stop_requested_) {
     const std::int64_t now = clock_->now_ns();
+    const auto busy_begin = std::chrono::steady_clock::now();
     wake(now);
+    busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - busy_begin).count();
     if (stop_requested_) break;
     // Scheduled from the start of this wake: a slow wake makes the next one come at once.
     clock_->sleep_until(now + period_ns);
@@ -344,6 +346,7 @@ void RealtimeRunner::update_status(std::int64_t now_ns, bool dropped) {
   status_.real_time_factor = rtf;
   status_.behind = behind;
   status_.dropped_s = dropped_s_;
+  status_.busy_s = busy_s_;
   status_.ticks = static_cast<std::uint64_t>(total_steps_);
   status_.loop_generation = generation_;
   status_.last_error = last_error_;

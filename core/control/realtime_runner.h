@@ -111,6 +111,9 @@ struct RunnerStatus {
   bool behind = false;            // time was dropped within the window
   double dropped_s = 0.0;         // wall time (x speed) dropped since the start
   std::uint64_t ticks = 0;        // ticks run since the start (all loops)
+  // Wall time the sim thread spent in its wakes (ticking, publishing) since the start, on
+  // the steady clock whatever the pacing clock: busy_s / wall time is the thread's load.
+  double busy_s = 0.0;
   std::uint64_t loop_generation = 0;
   std::string last_error;  // a reset that failed (the old loop kept running)
 };
@@ -200,6 +203,7 @@ class RealtimeRunner {
   std::int64_t debt_ns_ = 0;  // due sim time not yet ticked (dt_ns granularity)
   std::int64_t total_steps_ = 0;
   double dropped_s_ = 0.0;
+  double busy_s_ = 0.0;
   std::deque<RtfSample> rtf_window_;
   std::string last_error_;
 

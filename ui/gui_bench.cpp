@@ -1,0 +1,315 @@
+#include "ui/gui_bench.h"
+
+#include <time.h>
+
+#include <QApplication>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QLabel>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTemporaryDir>
+#include <QTimer>
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <numbers>
+
+#include "ui/gui_main.h"
+#include "ui/main_window.h"
+#include "ui/task_dock.h"
+#include "ui/viewport_widget.h"
+
+namespace scs::ui {
+
+namespace {
+
+Diagnostic bench_error(const std::string& message) {
+  Diagnostic d;
+  d.file = "bench gui";
+  d.message = message;
+  return d;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// CPU time of the calling thread: the GUI thread's own work, without the time it waits
+// for events or for the rasteriser's worker threads.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+// The QApplication of the bench, if it has to make one (GL needs an X display).
+std::unique_ptr<QApplication> make_application(std::string* error) {
+  if (QCoreApplication::instance() != nullptr) return nullptr;
+  const char* display = std::getenv("DISPLAY");
+  const char* qpa = std::getenv("QT_QPA_PLATFORM");
+  const std::string platform = qpa != nullptr ? qpa : "";
+  if (!platform.empty() && platform.rfind("xcb", 0) != 0) {
+    *error = "needs the xcb platform with OpenGL (QT_QPA_PLATFORM is '" + platform +
+             "'); run under xvfb-run -a";
+    return nullptr;
+  }
+  if (display == nullptr || *display == '\0') {
+    *error = "no X display (DISPLAY is not set); run under xvfb-run -a";
+    return nullptr;
+  }
+  set_default_surface_format();
+  static int argc = 1;
+  static char name[] = "scstudio";
+  static char* argv[] = {name, nullptr};
+  return std::make_unique<QApplication>(argc, argv);
+}
+
+// Spins the event loop for `ms` milliseconds of wall time.
+void run_for_ms(int ms) {
+  QEventLoop loop;
+  QTimer::singleShot(ms, &loop, &QEventLoop::quit);
+  loop.exec();
+}
+
+// Which docks a participant's session has in front of it, by control: the ones showing
+// the running control are raised in their tab stacks.
+std::vector<const char*> docks_to_raise(const GuiBenchOptions& o) {
+  if (o.control == "classic" || o.control == "adaptive-dof") return {"dock.modes", "dock.plots"};
+  if (o.control == "arbitration") return {"dock.arbitration", "dock.plots"};
+  return {"dock.task", "dock.plots"};
+}
+
+// Starts the control the options ask for; an error text if it did not start.
+std::string start_control(MainWindow& window, const GuiBenchOptions& o) {
+  if (o.control.empty()) {
+    if (o.template_name.empty()) return {};
+    const QString name = QString::fromStdString(o.template_name);
+    int index = window.task_dock().template_combo()->findData(name);
+    if (index < 0) index = 1;  // a template file: any entry but "none"
+    window.choose_template(index, name);
+    if (!window.template_source()) return "template '" + o.template_name + "' did not start";
+    return {};
+  }
+  if (o.control == "direct") {
+    window.choose_control(0);
+  } else if (o.control == "classic") {
+    window.choose_control(1);
+    if (!window.dof_source()) return "classic DoF control did not start";
+  } else if (o.control == "adaptive-dof") {
+    window.choose_control(2);
+    if (!window.dof_source()) return "adaptive DoF control did not start";
+  } else if (o.control == "arbitration") {
+    window.choose_control(MainWindow::kArbitrationControl);
+    if (!window.arbitration_source()) return "arbitration did not start";
+  } else {
+    return "unknown control '" + o.control +
+           "' (expected direct, classic, adaptive-dof or arbitration)";
+  }
+  return {};
+}
+
+// The scripted user: holds W, A, S, D in turn (0.6 s each, 0.15 s apart), so the robot
+// moves under every scheme (continuous axes, DoF modes, discrete arbitration steps).
+class ScriptedKeys {
+ public:
+  explicit ScriptedKeys(KeyboardState& keyboard) : keyboard_(keyboard) { clock_.start(); }
+  void tick() {
+    static constexpr const char* kKeys[] = {"W", "A", "S", "D"};
+    const double t_s = static_cast<double>(clock_.elapsed()) * 1e-3;
+    const auto slot = static_cast<long long>(std::floor(t_s / 0.75));
+    const bool down = t_s - static_cast<double>(slot) * 0.75 < 0.6;
+    const char* key = kKeys[slot % 4];
+    if (held_ != nullptr && (held_ != key || !down)) {
+      keyboard_.set_key(held_, false);
+      held_ = nullptr;
+    }
+    if (down && held_ == nullptr) {
+      keyboard_.set_key(key, true);
+      held_ = key;
+    }
+  }
+  void release() {
+    if (held_ != nullptr) keyboard_.set_key(held_, false);
+    held_ = nullptr;
+  }
+
+ private:
+  KeyboardState& keyboard_;
+  QElapsedTimer clock_;
+  const char* held_ = nullptr;
+};
+
+// Keeps the automaton driving: on again after a reset, and a new trial once the goal is
+// reached (a participant's next trial), so the arm moves for the whole run.
+void keep_automaton_driving(MainWindow& window) {
+  const std::shared_ptr<TemplateCommandSource>& source = window.template_source();
+  if (!source || window.runner() == nullptr) return;
+  const TaskStatus s = source->status();
+  if (s.goal_reached) {
+    window.runner()->reset();
+  } else if (!s.autonomy_on && !source->autonomy_toggle_pending() && s.ticks > 0) {
+    source->request_autonomy_toggle();
+  }
+}
+
+struct FrameRecord {
+  double t_s;       // wall time since the measurement began
+  double cpu_ms;    // GUI thread CPU time since the previous frame
+  double paint_ms;  // the viewport's paintGL
+};
+
+void fill_window_facts(MainWindow& window, ViewportWidget& viewport, GuiBenchResult* r) {
+  r->window_width_px = window.width();
+  r->window_height_px = window.height();
+  r->viewport_width_px = viewport.width();
+  r->viewport_height_px = viewport.height();
+  r->msaa_samples = viewport.msaa_samples();
+  r->shadows = viewport.shadows();
+  r->gl = viewport.gl_description();
+  for (QDockWidget* d : window.findChildren<QDockWidget*>()) {
+    const std::string name = d->windowTitle().toStdString();
+    if (d->toggleViewAction()->isChecked()) r->docks_shown.push_back(name);
+    if (d->isVisible() && !d->visibleRegion().isEmpty()) r->docks_visible.push_back(name);
+  }
+  const auto text = [&](const char* name) {
+    const auto* label = window.statusBar()->findChild<QLabel*>(QString::fromLatin1(name));
+    return label != nullptr ? label->text().toStdString() : std::string();
+  };
+  window.refresh_status();
+  r->status_fps = text("status.fps");
+  r->status_rtf = text("status.rtf");
+}
+
+}  // namespace
+
+Expected<GuiBenchResult> run_gui_bench(const GuiBenchOptions& options) {
+  if (!(options.seconds >= 1.0) || !(options.warmup_s >= 0.0)) {
+    return bench_error("need --seconds >= 1");
+  }
+  if (!options.control.empty() && !options.template_name.empty()) {
+    return bench_error("--control and --template exclude each other: one command source drives");
+  }
+  std::string error;
+  const std::unique_ptr<QApplication> app = make_application(&error);
+  if (!error.empty()) return bench_error(error);
+  // The user's saved window state must not change what is measured, nor the bench the
+  // user's: settings go to a directory of this run.
+  const QTemporaryDir settings_dir;
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings_dir.path());
+
+  GuiOptions gui;
+  gui.robot = options.robot;
+  gui.scene = options.scene;
+  gui.viewport = GuiOptions::ViewportKind::kOpenGl;
+  MainWindow window(gui);
+  GuiBenchResult result;
+  window.set_error_reporter([&result](const QString& title, const QString& text) {
+    result.errors.push_back(title.toStdString() + ": " + text.toStdString());
+  });
+  auto* viewport = dynamic_cast<ViewportWidget*>(&window.viewport());
+  if (viewport == nullptr) return bench_error("the window has no OpenGL viewport");
+  window.reset_layout();
+  window.resize(options.width_px, options.height_px);
+  window.show();
+  window.load_startup_content();
+  if (window.robot() == nullptr) {
+    return bench_error("the robot did not load: " + window.log_text().toStdString());
+  }
+  if (const std::string e = start_control(window, options); !e.empty()) {
+    return bench_error(e + (result.errors.empty() ? std::string() : ": " + result.errors[0]));
+  }
+  for (const char* name : docks_to_raise(options)) {
+    if (auto* d = window.findChild<QDockWidget*>(QString::fromLatin1(name))) d->raise();
+  }
+  result.control = options.control.empty()
+                       ? options.template_name + (options.autonomy ? " + automaton" : " + keys")
+                       : options.control;
+
+  // The drivers: the automaton (kept on) or the scripted keys, and the camera's orbit.
+  const bool automaton =
+      options.control.empty() && !options.template_name.empty() && options.autonomy;
+  ScriptedKeys keys(window.keyboard());
+  QTimer drive;
+  drive.setInterval(50);
+  QObject::connect(&drive, &QTimer::timeout, [&] {
+    if (automaton) {
+      keep_automaton_driving(window);
+    } else {
+      keys.tick();
+    }
+  });
+  drive.start();
+  QElapsedTimer orbit_clock;
+  orbit_clock.start();
+  double orbited_rad = 0.0;
+  const double total_s = options.warmup_s + options.seconds;
+  QTimer orbit;
+  orbit.setInterval(10);
+  QObject::connect(&orbit, &QTimer::timeout, [&] {
+    const double target =
+        0.5 * std::numbers::pi * static_cast<double>(orbit_clock.elapsed()) * 1e-3 / total_s;
+    render::Camera c = window.camera_controller().camera();
+    c.orbit(target - orbited_rad, 0.0);
+    orbited_rad = target;
+    window.camera_controller().set_camera(c);
+  });
+  orbit.start();
+
+  run_for_ms(static_cast<int>(std::lround(options.warmup_s * 1e3)));
+
+  // Measured: every presented frame, with the GUI thread's CPU time since the previous one.
+  std::vector<FrameRecord> frames;
+  QElapsedTimer wall;
+  double last_cpu_ms = thread_cpu_ms();
+  const RunnerStatus before = window.runner()->status();
+  wall.start();
+  const QMetaObject::Connection swapped =
+      QObject::connect(viewport, &QOpenGLWidget::frameSwapped, [&] {
+        const double cpu = thread_cpu_ms();
+        frames.push_back({static_cast<double>(wall.nsecsElapsed()) * 1e-9, cpu - last_cpu_ms,
+                          viewport->last_paint_ms()});
+        last_cpu_ms = cpu;
+      });
+  run_for_ms(static_cast<int>(std::lround(options.seconds * 1e3)));
+  QObject::disconnect(swapped);
+  const double wall_s = static_cast<double>(wall.nsecsElapsed()) * 1e-9;
+  const RunnerStatus after = window.runner()->status();
+  drive.stop();
+  orbit.stop();
+  keys.release();
+
+  const int buckets = static_cast<int>(std::floor(options.seconds));
+  result.frames_per_second.assign(static_cast<std::size_t>(buckets), 0);
+  std::vector<double> cpu_ms, paint_ms;
+  for (const FrameRecord& f : frames) {
+    const auto b = static_cast<int>(std::floor(f.t_s));
+    if (b < buckets) ++result.frames_per_second[static_cast<std::size_t>(b)];
+    cpu_ms.push_back(f.cpu_ms);
+    paint_ms.push_back(f.paint_ms);
+  }
+  std::vector<double> per_second(result.frames_per_second.begin(), result.frames_per_second.end());
+  result.frames = static_cast<int>(frames.size());
+  result.fps = percentile(per_second, 0.5);
+  result.fps_p10 = percentile(per_second, 0.1);
+  result.busiest_frame_ms = cpu_ms.empty() ? 0.0 : *std::max_element(cpu_ms.begin(), cpu_ms.end());
+  result.median_frame_busy_ms = percentile(cpu_ms, 0.5);
+  result.median_paint_ms = percentile(paint_ms, 0.5);
+  const double dt_s = window.runner()->dt_s();
+  result.real_time_factor =
+      static_cast<double>(after.ticks - before.ticks) * dt_s / (wall_s * after.speed);
+  result.dropped_s = after.dropped_s - before.dropped_s;
+  result.sim_thread_load = (after.busy_s - before.busy_s) / wall_s;
+  fill_window_facts(window, *viewport, &result);
+  return result;
+}
+
+}  // namespace scs::ui
