@@ -319,7 +319,10 @@ nlohmann::json gui_json(const ui::GuiBenchResult& r, const ui::GuiBenchOptions& 
   j["frames"] = r.frames;
   j["real_time_factor"] = r.real_time_factor;
   j["dropped_s"] = r.dropped_s;
-  j["sim_thread_load"] = r.sim_thread_load;
+  j["cpu_cores"] = {{"process", r.process_cores},
+                    {"gui_thread", r.gui_thread_cores},
+                    {"sim_thread", r.sim_thread_cores},
+                    {"other_threads", r.other_threads_cores}};
   j["busiest_frame_ms"] = r.busiest_frame_ms;
   j["median_frame_busy_ms"] = r.median_frame_busy_ms;
   j["median_paint_ms"] = r.median_paint_ms;
@@ -346,7 +349,10 @@ void print_gui(const ui::GuiBenchResult& r) {
             << "  fps (median of per-second counts): " << r.fps << ", p10 " << r.fps_p10 << " ("
             << r.frames << " frames)\n"
             << "  real-time factor: " << r.real_time_factor << " (dropped " << r.dropped_s
-            << " s; sim thread busy " << 100.0 * r.sim_thread_load << " %)\n"
+            << " s)\n"
+            << "  CPU cores used: " << r.process_cores << " (GUI thread " << r.gui_thread_cores
+            << ", sim thread " << r.sim_thread_cores << ", other threads " << r.other_threads_cores
+            << ")\n"
             << "  GUI thread per frame: busiest " << r.busiest_frame_ms << " ms, median "
             << r.median_frame_busy_ms << " ms CPU; paintGL median " << r.median_paint_ms << " ms\n"
             << "  status bar: " << r.status_fps << " | " << r.status_rtf << "\n";
@@ -380,6 +386,10 @@ int bench_gui(const std::vector<std::string>& argv) {
   if (const auto c = args.value("--control")) {
     if (args.has("--template") || args.has("--autonomy")) {
       return fail("--control runs instead of a template: no --template or --autonomy with it");
+    }
+    if (*c != "direct" && *c != "classic" && *c != "adaptive-dof" && *c != "arbitration") {
+      return fail("unknown --control '" + *c +
+                  "' (expected direct, classic, adaptive-dof or arbitration)");
     }
     o.control = *c;
     o.template_name.clear();

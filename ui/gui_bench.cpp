@@ -43,13 +43,15 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-// CPU time of the calling thread: the GUI thread's own work, without the time it waits
-// for events or for the rasteriser's worker threads.
-double thread_cpu_ms() {
+double cpu_ms(clockid_t clock) {
   timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  clock_gettime(clock, &ts);
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
+// CPU time of the calling thread: the GUI thread's own work, without the time it waits
+// for events or for the rasteriser's worker threads.
+double thread_cpu_ms() { return cpu_ms(CLOCK_THREAD_CPUTIME_ID); }
+double process_cpu_ms() { return cpu_ms(CLOCK_PROCESS_CPUTIME_ID); }
 
 // The QApplication of the bench, if it has to make one (GL needs an X display).
 std::unique_ptr<QApplication> make_application(std::string* error) {
@@ -270,6 +272,7 @@ Expected<GuiBenchResult> run_gui_bench(const GuiBenchOptions& options) {
   std::vector<FrameRecord> frames;
   QElapsedTimer wall;
   double last_cpu_ms = thread_cpu_ms();
+  const double gui_cpu0_ms = last_cpu_ms, process_cpu0_ms = process_cpu_ms();
   const RunnerStatus before = window.runner()->status();
   wall.start();
   const QMetaObject::Connection swapped =
@@ -283,6 +286,8 @@ Expected<GuiBenchResult> run_gui_bench(const GuiBenchOptions& options) {
   QObject::disconnect(swapped);
   const double wall_s = static_cast<double>(wall.nsecsElapsed()) * 1e-9;
   const RunnerStatus after = window.runner()->status();
+  const double gui_cpu_s = (thread_cpu_ms() - gui_cpu0_ms) * 1e-3;
+  const double process_cpu_s = (process_cpu_ms() - process_cpu0_ms) * 1e-3;
   drive.stop();
   orbit.stop();
   keys.release();
@@ -307,7 +312,11 @@ Expected<GuiBenchResult> run_gui_bench(const GuiBenchOptions& options) {
   result.real_time_factor =
       static_cast<double>(after.ticks - before.ticks) * dt_s / (wall_s * after.speed);
   result.dropped_s = after.dropped_s - before.dropped_s;
-  result.sim_thread_load = (after.busy_s - before.busy_s) / wall_s;
+  const double sim_cpu_s = after.cpu_s - before.cpu_s;
+  result.process_cores = process_cpu_s / wall_s;
+  result.gui_thread_cores = gui_cpu_s / wall_s;
+  result.sim_thread_cores = sim_cpu_s / wall_s;
+  result.other_threads_cores = std::max(0.0, process_cpu_s - gui_cpu_s - sim_cpu_s) / wall_s;
   fill_window_facts(window, *viewport, &result);
   return result;
 }

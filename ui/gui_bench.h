@@ -37,8 +37,14 @@ struct GuiBenchResult {
   int frames = 0;
   double real_time_factor = 0.0;  // simulated / wall time over the measurement
   double dropped_s = 0.0;         // simulated time the runner dropped to keep up
-  double sim_thread_load = 0.0;   // fraction of the wall time the sim thread was ticking
-  // GUI thread: wall time it was not waiting for events, between two presented frames.
+  // Where the CPU went, in cores (CPU seconds per wall second) over the measurement: the
+  // whole process, the GUI thread, the sim thread, and the rest (the rasteriser's worker
+  // threads on llvmpipe). A 2-core machine has 2.
+  double process_cores = 0.0;
+  double gui_thread_cores = 0.0;
+  double sim_thread_cores = 0.0;
+  double other_threads_cores = 0.0;
+  // GUI thread: its CPU time between two presented frames (the most, the median).
   double busiest_frame_ms = 0.0;
   double median_frame_busy_ms = 0.0;
   double median_paint_ms = 0.0;  // the viewport's paintGL (the renderer's frame)

@@ -1,5 +1,7 @@
 #include "core/control/realtime_runner.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -82,6 +84,13 @@ bool ManualClock::advance_and_wait(std::int64_t dt_ns, int steps) {
 // --- runner ------------------------------------------------------------------------------
 
 namespace {
+
+// CPU time of the calling thread (POSIX; 0 where the clock is missing).
+double thread_cpu_s() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
 
 // The state before the first tick, in the shape of a tick's sample.
 SampleRecord initial_sample(const ControlLoop& loop) {
@@ -198,9 +207,11 @@ void RealtimeRunner::thread_main() {
   const auto period_ns = std::max<std::int64_t>(1, std::llround(options_.wake_period_s * 1e9));
   while (!stop_requested_) {
     const std::int64_t now = clock_->now_ns();
-    const auto busy_begin = std::chrono::steady_clock::now();
     wake(now);
-    busy_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - busy_begin).count();
+    {
+      const std::lock_guard lock(status_mutex_);
+      status_.cpu_s = thread_cpu_s();
+    }
     if (stop_requested_) break;
     // Scheduled from the start of this wake: a slow wake makes the next one come at once.
     clock_->sleep_until(now + period_ns);
@@ -346,7 +357,6 @@ void RealtimeRunner::update_status(std::int64_t now_ns, bool dropped) {
   status_.real_time_factor = rtf;
   status_.behind = behind;
   status_.dropped_s = dropped_s_;
-  status_.busy_s = busy_s_;
   status_.ticks = static_cast<std::uint64_t>(total_steps_);
   status_.loop_generation = generation_;
   status_.last_error = last_error_;

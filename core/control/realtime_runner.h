@@ -83,8 +83,11 @@ struct RealtimeRunnerOptions {
   double wake_period_s = 0.002;
   // Catch-up limit: at most this many ticks per wake. When the machine cannot keep up,
   // the rest of the due time is dropped (the sim runs slower than real time) instead of
-  // piling up ticks that take ever longer to run (the spiral of death).
-  int max_ticks_per_wake = 25;
+  // piling up ticks that take ever longer to run (the spiral of death). 0.1 s at 1 kHz,
+  // MuJoCo simulate's resync threshold: a wake that runs long (a wrist-camera frame of
+  // adaptive DoF control, ~10-20 ms) or a thread preempted by the renderer on a 2-core
+  // machine is caught up, not dropped; only a sim that stays behind drops time.
+  int max_ticks_per_wake = 100;
   // Real-time factor = simulated / wall time over this sliding window.
   double rtf_window_s = 1.0;
   // Sim events (grasp, restored state, ...) kept for take_events(); older ones are dropped.
@@ -111,9 +114,9 @@ struct RunnerStatus {
   bool behind = false;            // time was dropped within the window
   double dropped_s = 0.0;         // wall time (x speed) dropped since the start
   std::uint64_t ticks = 0;        // ticks run since the start (all loops)
-  // Wall time the sim thread spent in its wakes (ticking, publishing) since the start, on
-  // the steady clock whatever the pacing clock: busy_s / wall time is the thread's load.
-  double busy_s = 0.0;
+  // CPU time of the sim thread since it started (ticking, publishing; not its sleeps),
+  // whatever the pacing clock: cpu_s / wall time is the share of a core it needs.
+  double cpu_s = 0.0;
   std::uint64_t loop_generation = 0;
   std::string last_error;  // a reset that failed (the old loop kept running)
 };
@@ -203,7 +206,6 @@ class RealtimeRunner {
   std::int64_t debt_ns_ = 0;  // due sim time not yet ticked (dt_ns granularity)
   std::int64_t total_steps_ = 0;
   double dropped_s_ = 0.0;
-  double busy_s_ = 0.0;
   std::deque<RtfSample> rtf_window_;
   std::string last_error_;
 
