@@ -10,6 +10,7 @@
 
 #include "render/gui_application.h"
 #include "render/renderer.h"
+#include "render/view_quality.h"
 
 namespace scs::render {
 
@@ -95,9 +96,11 @@ std::unique_ptr<OffscreenRenderer> OffscreenRenderer::create(int width_px, int h
 
   GLint max_samples = 1;
   gl->glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  // Auto: 4x MSAA costs a software rasteriser more than half of every frame.
-  const int wanted =
-      options.msaa_samples > 0 ? options.msaa_samples : (is_software_renderer() ? 1 : 4);
+  // Auto: the interactive view's choice (4x MSAA costs a software rasteriser more than
+  // half of every frame).
+  const int wanted = options.msaa_samples > 0
+                         ? options.msaa_samples
+                         : view_quality_for(gl_string(GL_RENDERER), max_samples).msaa_samples;
   const int samples = std::clamp(wanted, 1, std::max(1, static_cast<int>(max_samples)));
   d.samples = samples;
   QOpenGLFramebufferObjectFormat resolve_format;

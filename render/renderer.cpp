@@ -16,6 +16,7 @@
 
 #include "core/geometry/primitives.h"
 #include "render/shaders.h"
+#include "render/view_quality.h"
 
 namespace scs::render {
 
@@ -460,11 +461,7 @@ bool is_software_renderer() {
   QOpenGLContext* ctx = QOpenGLContext::currentContext();
   if (ctx == nullptr) return false;
   const auto* r = reinterpret_cast<const char*>(ctx->functions()->glGetString(GL_RENDERER));
-  const std::string renderer = r != nullptr ? r : "";
-  for (const char* name : {"llvmpipe", "softpipe", "swrast", "Software", "SwiftShader"}) {
-    if (renderer.find(name) != std::string::npos) return true;
-  }
-  return false;
+  return is_software_renderer_name(r != nullptr ? r : "");
 }
 
 struct Renderer::Impl {

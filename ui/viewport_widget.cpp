@@ -1,8 +1,12 @@
 #include "ui/viewport_widget.h"
 
 #include <QOpenGLContext>
+#include <QOpenGLExtraFunctions>
+#include <QOpenGLFramebufferObject>
 #include <QOpenGLFunctions>
 #include <algorithm>
+
+#include "render/view_quality.h"
 
 namespace scs::ui {
 
@@ -13,7 +17,7 @@ QSurfaceFormat ViewportWidget::surface_format() {
   format.setProfile(QSurfaceFormat::CoreProfile);
   format.setDepthBufferSize(24);
   format.setStencilBufferSize(8);
-  format.setSamples(4);
+  format.setSamples(0);
   return format;
 }
 
@@ -31,9 +35,10 @@ ViewportWidget::~ViewportWidget() { release_gl(); }
 
 void ViewportWidget::release_gl() {
   // GL objects must be deleted with their context current, before it goes away.
-  if (!renderer_) return;
+  if (!renderer_ && !msaa_) return;
   makeCurrent();
   renderer_.reset();
+  msaa_.reset();
   doneCurrent();
 }
 
@@ -48,7 +53,16 @@ void ViewportWidget::initializeGL() {
     return std::string(s != nullptr ? s : "?");
   };
   gl_description_ = "OpenGL " + gl_string(GL_VERSION) + ", " + gl_string(GL_RENDERER);
-  auto renderer = std::make_unique<render::Renderer>();
+  GLint max_samples = 1;
+  f->glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  const render::ViewQuality quality =
+      render::view_quality_for(gl_string(GL_RENDERER), static_cast<int>(max_samples));
+  wanted_samples_ = quality.msaa_samples;
+  msaa_.reset();
+  samples_ = 0;
+  render::RenderOptions options;
+  options.shadows = quality.shadows;
+  auto renderer = std::make_unique<render::Renderer>(options);
   std::string error;
   if (!renderer->initialize(&error)) {
     message(LogLevel::kError, tr("The 3-D view is unavailable (OpenGL %1.%2): %3")
@@ -92,6 +106,27 @@ std::string ViewportWidget::shadows() const {
   return renderer_ ? render::to_string(renderer_->stats().shadows) : "";
 }
 
+unsigned int ViewportWidget::target_framebuffer(int width_px, int height_px) {
+  if (wanted_samples_ <= 1) return defaultFramebufferObject();
+  if (!msaa_ || msaa_->width() != width_px || msaa_->height() != height_px) {
+    QOpenGLFramebufferObjectFormat format;
+    format.setInternalTextureFormat(GL_RGBA8);
+    format.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
+    format.setSamples(wanted_samples_);
+    msaa_ = std::make_unique<QOpenGLFramebufferObject>(width_px, height_px, format);
+    samples_ = 0;  // measured again at the next frame
+    if (!msaa_->isValid()) {
+      message(LogLevel::kWarning, tr("No %1x multisampled framebuffer: the 3-D view draws "
+                                     "without anti-aliasing")
+                                      .arg(wanted_samples_));
+      msaa_.reset();
+      wanted_samples_ = 1;
+      return defaultFramebufferObject();
+    }
+  }
+  return msaa_->handle();
+}
+
 double ViewportWidget::fps() { return fps_.fps(static_cast<double>(clock_.nsecsElapsed()) * 1e-9); }
 
 void ViewportWidget::paintGL() {
@@ -104,14 +139,25 @@ void ViewportWidget::paintGL() {
   }
   const qint64 t0_ns = clock_.nsecsElapsed();
   if (content_dirty_) upload_content();
+  const qreal dpr = devicePixelRatioF();
+  const int w = static_cast<int>(width() * dpr), h = static_cast<int>(height() * dpr);
+  const unsigned int fbo = target_framebuffer(w, h);
   if (samples_ == 0) {
+    QOpenGLFunctions* gl = context()->functions();
+    gl->glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     GLint samples = 0;
-    context()->functions()->glGetIntegerv(GL_SAMPLES, &samples);
+    gl->glGetIntegerv(GL_SAMPLES, &samples);
     samples_ = std::max(1, static_cast<int>(samples));
   }
-  const qreal dpr = devicePixelRatioF();
-  renderer_->render(*frame_, camera_, aids_, static_cast<int>(width() * dpr),
-                    static_cast<int>(height() * dpr), defaultFramebufferObject());
+  renderer_->render(*frame_, camera_, aids_, w, h, fbo);
+  if (msaa_) {
+    // Resolve into the widget's framebuffer, which Qt composites into the window.
+    QOpenGLExtraFunctions* gl = context()->extraFunctions();
+    gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_->handle());
+    gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+    gl->glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl->glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
+  }
   const qint64 t1_ns = clock_.nsecsElapsed();
   last_paint_ms_ = static_cast<double>(t1_ns - t0_ns) * 1e-6;
   fps_.frame(static_cast<double>(t1_ns) * 1e-9);

@@ -1,7 +1,11 @@
 #pragma once
-// The 3-D view: a QOpenGLWidget (OpenGL 3.3 core, 4x MSAA) hosting render::Renderer. It
-// draws the frame the window hands it (show_frame) and holds no simulation state, so it
-// never waits for the sim. Needs a real GL platform: never create it on "offscreen".
+// The 3-D view: a QOpenGLWidget (OpenGL 3.3 core) hosting render::Renderer. It draws the
+// frame the window hands it (show_frame) and holds no simulation state, so it never waits
+// for the sim. Needs a real GL platform: never create it on "offscreen".
+//
+// Samples and shadows follow the renderer (render/view_quality.h): on a GPU it draws into
+// its own 4x multisampled framebuffer and resolves it into the widget's; on a software
+// rasteriser (llvmpipe) straight into the widget's, without multisampling.
 #include <QElapsedTimer>
 #include <QOpenGLWidget>
 #include <QSurfaceFormat>
@@ -13,6 +17,8 @@
 #include "ui/fps_counter.h"
 #include "ui/viewport.h"
 
+class QOpenGLFramebufferObject;
+
 namespace scs::ui {
 
 class ViewportWidget : public QOpenGLWidget, public Viewport {
@@ -22,7 +28,8 @@ class ViewportWidget : public QOpenGLWidget, public Viewport {
   explicit ViewportWidget(QWidget* parent = nullptr);
   ~ViewportWidget() override;
 
-  // OpenGL 3.3 core, depth 24, 4x multisampling: what the renderer is written for.
+  // OpenGL 3.3 core, depth 24, stencil 8 (planar shadows), no multisampling: the widget
+  // multisamples itself where the renderer can afford it.
   [[nodiscard]] static QSurfaceFormat surface_format();
 
   [[nodiscard]] QWidget* widget() override { return this; }
@@ -47,8 +54,12 @@ class ViewportWidget : public QOpenGLWidget, public Viewport {
  private:
   void upload_content();  // needs the context current
   void release_gl();
+  // The framebuffer to draw into: the widget's, or the multisampled one at this size.
+  [[nodiscard]] unsigned int target_framebuffer(int width_px, int height_px);
 
   std::unique_ptr<render::Renderer> renderer_;
+  std::unique_ptr<QOpenGLFramebufferObject> msaa_;  // null: draw into the widget's directly
+  int wanted_samples_ = 1;                          // render::view_quality_for()
   const RobotModel* model_ = nullptr;
   int tcp_link_ = -1;
   const Scene* scene_ = nullptr;
