@@ -662,6 +662,7 @@ void MainWindow::choose_control(int choice) {
   } else if (choice == ControlModesDock::kClassic || choice == ControlModesDock::kAdaptive) {
     const bool adaptive = choice == ControlModesDock::kAdaptive;
     // A fresh source each time: a new trial, counters from zero.
+    shown_dof_ticks_ = -1;
     dof_source_ = std::make_shared<DofCommandSource>(
         adaptive ? adof::DofScheme::kAdaptive : adof::DofScheme::kClassic, input_);
     arbitration_source_.reset();
@@ -901,15 +902,16 @@ void MainWindow::display_tick() {
   if (runner_) {
     std::shared_ptr<const SimSnapshot> snapshot = runner_->snapshot();
     if (snapshot != shown_snapshot_) {
-      frame_ = frame_from_snapshot(*snapshot);
-      if (template_source_) add_task_overlay(template_source_->status(), &*frame_);
-      if (dof_source_) {
-        const DofControlStatus status = dof_source_->status();
-        frame_->dof_arrows = status.arrows;
-        control_modes_->show_status(&status);
-      }
+      render::FrameState next = frame_from_snapshot(*snapshot);
+      if (template_source_) add_task_overlay(template_source_->status(), &next);
+      // The arrows only: the Control Modes dock reads the whole status at its own rate.
+      if (dof_source_) next.dof_arrows = dof_source_->arrows();
       shown_snapshot_ = std::move(snapshot);
-      changed = true;
+      // A still robot in a still scene draws the same picture: no frame for it.
+      if (!frame_ || frame_dirty_ || !same_picture(next, *frame_)) {
+        frame_ = std::move(next);
+        changed = true;
+      }
     }
   } else if (frame_dirty_) {
     frame_ = scene_ ? frame_from_scene(*scene_) : render::FrameState{};
@@ -1018,12 +1020,22 @@ void MainWindow::input_tick() {
   update_input_banner(status.frame);
   input_dock_->update_status(status);
   update_autonomy();
+  if (dof_source_) refresh_control_modes();
   // The reach task's trials each start from a fresh scene: the user opened the gripper on
   // a grasped goal.
   if (arbitration_source_ && runner_ && arbitration_source_->take_next_trial_request()) {
     runner_->reset();
     log(LogLevel::kInfo, tr("Arbitration: the scene is reset for the next trial"));
   }
+}
+
+void MainWindow::refresh_control_modes() {
+  // The status moves every 20 ticks; its copy (the mode logic) only when it did.
+  const std::int64_t ticks = dof_source_->status_ticks();
+  if (ticks == shown_dof_ticks_) return;
+  shown_dof_ticks_ = ticks;
+  const DofControlStatus status = dof_source_->status();
+  control_modes_->show_status(&status);
 }
 
 void MainWindow::update_autonomy() {

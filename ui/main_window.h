@@ -196,6 +196,9 @@ class MainWindow : public QMainWindow {
   void update_input_banner(const InputFrame& frame);
   // The Autonomy action's check mark and enabled state, the "Automaton driving" banner.
   void update_autonomy();
+  // The Control Modes dock from the running DoF control's status, if it moved (input
+  // timer: the smart glasses follow a mode key at once, not at the display's rate).
+  void refresh_control_modes();
   QDockWidget* add_dock(const char* object_name, const QString& title, QWidget* content);
   void open_robot_dialog();
   void open_scene_dialog();
@@ -261,6 +264,7 @@ class MainWindow : public QMainWindow {
   std::uint64_t shown_camera_revision_ = ~0ull;
   std::uint64_t shown_aids_revision_ = ~0ull;
   bool frame_dirty_ = true;
+  std::int64_t shown_dof_ticks_ = -1;  // DofControlStatus::ticks the dock shows
   bool first_frame_logged_ = false;
   double last_show_s_ = -1e9;          // seconds_since_process_start() of the last show_frame()
   double startup_load_begin_s_ = 0.0;  // seconds_since_process_start() around

@@ -24,6 +24,41 @@ render::FrameState frame_from_scene(const Scene& scene) {
   return f;
 }
 
+namespace {
+
+bool same_poses(const std::vector<Eigen::Isometry3d>& a, const std::vector<Eigen::Isometry3d>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].matrix() != b[i].matrix()) return false;
+  }
+  return true;
+}
+
+bool same_shapes(const std::vector<OverlayShape>& a, const std::vector<OverlayShape>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].kind != b[i].kind || a[i].X_WS.matrix() != b[i].X_WS.matrix() ||
+        a[i].size != b[i].size || a[i].rgba != b[i].rgba) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool same_picture(const render::FrameState& a, const render::FrameState& b) {
+  if (a.X_WT.matrix() != b.X_WT.matrix() ||
+      a.X_WT_target.has_value() != b.X_WT_target.has_value()) {
+    return false;
+  }
+  if (a.X_WT_target && a.X_WT_target->matrix() != b.X_WT_target->matrix()) return false;
+  return same_poses(a.X_WL, b.X_WL) && same_poses(a.X_WO, b.X_WO) &&
+         a.contact_points_W == b.contact_points_W && same_shapes(a.overlay, b.overlay) &&
+         same_shapes(a.automaton_arrows, b.automaton_arrows) &&
+         same_shapes(a.dof_arrows, b.dof_arrows);
+}
+
 void add_task_overlay(const TaskStatus& task, render::FrameState* frame) {
   frame->overlay.insert(frame->overlay.end(), task.cues.begin(), task.cues.end());
   frame->automaton_arrows.insert(frame->automaton_arrows.end(), task.arrows.begin(),

@@ -11,6 +11,9 @@ namespace scs::ui {
 [[nodiscard]] render::FrameState frame_from_snapshot(const SimSnapshot& snapshot);
 // A scene without a robot (none loaded yet): objects at the poses of the scene file.
 [[nodiscard]] render::FrameState frame_from_scene(const Scene& scene);
+// Whether two frames draw the same picture (everything but the sim time, which no frame
+// shows): a still robot in a still scene needs no new frame.
+[[nodiscard]] bool same_picture(const render::FrameState& a, const render::FrameState& b);
 // The running template's manifold cues as the frame's overlay, and the automaton's command
 // arrows as its automaton_arrows (none while it does not run).
 void add_task_overlay(const TaskStatus& task, render::FrameState* frame);

@@ -28,7 +28,20 @@ QRect SmartGlassesPanel::hud_rect() const {
   return {r.left() + (r.width() - w) / 2, r.top() + (r.height() - h) / 2, w, h};
 }
 
+namespace {
+
+bool same_hud(const render::HudState& a, const render::HudState& b) {
+  return a.adaptive == b.adaptive && a.current_E == b.current_E && a.suggested_E == b.suggested_E &&
+         a.modes == b.modes && a.active_mode == b.active_mode &&
+         a.gripper_opening == b.gripper_opening && a.holding == b.holding &&
+         a.mode_switches == b.mode_switches && a.selection_gestures == b.selection_gestures;
+}
+
+}  // namespace
+
 void SmartGlassesPanel::set_state(const scs::render::HudState& state) {
+  // Repainted only when the picture changes: the window refreshes it at the input rate.
+  if (same_hud(state, state_)) return;
   state_ = state;
   update();
 }

@@ -65,4 +65,14 @@ DofControlStatus DofCommandSource::status() const {
   return status_;
 }
 
+std::vector<OverlayShape> DofCommandSource::arrows() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return status_.arrows;
+}
+
+std::int64_t DofCommandSource::status_ticks() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return status_.ticks;
+}
+
 }  // namespace scs

@@ -43,6 +43,11 @@ class DofCommandSource final : public CommandSource {
                                      const ControlLoop& loop) override;
   void idle(double t_s) override;
   [[nodiscard]] DofControlStatus status() const;
+  // Only the 3-D arrows of the status: what the viewport reads every frame (the whole
+  // status copies the mode logic, which the dock reads at its own, slower rate).
+  [[nodiscard]] std::vector<OverlayShape> arrows() const;
+  // DofControlStatus::ticks of the latest refresh: the dock re-reads only when it moved.
+  [[nodiscard]] std::int64_t status_ticks() const;
   [[nodiscard]] adof::DofScheme scheme() const { return scheme_; }
 
  private:
