@@ -33,6 +33,33 @@ double unit_y(const PlotStrip& strip, double v) {
 
 QString value_text(double v) { return QString::number(v, 'g', 3); }
 
+// At most four points per pixel column (the first, the lowest, the highest and the last,
+// in time order; M4 aggregation): the same picture as every sample, but a 20 s window of
+// 100 Hz samples (2000 points per curve) becomes a few per column to stroke.
+QPolygonF decimated_to_pixels(const QPolygonF& px) {
+  if (px.size() <= 4) return px;
+  QPolygonF out;
+  out.reserve(4 * static_cast<qsizetype>(std::ceil(px.back().x() - px.front().x()) + 2));
+  const qsizetype n = px.size();
+  qsizetype i = 0;
+  while (i < n) {
+    const double column = std::floor(px[i].x());
+    qsizetype j = i, lo = i, hi = i;
+    for (; j < n && std::floor(px[j].x()) == column; ++j) {
+      if (px[j].y() < px[lo].y()) lo = j;
+      if (px[j].y() > px[hi].y()) hi = j;
+    }
+    const qsizetype keep[4] = {i, std::min(lo, hi), std::max(lo, hi), j - 1};
+    qsizetype last = -1;
+    for (const qsizetype k : keep) {
+      if (k != last) out.append(px[k]);
+      last = k;
+    }
+    i = j;
+  }
+  return out;
+}
+
 }  // namespace
 
 AutomatonPlotDock::AutomatonPlotDock(QWidget* parent) : QWidget(parent) {
@@ -186,8 +213,11 @@ void AutomatonPlotDock::paintEvent(QPaintEvent* /*event*/) {
       for (const QPointF& q : c.points) {
         px.append(QPointF(r.left() + q.x() * r.width(), r.bottom() - q.y() * r.height()));
       }
-      p.setPen(QPen(c.colour, 1.5));
-      p.drawPolyline(px);
+      // A cosmetic 1 px pen: Qt's raster engine draws it with its fast line rasteriser; a
+      // wider one goes through the general stroker (a join per vertex, several times the
+      // work per vertex).
+      p.setPen(QPen(c.colour, 0));
+      p.drawPolyline(decimated_to_pixels(px));
     }
     p.restore();
     // Title top-left, legend top-right (each curve's name in its colour).
