@@ -54,9 +54,10 @@ if(SCS_BUILD_GUI)
   target_link_libraries(scstudio_render_tests PRIVATE scstudio_render scs_options GTest::gtest_main)
   gtest_discover_tests(scstudio_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
-  # OpenGL: rendered frames, reference images, the screenshot/bench subcommands. GL needs
-  # an X server here (Mesa llvmpipe through xcb), so ctest runs the whole binary as one
-  # test under xvfb-run; without xvfb-run it uses the caller's DISPLAY.
+  # OpenGL: rendered frames, reference images, the real viewport widget and main window,
+  # the screenshot/bench subcommands. GL needs an X server here (Mesa llvmpipe through
+  # xcb), so ctest runs the whole binary as one test under xvfb-run; without xvfb-run it
+  # uses the caller's DISPLAY.
   file(GLOB SCS_GL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
   add_executable(scstudio_gl_tests ${SCS_GL_TEST_SOURCES} support/test_paths.cpp
                                    integration/cli_process.cpp)
@@ -64,8 +65,9 @@ if(SCS_BUILD_GUI)
   target_compile_definitions(scstudio_gl_tests PRIVATE
     SCS_SHARED_DIR="${SCS_SHARED_DIR}" SCS_SOURCE_ASSETS_DIR="${SCS_SOURCE_ASSETS_DIR}"
     SCS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
-  target_link_libraries(scstudio_gl_tests PRIVATE scstudio_render scs_options GTest::gtest
-                                                  GTest::gmock nlohmann_json::nlohmann_json)
+  target_link_libraries(scstudio_gl_tests PRIVATE scstudio_render scstudio_ui scs_options
+                                                  GTest::gtest GTest::gmock
+                                                  nlohmann_json::nlohmann_json)
   add_dependencies(scstudio_gl_tests scstudio)
   find_program(SCS_XVFB_RUN xvfb-run)
   if(SCS_XVFB_RUN)

@@ -1,0 +1,153 @@
+// The real main window with its OpenGL viewport (not the placeholder of the ui tests),
+// under xvfb-run: it presents frames while the simulation runs, it draws what the renderer
+// draws for the same frame and camera, the robot's pixels are where its links project, and
+// it chose its samples and shadows by the renderer it got.
+#include <gtest/gtest.h>
+
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QImage>
+#include <QSettings>
+#include <QTemporaryDir>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gl/gl_test_support.h"
+#include "render/view_quality.h"
+#include "ui/main_window.h"
+#include "ui/sim_frame.h"
+#include "ui/viewport_widget.h"
+
+namespace scs::test {
+namespace {
+
+// Processes events until `done` or `timeout_ms` of wall time; returns done().
+template <typename Done>
+bool wait_for(Done done, int timeout_ms = 20000) {
+  QElapsedTimer t;
+  t.start();
+  while (!done() && t.elapsed() < timeout_ms) {
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  }
+  return done();
+}
+
+class ViewportWidgetGl : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // The user's saved layout must not decide the window's size.
+    QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings_dir_.path());
+    ui::GuiOptions options;
+    options.viewport = ui::GuiOptions::ViewportKind::kOpenGl;
+    window_ = std::make_unique<ui::MainWindow>(options);
+    window_->set_error_reporter([this](const QString& title, const QString& text) {
+      errors_.push_back(title.toStdString() + ": " + text.toStdString());
+    });
+    window_->resize(1100, 720);
+    window_->show();
+    ASSERT_TRUE(window_->load_scene(QStringLiteral("table"))) << log();
+    ASSERT_TRUE(window_->load_robot(QStringLiteral("panda"))) << log();
+    viewport_ = dynamic_cast<ui::ViewportWidget*>(&window_->viewport());
+    ASSERT_NE(viewport_, nullptr) << "the window made the placeholder, not the GL viewport";
+    QObject::connect(viewport_, &QOpenGLWidget::frameSwapped, [this] { ++presented_; });
+  }
+  void TearDown() override { EXPECT_TRUE(errors_.empty()) << errors_.front(); }
+  std::string log() const { return window_->log_text().toStdString(); }
+
+  QTemporaryDir settings_dir_;
+  std::unique_ptr<ui::MainWindow> window_;
+  ui::ViewportWidget* viewport_ = nullptr;
+  std::vector<std::string> errors_;
+  int presented_ = 0;
+};
+
+TEST_F(ViewportWidgetGl, PresentsFramesWhileTheSimulationRuns) {
+  ASSERT_TRUE(wait_for([&] { return viewport_->renderer_ready() && presented_ > 0; }))
+      << "no frame presented; log:\n"
+      << log();
+  const double t0_s = window_->runner()->status().sim_time_s;
+  const int before = presented_;
+  ASSERT_TRUE(wait_for([&] { return presented_ >= before + 5; }))
+      << "the viewport stopped presenting frames of the running simulation";
+  EXPECT_GT(window_->runner()->status().sim_time_s, t0_s);
+  EXPECT_GT(viewport_->fps(), 0.0) << "the status bar's FPS counts the presented frames";
+  EXPECT_FALSE(viewport_->gl_description().empty());
+}
+
+TEST_F(ViewportWidgetGl, ChoosesSamplesAndShadowsByTheRenderer) {
+  ASSERT_TRUE(wait_for([&] { return presented_ > 0 && viewport_->msaa_samples() > 0; })) << log();
+  const std::string& gl = viewport_->gl_description();
+  const render::ViewQuality expected = render::view_quality_for(gl, 16);
+  EXPECT_EQ(viewport_->msaa_samples(), expected.msaa_samples) << gl;
+  EXPECT_EQ(viewport_->shadows(), render::to_string(expected.shadows)) << gl;
+  if (render::is_software_renderer_name(gl)) {
+    EXPECT_EQ(viewport_->msaa_samples(), 1) << "no 4x MSAA on a software rasteriser: " << gl;
+  }
+}
+
+TEST_F(ViewportWidgetGl, ShowsTheRenderersFrameWithTheRobotWhereItsLinksProject) {
+  ASSERT_TRUE(wait_for([&] { return viewport_->renderer_ready() && presented_ > 0; })) << log();
+  // Paused: the snapshot stays, so the frame the widget holds is the one rebuilt here.
+  window_->findChild<QAction*>(QStringLiteral("action.pause"))->trigger();
+  ASSERT_TRUE(wait_for([&] { return window_->runner()->status().paused; }));
+  window_->display_tick();
+  const int before = presented_;
+  ASSERT_TRUE(wait_for([&] { return presented_ > before; }));
+  const QImage shown = viewport_->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+  ASSERT_FALSE(shown.isNull());
+  if (const char* dir = std::getenv("SCS_GL_TEST_OUT"))
+    shown.save(QString::fromUtf8(dir) + QStringLiteral("/viewport_widget.png"));
+
+  const render::FrameState frame = ui::frame_from_snapshot(*window_->runner()->snapshot());
+  const render::Camera camera = window_->camera_controller().camera();
+  const Robot& robot = window_->runner()->robot();
+  const render::ViewQuality quality = render::view_quality_for(viewport_->gl_description(), 16);
+  const render::RenderOptions options = fixed_options(quality.shadows, quality.msaa_samples);
+  auto with_robot =
+      make_offscreen(shown.width(), shown.height(), options, &robot, window_->scene_model());
+  auto scene_only =
+      make_offscreen(shown.width(), shown.height(), options, nullptr, window_->scene_model());
+  ASSERT_TRUE(with_robot && scene_only);
+  const QImage expected = with_robot->render(frame, camera, window_->visual_aids());
+  render::FrameState no_robot = frame;
+  no_robot.X_WL.clear();
+  no_robot.X_WT_target.reset();
+  const QImage background = scene_only->render(no_robot, camera, window_->visual_aids());
+
+  const ImageDiff diff = compare_images(shown, expected, 24);
+  EXPECT_FALSE(diff.size_mismatch);
+  EXPECT_LT(diff.fraction, 0.01) << "the window draws another picture than the renderer: "
+                                 << diff.differing << " pixels differ, up to "
+                                 << diff.max_channel_diff;
+  // The links show where they project: there the window differs from the same view
+  // without the robot. (A link seen edge-on, hollow at its box centre or white on the
+  // white table may not, as in test_render_robots.cpp; most must.)
+  int checked = 0, drawn = 0;
+  std::string missing;
+  for (int l = 0; l < static_cast<int>(robot.model.links.size()); ++l) {
+    if (visible_link(robot.model, l) != l) continue;
+    const auto c_L = visual_centre_L(robot.model, l);
+    if (!c_L) continue;
+    const auto px = pixel_of(camera, shown, frame.X_WL[static_cast<std::size_t>(l)] * *c_L);
+    if (!px) continue;
+    ++checked;
+    if (differing_around(shown, background, *px) >= 5) {
+      ++drawn;
+    } else {
+      missing += " " + robot.model.links[static_cast<std::size_t>(l)].name + " at (" +
+                 std::to_string(px->x()) + ", " + std::to_string(px->y()) + ")";
+    }
+  }
+  EXPECT_GE(checked, 8) << "the Panda's links should be in view";
+  EXPECT_GE(drawn, checked - 2) << "no robot where these links project:" << missing;
+  // Far from the robot (the top corners: the background) the window matches that view.
+  for (const QPoint corner : {QPoint(3, 3), QPoint(shown.width() - 4, 3)}) {
+    EXPECT_EQ(differing_around(shown, background, corner), 0)
+        << "at (" << corner.x() << ", " << corner.y() << ")";
+  }
+}
+
+}  // namespace
+}  // namespace scs::test
