@@ -276,7 +276,7 @@ Expected<GuiBenchResult> run_gui_bench(const GuiBenchOptions& options) {
   const RunnerStatus before = window.runner()->status();
   wall.start();
   const QMetaObject::Connection swapped =
-      QObject::connect(viewport, &QOpenGLWidget::frameSwapped, [&] {
+      QObject::connect(viewport, &ViewportWidget::frame_presented, [&] {
         const double cpu = thread_cpu_ms();
         frames.push_back({static_cast<double>(wall.nsecsElapsed()) * 1e-9, cpu - last_cpu_ms,
                           viewport->last_paint_ms()});

@@ -51,7 +51,7 @@ class ViewportWidgetGl : public ::testing::Test {
     ASSERT_TRUE(window_->load_robot(QStringLiteral("panda"))) << log();
     viewport_ = dynamic_cast<ui::ViewportWidget*>(&window_->viewport());
     ASSERT_NE(viewport_, nullptr) << "the window made the placeholder, not the GL viewport";
-    QObject::connect(viewport_, &QOpenGLWidget::frameSwapped, [this] { ++presented_; });
+    QObject::connect(viewport_, &ui::ViewportWidget::frame_presented, [this] { ++presented_; });
   }
   void TearDown() override { EXPECT_TRUE(errors_.empty()) << errors_.front(); }
   std::string log() const { return window_->log_text().toStdString(); }
@@ -89,13 +89,12 @@ TEST_F(ViewportWidgetGl, ChoosesSamplesAndShadowsByTheRenderer) {
 
 TEST_F(ViewportWidgetGl, ShowsTheRenderersFrameWithTheRobotWhereItsLinksProject) {
   ASSERT_TRUE(wait_for([&] { return viewport_->renderer_ready() && presented_ > 0; })) << log();
-  // Paused: the snapshot stays, so the frame the widget holds is the one rebuilt here.
+  // Paused: the snapshot stays, so the frame the widget holds draws the picture of the one
+  // rebuilt here (the same frame, or an earlier one with the same picture).
   window_->findChild<QAction*>(QStringLiteral("action.pause"))->trigger();
   ASSERT_TRUE(wait_for([&] { return window_->runner()->status().paused; }));
   window_->display_tick();
-  const int before = presented_;
-  ASSERT_TRUE(wait_for([&] { return presented_ > before; }));
-  const QImage shown = viewport_->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+  const QImage shown = viewport_->grab_frame().convertToFormat(QImage::Format_RGB32);
   ASSERT_FALSE(shown.isNull());
   if (const char* dir = std::getenv("SCS_GL_TEST_OUT"))
     shown.save(QString::fromUtf8(dir) + QStringLiteral("/viewport_widget.png"));
