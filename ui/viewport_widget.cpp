@@ -8,9 +8,19 @@
 #include <QVBoxLayout>
 #include <algorithm>
 
+#include "render/raster_threads.h"
 #include "render/view_quality.h"
 
 namespace scs::ui {
+
+namespace {
+
+// nice +5: a CPU weight a third of the simulation thread's (the kernel's table: 335 against
+// 1024), so on two cores it gets the ~0.6 core adaptive DoF control needs (its wrist
+// camera) while both rasteriser threads and the GUI thread are busy.
+constexpr int kRasteriserNiceIncrement = 5;
+
+}  // namespace
 
 QSurfaceFormat ViewportWidget::surface_format() {
   QSurfaceFormat format;
@@ -98,6 +108,14 @@ void ViewportSurface::initializeGL() {
   }
   renderer_ = std::move(renderer);
   host_->content_dirty_ = true;
+  if (render::is_software_renderer_name(gl_string(GL_RENDERER))) {
+    const int lowered = render::lower_rasteriser_thread_priority(kRasteriserNiceIncrement);
+    host_->message(LogLevel::kInfo,
+                   tr("Software rendering (%1): no multisampling, planar shadows; %2 "
+                      "rasteriser threads run below the simulation's priority")
+                       .arg(QString::fromStdString(gl_string(GL_RENDERER)))
+                       .arg(lowered));
+  }
 }
 
 void ViewportSurface::upload_content() {
