@@ -334,6 +334,7 @@ nlohmann::json gui_json(const ui::GuiBenchResult& r, const ui::GuiBenchOptions& 
   j["docks_shown"] = r.docks_shown;
   j["docks_visible"] = r.docks_visible;
   j["status_bar"] = {{"fps", r.status_fps}, {"rtf", r.status_rtf}};
+  j["new_trials"] = r.new_trials;
   j["errors"] = r.errors;
   double load[3] = {0.0, 0.0, 0.0};
   if (getloadavg(load, 3) == 3) j["load_average"] = {load[0], load[1], load[2]};

@@ -152,15 +152,18 @@ class ScriptedKeys {
 
 // Keeps the automaton driving: on again after a reset, and a new trial once the goal is
 // reached (a participant's next trial), so the arm moves for the whole run.
-void keep_automaton_driving(MainWindow& window) {
+// Returns true when it started a new trial.
+bool keep_automaton_driving(MainWindow& window) {
   const std::shared_ptr<TemplateCommandSource>& source = window.template_source();
-  if (!source || window.runner() == nullptr) return;
+  if (!source || window.runner() == nullptr) return false;
   const TaskStatus s = source->status();
   if (s.goal_reached) {
     window.runner()->reset();
+    return true;
   } else if (!s.autonomy_on && !source->autonomy_toggle_pending() && s.ticks > 0) {
     source->request_autonomy_toggle();
   }
+  return false;
 }
 
 struct FrameRecord {
@@ -191,6 +194,135 @@ void fill_window_facts(MainWindow& window, ViewportWidget& viewport, GuiBenchRes
   r->status_rtf = text("status.rtf");
 }
 
+// Shows the window at the bench's size with every dock, loads the scene and robot and
+// starts the control; an error text if any of it failed.
+std::string open_window(MainWindow& window, const GuiBenchOptions& options,
+                        GuiBenchResult* result) {
+  window.reset_layout();
+  window.resize(options.width_px, options.height_px);
+  window.show();
+  window.load_startup_content();
+  if (window.robot() == nullptr)
+    return "the robot did not load: " + window.log_text().toStdString();
+  if (const std::string e = start_control(window, options); !e.empty()) {
+    return e + (result->errors.empty() ? std::string() : ": " + result->errors[0]);
+  }
+  for (const char* name : docks_to_raise(options)) {
+    if (auto* d = window.findChild<QDockWidget*>(QString::fromLatin1(name))) d->raise();
+  }
+  result->control = options.control.empty()
+                        ? options.template_name + (options.autonomy ? " + automaton" : " + keys")
+                        : options.control;
+  return {};
+}
+
+// What drives the window during the run: the automaton (kept on) or the scripted keys,
+// and the camera's quarter orbit.
+class Drivers {
+ public:
+  Drivers(MainWindow& window, const GuiBenchOptions& options, GuiBenchResult* result)
+      : window_(window),
+        keys_(window.keyboard()),
+        total_s_(options.warmup_s + options.seconds),
+        automaton_(options.control.empty() && !options.template_name.empty() && options.autonomy) {
+    drive_.setInterval(50);
+    QObject::connect(&drive_, &QTimer::timeout, [this, result] {
+      if (!automaton_) {
+        keys_.tick();
+      } else if (keep_automaton_driving(window_)) {
+        ++result->new_trials;
+      }
+    });
+    drive_.start();
+    orbit_clock_.start();
+    orbit_.setInterval(10);
+    QObject::connect(&orbit_, &QTimer::timeout, [this] { turn_camera(); });
+    orbit_.start();
+  }
+  void stop() {
+    drive_.stop();
+    orbit_.stop();
+    keys_.release();
+  }
+
+ private:
+  void turn_camera() {
+    const double target =
+        0.5 * std::numbers::pi * static_cast<double>(orbit_clock_.elapsed()) * 1e-3 / total_s_;
+    render::Camera c = window_.camera_controller().camera();
+    c.orbit(target - orbited_rad_, 0.0);
+    orbited_rad_ = target;
+    window_.camera_controller().set_camera(c);
+  }
+
+  MainWindow& window_;
+  ScriptedKeys keys_;
+  double total_s_;
+  bool automaton_;
+  QTimer drive_, orbit_;
+  QElapsedTimer orbit_clock_;
+  double orbited_rad_ = 0.0;
+};
+
+struct Measurement {
+  std::vector<FrameRecord> frames;
+  double wall_s = 0.0;
+  RunnerStatus before, after;
+  double gui_cpu_s = 0.0;
+  double process_cpu_s = 0.0;
+};
+
+// Every presented frame for `seconds`, with the GUI thread's CPU time since the previous.
+Measurement measure(MainWindow& window, ViewportWidget& viewport, double seconds) {
+  Measurement m;
+  QElapsedTimer wall;
+  double last_cpu_ms = thread_cpu_ms();
+  const double gui_cpu0_ms = last_cpu_ms, process_cpu0_ms = process_cpu_ms();
+  m.before = window.runner()->status();
+  wall.start();
+  const QMetaObject::Connection swapped =
+      QObject::connect(&viewport, &ViewportWidget::frame_presented, [&] {
+        const double cpu = thread_cpu_ms();
+        m.frames.push_back({static_cast<double>(wall.nsecsElapsed()) * 1e-9, cpu - last_cpu_ms,
+                            viewport.last_paint_ms()});
+        last_cpu_ms = cpu;
+      });
+  run_for_ms(static_cast<int>(std::lround(seconds * 1e3)));
+  QObject::disconnect(swapped);
+  m.wall_s = static_cast<double>(wall.nsecsElapsed()) * 1e-9;
+  m.after = window.runner()->status();
+  m.gui_cpu_s = (thread_cpu_ms() - gui_cpu0_ms) * 1e-3;
+  m.process_cpu_s = (process_cpu_ms() - process_cpu0_ms) * 1e-3;
+  return m;
+}
+
+void summarise(const Measurement& m, double dt_s, double seconds, GuiBenchResult* r) {
+  const int buckets = static_cast<int>(std::floor(seconds));
+  r->frames_per_second.assign(static_cast<std::size_t>(buckets), 0);
+  std::vector<double> cpu_ms, paint_ms;
+  for (const FrameRecord& f : m.frames) {
+    const auto b = static_cast<int>(std::floor(f.t_s));
+    if (b < buckets) ++r->frames_per_second[static_cast<std::size_t>(b)];
+    cpu_ms.push_back(f.cpu_ms);
+    paint_ms.push_back(f.paint_ms);
+  }
+  const std::vector<double> per_second(r->frames_per_second.begin(), r->frames_per_second.end());
+  r->frames = static_cast<int>(m.frames.size());
+  r->fps = percentile(per_second, 0.5);
+  r->fps_p10 = percentile(per_second, 0.1);
+  r->busiest_frame_ms = cpu_ms.empty() ? 0.0 : *std::max_element(cpu_ms.begin(), cpu_ms.end());
+  r->median_frame_busy_ms = percentile(cpu_ms, 0.5);
+  r->median_paint_ms = percentile(paint_ms, 0.5);
+  r->real_time_factor =
+      static_cast<double>(m.after.ticks - m.before.ticks) * dt_s / (m.wall_s * m.after.speed);
+  r->dropped_s = m.after.dropped_s - m.before.dropped_s;
+  const double sim_cpu_s = m.after.cpu_s - m.before.cpu_s;
+  r->process_cores = m.process_cpu_s / m.wall_s;
+  r->gui_thread_cores = m.gui_cpu_s / m.wall_s;
+  r->sim_thread_cores = sim_cpu_s / m.wall_s;
+  r->other_threads_cores = std::max(0.0, m.process_cpu_s - m.gui_cpu_s - sim_cpu_s) / m.wall_s;
+}
+
 }  // namespace
 
 Expected<GuiBenchResult> run_gui_bench(const GuiBenchOptions& options) {
@@ -219,104 +351,14 @@ Expected<GuiBenchResult> run_gui_bench(const GuiBenchOptions& options) {
   });
   auto* viewport = dynamic_cast<ViewportWidget*>(&window.viewport());
   if (viewport == nullptr) return bench_error("the window has no OpenGL viewport");
-  window.reset_layout();
-  window.resize(options.width_px, options.height_px);
-  window.show();
-  window.load_startup_content();
-  if (window.robot() == nullptr) {
-    return bench_error("the robot did not load: " + window.log_text().toStdString());
+  if (const std::string e = open_window(window, options, &result); !e.empty()) {
+    return bench_error(e);
   }
-  if (const std::string e = start_control(window, options); !e.empty()) {
-    return bench_error(e + (result.errors.empty() ? std::string() : ": " + result.errors[0]));
-  }
-  for (const char* name : docks_to_raise(options)) {
-    if (auto* d = window.findChild<QDockWidget*>(QString::fromLatin1(name))) d->raise();
-  }
-  result.control = options.control.empty()
-                       ? options.template_name + (options.autonomy ? " + automaton" : " + keys")
-                       : options.control;
-
-  // The drivers: the automaton (kept on) or the scripted keys, and the camera's orbit.
-  const bool automaton =
-      options.control.empty() && !options.template_name.empty() && options.autonomy;
-  ScriptedKeys keys(window.keyboard());
-  QTimer drive;
-  drive.setInterval(50);
-  QObject::connect(&drive, &QTimer::timeout, [&] {
-    if (automaton) {
-      keep_automaton_driving(window);
-    } else {
-      keys.tick();
-    }
-  });
-  drive.start();
-  QElapsedTimer orbit_clock;
-  orbit_clock.start();
-  double orbited_rad = 0.0;
-  const double total_s = options.warmup_s + options.seconds;
-  QTimer orbit;
-  orbit.setInterval(10);
-  QObject::connect(&orbit, &QTimer::timeout, [&] {
-    const double target =
-        0.5 * std::numbers::pi * static_cast<double>(orbit_clock.elapsed()) * 1e-3 / total_s;
-    render::Camera c = window.camera_controller().camera();
-    c.orbit(target - orbited_rad, 0.0);
-    orbited_rad = target;
-    window.camera_controller().set_camera(c);
-  });
-  orbit.start();
-
+  Drivers drivers(window, options, &result);
   run_for_ms(static_cast<int>(std::lround(options.warmup_s * 1e3)));
-
-  // Measured: every presented frame, with the GUI thread's CPU time since the previous one.
-  std::vector<FrameRecord> frames;
-  QElapsedTimer wall;
-  double last_cpu_ms = thread_cpu_ms();
-  const double gui_cpu0_ms = last_cpu_ms, process_cpu0_ms = process_cpu_ms();
-  const RunnerStatus before = window.runner()->status();
-  wall.start();
-  const QMetaObject::Connection swapped =
-      QObject::connect(viewport, &ViewportWidget::frame_presented, [&] {
-        const double cpu = thread_cpu_ms();
-        frames.push_back({static_cast<double>(wall.nsecsElapsed()) * 1e-9, cpu - last_cpu_ms,
-                          viewport->last_paint_ms()});
-        last_cpu_ms = cpu;
-      });
-  run_for_ms(static_cast<int>(std::lround(options.seconds * 1e3)));
-  QObject::disconnect(swapped);
-  const double wall_s = static_cast<double>(wall.nsecsElapsed()) * 1e-9;
-  const RunnerStatus after = window.runner()->status();
-  const double gui_cpu_s = (thread_cpu_ms() - gui_cpu0_ms) * 1e-3;
-  const double process_cpu_s = (process_cpu_ms() - process_cpu0_ms) * 1e-3;
-  drive.stop();
-  orbit.stop();
-  keys.release();
-
-  const int buckets = static_cast<int>(std::floor(options.seconds));
-  result.frames_per_second.assign(static_cast<std::size_t>(buckets), 0);
-  std::vector<double> cpu_ms, paint_ms;
-  for (const FrameRecord& f : frames) {
-    const auto b = static_cast<int>(std::floor(f.t_s));
-    if (b < buckets) ++result.frames_per_second[static_cast<std::size_t>(b)];
-    cpu_ms.push_back(f.cpu_ms);
-    paint_ms.push_back(f.paint_ms);
-  }
-  std::vector<double> per_second(result.frames_per_second.begin(), result.frames_per_second.end());
-  result.frames = static_cast<int>(frames.size());
-  result.fps = percentile(per_second, 0.5);
-  result.fps_p10 = percentile(per_second, 0.1);
-  result.busiest_frame_ms = cpu_ms.empty() ? 0.0 : *std::max_element(cpu_ms.begin(), cpu_ms.end());
-  result.median_frame_busy_ms = percentile(cpu_ms, 0.5);
-  result.median_paint_ms = percentile(paint_ms, 0.5);
-  const double dt_s = window.runner()->dt_s();
-  result.real_time_factor =
-      static_cast<double>(after.ticks - before.ticks) * dt_s / (wall_s * after.speed);
-  result.dropped_s = after.dropped_s - before.dropped_s;
-  const double sim_cpu_s = after.cpu_s - before.cpu_s;
-  result.process_cores = process_cpu_s / wall_s;
-  result.gui_thread_cores = gui_cpu_s / wall_s;
-  result.sim_thread_cores = sim_cpu_s / wall_s;
-  result.other_threads_cores = std::max(0.0, process_cpu_s - gui_cpu_s - sim_cpu_s) / wall_s;
+  const Measurement m = measure(window, *viewport, options.seconds);
+  drivers.stop();
+  summarise(m, window.runner()->dt_s(), options.seconds, &result);
   fill_window_facts(window, *viewport, &result);
   return result;
 }

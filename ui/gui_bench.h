@@ -60,7 +60,8 @@ struct GuiBenchResult {
   std::string status_fps;                  // the status bar's texts at the end
   std::string status_rtf;
   std::string control;              // what drove: "grasp + automaton", "adaptive-dof", ...
-  std::vector<std::string> errors;  // what the window reported (dialogs, error log lines)
+  int new_trials = 0;               // goals the automaton reached (each a reset, warm-up included)
+  std::vector<std::string> errors;  // what the window would have shown in error dialogs
 };
 
 // Needs an X display with OpenGL (xvfb-run -a with a 24-bit screen at least as large as
