@@ -1,5 +1,7 @@
 #include "core/control/realtime_runner.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -82,6 +84,13 @@ bool ManualClock::advance_and_wait(std::int64_t dt_ns, int steps) {
 // --- runner ------------------------------------------------------------------------------
 
 namespace {
+
+// CPU time of the calling thread (POSIX; 0 where the clock is missing).
+double thread_cpu_s() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
 
 // The state before the first tick, in the shape of a tick's sample.
 SampleRecord initial_sample(const ControlLoop& loop) {
@@ -199,6 +208,10 @@ void RealtimeRunner::thread_main() {
   while (!stop_requested_) {
     const std::int64_t now = clock_->now_ns();
     wake(now);
+    {
+      const std::lock_guard lock(status_mutex_);
+      status_.cpu_s = thread_cpu_s();
+    }
     if (stop_requested_) break;
     // Scheduled from the start of this wake: a slow wake makes the next one come at once.
     clock_->sleep_until(now + period_ns);
