@@ -10,7 +10,7 @@
 #include "app/robot_options.h"
 #include "core/arbitration/agent_factory.h"
 #include "core/common/numbers.h"
-#include "core/control/arbitration_study.h"
+#include "core/study/arbitration_study.h"
 
 namespace scs::app {
 namespace {

@@ -9,7 +9,7 @@
 #include "app/commands.h"
 #include "app/robot_options.h"
 #include "core/common/numbers.h"
-#include "core/control/dof_study.h"
+#include "core/study/dof_study.h"
 
 namespace scs::app {
 namespace {

@@ -8,7 +8,7 @@
 #include "app/commands.h"
 #include "app/robot_options.h"
 #include "core/common/numbers.h"
-#include "core/control/sct_trials.h"
+#include "core/study/sct_trials.h"
 
 namespace scs::app {
 namespace {

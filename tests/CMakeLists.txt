@@ -91,3 +91,9 @@ endif()
 # centres show; a broken one is invisible to the developer and obvious to users.
 add_test(NAME packaging.validate COMMAND bash ${CMAKE_SOURCE_DIR}/packaging/validate.sh)
 set_tests_properties(packaging.validate PROPERTIES LABELS packaging)
+
+# The layers of core/ (study -> methods -> control kernel -> sim, robot, input): an include
+# that runs back up is a failure, named with its file and line.
+add_test(NAME packaging.core_layers COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check-core-layers.sh
+                                            ${CMAKE_SOURCE_DIR})
+set_tests_properties(packaging.core_layers PROPERTIES LABELS packaging)

@@ -18,7 +18,7 @@
 #include <memory>
 
 #include "core/arbitration/adaptive_arbitration.h"
-#include "core/control/arbitration_command_source.h"
+#include "core/arbitration/arbitration_command_source.h"
 #include "ui/arbitration_plot.h"
 
 class QTimer;

@@ -11,7 +11,7 @@
 #include <QWidget>
 #include <vector>
 
-#include "core/control/arbitration_command_source.h"
+#include "core/arbitration/arbitration_command_source.h"
 
 class QPaintEvent;
 

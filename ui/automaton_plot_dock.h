@@ -19,7 +19,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/control/template_command_source.h"
+#include "core/sct/template_command_source.h"
 
 class QPaintEvent;
 class QTimer;

@@ -6,7 +6,7 @@
 #include <QLabel>
 #include <QWidget>
 
-#include "core/control/dof_command_source.h"
+#include "core/adaptive_dof/dof_command_source.h"
 #include "ui/smart_glasses_panel.h"
 
 namespace scs::ui {

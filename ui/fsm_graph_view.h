@@ -17,9 +17,9 @@
 #include <optional>
 #include <vector>
 
-#include "core/control/template_command_source.h"
 #include "core/sct/sct_engine.h"
 #include "core/sct/sct_template.h"
+#include "core/sct/template_command_source.h"
 
 namespace scs::ui {
 

@@ -21,17 +21,17 @@
 #include <utility>
 #include <vector>
 
+#include "core/adaptive_dof/dof_command_source.h"
+#include "core/arbitration/arbitration_command_source.h"
 #include "core/arbitration/reach_agent.h"
-#include "core/control/arbitration_command_source.h"
-#include "core/control/dof_command_source.h"
 #include "core/control/realtime_runner.h"
-#include "core/control/template_command_source.h"
 #include "core/input/input_mapper.h"
 #include "core/input/input_pipeline.h"
 #include "core/input/input_source.h"
 #include "core/robot/robot_model.h"
 #include "core/robot/robot_registry.h"
 #include "core/robot/urdf_loader.h"
+#include "core/sct/template_command_source.h"
 #include "core/sim/scene.h"
 #include "render/frame_state.h"
 #include "ui/camera_controller.h"

@@ -2,7 +2,7 @@
 // Core snapshots -> render::FrameState: the one place the sim's types meet the
 // renderer's, so neither layer knows the other.
 #include "core/control/realtime_runner.h"
-#include "core/control/template_command_source.h"
+#include "core/sct/template_command_source.h"
 #include "core/sim/scene.h"
 #include "render/frame_state.h"
 

@@ -8,7 +8,7 @@
 #include <QWidget>
 #include <memory>
 
-#include "core/control/template_command_source.h"
+#include "core/sct/template_command_source.h"
 
 class QComboBox;
 class QLabel;

@@ -5,7 +5,7 @@
 
 #include <memory>
 
-#include "core/control/arbitration_controller.h"
+#include "core/arbitration/arbitration_controller.h"
 #include "core/robot/robot_registry.h"
 #include "support/scenes.h"
 

@@ -1,4 +1,4 @@
-// The scripted participant of the DoF study (core/control/dof_scripted_user.h): it drives a
+// The scripted participant of the DoF study (core/study/dof_scripted_user.h): it drives a
 // DoF that helps, presses "next mode" (after its reaction, never faster than its press
 // interval) when none does, accepts a good suggestion in adaptive control, and its seed
 // draws who it is.
@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "core/adaptive_dof/dof_modes.h"
-#include "core/control/dof_scripted_user.h"
-#include "core/control/dof_study.h"
+#include "core/study/dof_scripted_user.h"
+#include "core/study/dof_study.h"
 
 namespace scs {
 namespace {

@@ -8,10 +8,10 @@
 #include <numbers>
 
 #include "core/control/control_loop.h"
-#include "core/control/template_command_source.h"
 #include "core/robot/robot_registry.h"
 #include "core/sct/manifold_cues.h"
 #include "core/sct/sct_yaml.h"
+#include "core/sct/template_command_source.h"
 #include "core/sim/scene.h"
 
 namespace scs::sct {

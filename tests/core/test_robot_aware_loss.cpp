@@ -1,5 +1,5 @@
 // The automaton's robot-aware loss terms (beyond sct-integrated-autonomy, its §VI future
-// work; core/control/robot_aware_loss.h): manipulability and joint-limit distance of the
+// work; core/sct/robot_aware_loss.h): manipulability and joint-limit distance of the
 // Panda at the configuration that reaches a candidate TCP pose, and their effect on the
 // automaton through SctController.
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <memory>
 
 #include "core/control/control_loop.h"
-#include "core/control/robot_aware_loss.h"
-#include "core/control/sct_controller.h"
 #include "core/robot/robot_registry.h"
+#include "core/sct/robot_aware_loss.h"
+#include "core/sct/sct_controller.h"
 #include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
 #include "support/scenes.h"

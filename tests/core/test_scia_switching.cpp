@@ -6,11 +6,11 @@
 #include <memory>
 
 #include "core/control/control_loop.h"
-#include "core/control/sct_controller.h"
 #include "core/input/bindings.h"
 #include "core/input/input_pipeline.h"
 #include "core/input/input_source.h"
 #include "core/robot/robot_registry.h"
+#include "core/sct/sct_controller.h"
 #include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
 #include "support/scenes.h"

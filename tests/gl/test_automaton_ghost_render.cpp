@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "core/control/template_command_source.h"
+#include "core/sct/template_command_source.h"
 #include "gl/gl_test_support.h"
 
 namespace scs {
@@ -43,7 +43,7 @@ class AutomatonGhostRender : public ::testing::Test {
     return p.value_or(QPointF());
   }
   // The frame with the automaton's arrow from the TCP along v_W (as command_arrow in
-  // core/control/template_command_source.cpp builds it).
+  // core/sct/template_command_source.cpp builds it).
   render::FrameState with_arrow(const Eigen::Vector3d& v_W, const float (&colour)[4]) const {
     OverlayShape arrow;
     arrow.kind = OverlayShape::Kind::kArrow;

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "core/arbitration/arbitration_command_source.h"
 #include "core/arbitration/arbitration_settings.h"
 #include "core/arbitration/reach_agent.h"
-#include "core/control/arbitration_command_source.h"
 #include "core/control/control_loop.h"
 #include "core/input/bindings.h"
 #include "core/input/input_pipeline.h"

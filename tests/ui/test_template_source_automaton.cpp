@@ -11,12 +11,12 @@
 #include <string>
 
 #include "core/control/control_loop.h"
-#include "core/control/template_command_source.h"
 #include "core/input/bindings.h"
 #include "core/input/input_pipeline.h"
 #include "core/input/input_source.h"
 #include "core/robot/robot_registry.h"
 #include "core/sct/sct_yaml.h"
+#include "core/sct/template_command_source.h"
 #include "core/sim/scene.h"
 #include "support/scenes.h"
 

@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "core/arbitration/adaptive_arbitration.h"
+#include "core/arbitration/arbitration_controller.h"
 #include "core/arbitration/reach_agent.h"
 #include "core/common/diagnostic.h"
-#include "core/control/arbitration_controller.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
 

@@ -1,4 +1,4 @@
-#include "core/control/sct_trials.h"
+#include "core/study/sct_trials.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <random>
 
 #include "core/control/control_loop.h"
-#include "core/control/sct_controller.h"
+#include "core/sct/sct_controller.h"
 #include "core/sct/sct_yaml.h"
 
 namespace scs {

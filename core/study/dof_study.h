@@ -1,6 +1,6 @@
 #pragma once
 // The Shelf task of adaptive-dof-heuristic-behaviors §5, run headless by a scripted user
-// (core/control/dof_scripted_user.h) in classic (cardinal modes) or adaptive DoF control,
+// (core/study/dof_scripted_user.h) in classic (cardinal modes) or adaptive DoF control,
 // for the study's figures, separated by object as the paper's are: the time from the
 // robot's first motion to the start of opening the fingers at the basket (Fig. 5), mode
 // switches (Fig. 6) and UI selection gestures (Fig. 7).

@@ -1,4 +1,4 @@
-#include "core/control/dof_scripted_user.h"
+#include "core/study/dof_scripted_user.h"
 
 #include <Eigen/QR>
 #include <algorithm>

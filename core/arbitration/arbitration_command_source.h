@@ -1,5 +1,5 @@
 #pragma once
-// The reach-and-grasp task with adaptive arbitration (core/control/arbitration_controller.h,
+// The reach-and-grasp task with adaptive arbitration (core/arbitration/arbitration_controller.h,
 // adaptive-arbitration-expertise §V) as the GUI runner's command source. Like
 // DofCommandSource, a controller is built lazily on the sim thread for the loop it ticks.
 // A controller runs one trial and each trial starts from a fresh scene, so a runner reset
@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "core/arbitration/adaptive_arbitration.h"
+#include "core/arbitration/arbitration_controller.h"
 #include "core/arbitration/arbitration_settings.h"
 #include "core/arbitration/reach_agent.h"
-#include "core/control/arbitration_controller.h"
 #include "core/control/command_source.h"
 #include "core/input/input_pipeline.h"
 

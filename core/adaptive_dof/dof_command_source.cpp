@@ -1,4 +1,4 @@
-#include "core/control/dof_command_source.h"
+#include "core/adaptive_dof/dof_command_source.h"
 
 #include <utility>
 

@@ -1,4 +1,4 @@
-#include "core/control/sct_controller.h"
+#include "core/sct/sct_controller.h"
 
 namespace scs {
 

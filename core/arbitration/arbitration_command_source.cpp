@@ -1,4 +1,4 @@
-#include "core/control/arbitration_command_source.h"
+#include "core/arbitration/arbitration_command_source.h"
 
 #include <utility>
 

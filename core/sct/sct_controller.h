@@ -18,8 +18,8 @@
 
 #include "core/common/diagnostic.h"
 #include "core/control/command_source.h"
-#include "core/control/robot_aware_loss.h"
 #include "core/input/input_pipeline.h"
+#include "core/sct/robot_aware_loss.h"
 #include "core/sct/scia_automaton.h"
 #include "core/sct/sct_engine.h"
 #include "core/sct/sct_template.h"
@@ -38,7 +38,7 @@ struct SctControllerOptions {
   // tick, so every tick by default.
   int ghost_every_ticks = 1;
   // Beyond the paper (issue 6): the automaton's loss gets the robot's manipulability and
-  // joint-limit terms (core/control/robot_aware_loss.h), refreshed from the loop's joint
+  // joint-limit terms (core/sct/robot_aware_loss.h), refreshed from the loop's joint
   // command before every automaton step (the ghost's too). Off: the paper's loss exactly
   // (automaton.extra_loss is left as given).
   bool robot_aware_loss = false;

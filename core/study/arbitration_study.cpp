@@ -1,4 +1,4 @@
-#include "core/control/arbitration_study.h"
+#include "core/study/arbitration_study.h"
 
 #include <algorithm>
 #include <cmath>

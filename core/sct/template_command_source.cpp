@@ -1,4 +1,4 @@
-#include "core/control/template_command_source.h"
+#include "core/sct/template_command_source.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -20,8 +20,8 @@
 
 #include "core/common/overlay_shape.h"
 #include "core/control/command_source.h"
-#include "core/control/sct_controller.h"
 #include "core/input/input_pipeline.h"
+#include "core/sct/sct_controller.h"
 #include "core/sct/sct_engine.h"
 #include "core/sct/sct_template.h"
 

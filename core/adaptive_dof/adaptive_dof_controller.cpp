@@ -1,4 +1,4 @@
-#include "core/control/adaptive_dof_controller.h"
+#include "core/adaptive_dof/adaptive_dof_controller.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/control/arbitration_controller.h"
+#include "core/arbitration/arbitration_controller.h"
 
 #include <algorithm>
 #include <random>

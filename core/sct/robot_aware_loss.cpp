@@ -1,4 +1,4 @@
-#include "core/control/robot_aware_loss.h"
+#include "core/sct/robot_aware_loss.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

@@ -1,5 +1,5 @@
 #pragma once
-// Classic or adaptive DoF control (core/control/adaptive_dof_controller.h) as the GUI
+// Classic or adaptive DoF control (core/adaptive_dof/adaptive_dof_controller.h) as the GUI
 // runner's command source. The controller is built lazily on the sim thread for the loop
 // it ticks (and again after a runner reset). Qt-free; status() may be called from any
 // thread: the smart-glasses panel and the 3-D arrows read it each frame.
@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "core/adaptive_dof/adaptive_dof_controller.h"
 #include "core/adaptive_dof/dof_modes.h"
 #include "core/common/overlay_shape.h"
-#include "core/control/adaptive_dof_controller.h"
 #include "core/control/command_source.h"
 #include "core/input/input_pipeline.h"
 

@@ -1,4 +1,4 @@
-#include "core/control/dof_study.h"
+#include "core/study/dof_study.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/control/adaptive_dof_controller.h"
+#include "core/adaptive_dof/adaptive_dof_controller.h"
 #include "core/control/control_loop.h"
-#include "core/control/dof_scripted_user.h"
+#include "core/study/dof_scripted_user.h"
 
 namespace scs {
 
