@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "core/sim/mesh_hull.h"
+#include "core/sim/ray_caster.h"
 
 namespace scs {
 
@@ -1589,204 +1590,29 @@ std::vector<ContactPoint> Simulation::contacts() const {
   return out;
 }
 
-namespace {
-
-// A collider a batch of rays may hit, with its world bounding box as of this call. A
-// collider made of boxes only (a box, or a compound of boxes: the scene's primitives and
-// most robot links) lists them as oriented boxes [box_begin, box_end) and is hit
-// analytically; any other goes to Bullet's narrow phase (box_begin < 0).
-struct RayCandidate {
-  const btCollisionObject* object;
-  btVector3 lo, hi;
-  int box_begin = -1, box_end = -1;
-};
-
-struct OrientedBox {
-  btMatrix3x3 R_WB;  // box axes in W
-  btVector3 p_WB;    // centre
-  btVector3 half;    // half extents, margin included (the box's outer surface)
-};
-
-// Slab test in the box frame: the entry fraction (and the entered face's outward normal
-// in W) of the segment from + t d, t in [0, 1]; -1 if it misses or starts inside (as a
-// convex ray test, a ray from inside a solid does not hit it).
-double segment_enters_oriented_box(const btVector3& from, const btVector3& d, const OrientedBox& b,
-                                   btVector3* n_W) {
-  const btVector3 p = (from - b.p_WB) * b.R_WB;  // R^T (from - c)
-  const btVector3 v = d * b.R_WB;
-  double t0 = -std::numeric_limits<double>::infinity(), t1 = 1.0;
-  int axis = -1;
-  double sign = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    if (v[k] == 0.0) {
-      if (p[k] < -b.half[k] || p[k] > b.half[k]) return -1.0;
-      continue;
-    }
-    const double inv = 1.0 / v[k];
-    double ta = (-b.half[k] - p[k]) * inv, tb = (b.half[k] - p[k]) * inv;
-    double face = -1.0;  // entering through the -k face
-    if (ta > tb) {
-      std::swap(ta, tb);
-      face = 1.0;
-    }
-    if (ta > t0) {
-      t0 = ta;
-      axis = k;
-      sign = face;
-    }
-    t1 = std::min(t1, tb);
-    if (t0 > t1) return -1.0;
-  }
-  if (axis < 0 || t0 < 0.0) return -1.0;  // inside (or behind the start)
-  *n_W = b.R_WB.getColumn(axis) * sign;
-  return t0;
-}
-
-// Where the segment from + t d, t in [0, t_max], enters the box; -1 if it misses it.
-double segment_enters_box(const btVector3& from, const btVector3& d, double t_max,
-                          const btVector3& lo, const btVector3& hi) {
-  double t0 = 0.0, t1 = t_max;
-  for (int k = 0; k < 3; ++k) {
-    if (d[k] == 0.0) {
-      if (from[k] < lo[k] || from[k] > hi[k]) return -1.0;
-      continue;
-    }
-    const double inv = 1.0 / d[k];
-    double ta = (lo[k] - from[k]) * inv, tb = (hi[k] - from[k]) * inv;
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-    if (t0 > t1) return -1.0;
-  }
-  return t0;
-}
-
-}  // namespace
-
-// Each ray goes against the colliders' current transforms, not the broadphase: its boxes
-// are only refreshed by step() (before the first step the arm's are still at the origin),
-// and updating them here would change the next step's pair order. The bounding boxes are
-// computed once per batch; per ray the colliders whose box it enters are tried nearest
-// first until a hit is nearer than the next box. Colliders made of boxes are hit
-// analytically (exact; Bullet's convex ray test, GJK-based, costs ~2 us a ray, too
-// much for a wrist camera's ten thousand rays at 30 Hz); the rest (cylinders, hulls)
-// go to Bullet's narrow-phase ray test, btCollisionWorld::rayTestSingle.
 void Simulation::ray_cast(const std::vector<Ray>& rays, std::vector<RayHit>* hits,
                           const RayCastOptions& options) const {
   const Impl& s = *impl_;
-  hits->resize(rays.size());
   std::vector<char> ignored(s.bodies.size(), 0);
   for (int l : options.ignored_links) {
     if (l < 0 || static_cast<std::size_t>(l) >= s.link_body.size()) continue;
     const int b = s.link_body[static_cast<std::size_t>(l)];
     if (b >= 0) ignored[static_cast<std::size_t>(b)] = 1;
   }
-  std::vector<RayCandidate> candidates;
-  std::vector<OrientedBox> boxes;
+  std::vector<sim_detail::RayTarget> targets;
   const btCollisionObjectArray& objects = s.world->getCollisionObjectArray();
-  candidates.reserve(static_cast<std::size_t>(objects.size()));
+  targets.reserve(static_cast<std::size_t>(objects.size()));
   for (int i = 0; i < objects.size(); ++i) {
     const btCollisionObject* o = objects[i];
+    const auto index = static_cast<std::size_t>(o->getUserIndex2());
     if (o->getUserIndex() == kRobotBody) {
-      if (!options.hit_robot) continue;
-      const auto b = static_cast<std::size_t>(o->getUserIndex2());
-      if (b < ignored.size() && ignored[b] != 0) continue;
-    } else if (o->getUserIndex() != kObjectBody) {
-      continue;
-    }
-    RayCandidate c{o, btVector3(), btVector3()};
-    const btCollisionShape* shape = o->getCollisionShape();
-    shape->getAabb(o->getWorldTransform(), c.lo, c.hi);
-    const auto add_box = [&](const btCollisionShape* child, const btTransform& X_WB) {
-      const auto* box = static_cast<const btBoxShape*>(child);
-      boxes.push_back({X_WB.getBasis(), X_WB.getOrigin(), box->getHalfExtentsWithMargin()});
-    };
-    const int first_box = static_cast<int>(boxes.size());
-    if (shape->getShapeType() == BOX_SHAPE_PROXYTYPE) {
-      add_box(shape, o->getWorldTransform());
-      c.box_begin = first_box;
-    } else if (shape->isCompound()) {
-      const auto* compound = static_cast<const btCompoundShape*>(shape);
-      bool all_boxes = compound->getNumChildShapes() > 0;
-      for (int k = 0; k < compound->getNumChildShapes() && all_boxes; ++k) {
-        all_boxes = compound->getChildShape(k)->getShapeType() == BOX_SHAPE_PROXYTYPE;
-      }
-      if (all_boxes) {
-        for (int k = 0; k < compound->getNumChildShapes(); ++k) {
-          add_box(compound->getChildShape(k),
-                  o->getWorldTransform() * compound->getChildTransform(k));
-        }
-        c.box_begin = first_box;
-      }
-    }
-    if (c.box_begin >= 0) {
-      c.box_end = static_cast<int>(boxes.size());
-    } else {
-      boxes.resize(static_cast<std::size_t>(first_box));
-    }
-    candidates.push_back(c);
-  }
-
-  std::vector<std::pair<double, const RayCandidate*>> order;  // (AABB entry, collider)
-  order.reserve(candidates.size());
-  for (std::size_t i = 0; i < rays.size(); ++i) {
-    const Ray& ray = rays[i];
-    RayHit& h = (*hits)[i];
-    h = RayHit{};
-    const btVector3 from = to_bt(ray.p_WA);
-    const btVector3 to = to_bt(ray.p_WB);
-    const btVector3 d = to - from;
-    btTransform from_T = btTransform::getIdentity(), to_T = btTransform::getIdentity();
-    from_T.setOrigin(from);
-    to_T.setOrigin(to);
-    btCollisionWorld::ClosestRayResultCallback cb(from, to);
-    // Nearest box first; once a hit is nearer than the next box, the rest cannot win.
-    order.clear();
-    for (const RayCandidate& c : candidates) {
-      const double t = segment_enters_box(from, d, 1.0, c.lo, c.hi);
-      if (t >= 0.0) order.emplace_back(t, &c);
-    }
-    std::sort(order.begin(), order.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [t, c] : order) {
-      if (t > cb.m_closestHitFraction) break;
-      if (c->box_begin >= 0) {
-        for (int k = c->box_begin; k < c->box_end; ++k) {
-          btVector3 n_W;
-          const double tk =
-              segment_enters_oriented_box(from, d, boxes[static_cast<std::size_t>(k)], &n_W);
-          if (tk >= 0.0 && tk < cb.m_closestHitFraction) {
-            cb.m_closestHitFraction = tk;
-            cb.m_collisionObject = c->object;
-            cb.m_hitNormalWorld = n_W;
-            cb.m_hitPointWorld = from + d * tk;
-          }
-        }
-        continue;
-      }
-      // rayTestSingle takes a non-const object but only reads it (and hands it to cb).
-      auto* o = const_cast<btCollisionObject*>(c->object);
-      btCollisionWorld::rayTestSingle(from_T, to_T, o, o->getCollisionShape(),
-                                      o->getWorldTransform(), cb);
-    }
-    const double length = (ray.p_WB - ray.p_WA).norm();
-    if (!cb.hasHit()) {
-      h.distance_m = length;
-      h.p_W = ray.p_WB;
-      continue;
-    }
-    h.hit = true;
-    h.fraction = cb.m_closestHitFraction;
-    h.distance_m = h.fraction * length;
-    h.p_W = to_eigen(cb.m_hitPointWorld);
-    h.n_W = to_eigen(cb.m_hitNormalWorld).normalized();
-    const btCollisionObject* o = cb.m_collisionObject;
-    if (o->getUserIndex() == kRobotBody) {
-      h.link = s.bodies[static_cast<std::size_t>(o->getUserIndex2())].first_link;
-    } else {
-      h.object = o->getUserIndex2();
+      if (!options.hit_robot || (index < ignored.size() && ignored[index] != 0)) continue;
+      targets.push_back({o, s.bodies[index].first_link, -1});
+    } else if (o->getUserIndex() == kObjectBody) {
+      targets.push_back({o, -1, static_cast<int>(index)});
     }
   }
+  sim_detail::cast_rays(targets, rays, hits);
 }
 
 const std::vector<SimEvent>& Simulation::events() const { return impl_->events; }

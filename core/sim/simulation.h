@@ -178,11 +178,11 @@ class Simulation {
 
   // --- sensing ---------------------------------------------------------------------
   // Casts every ray against the bodies where they are now (closest hit; the colliders'
-  // current poses, not the broadphase, which is stale before the first step). Boxes get an
-  // exact slab test, cylinders and hulls Bullet's rayTestSingle (Bullet 3.24 has no
-  // batched ray test on btCollisionWorld; bounding boxes are computed once per batch). `hits` is
-  // resized to rays.size(). Out-of-range links in options.ignored_links are ignored. Changes no
-  // state: a run that casts rays steps exactly as one that does not.
+  // current poses, not the broadphase, which is stale before the first step). Boxes,
+  // spheres and cylinders are hit exactly (analytic), hulls by Bullet's rayTestSingle
+  // (core/sim/ray_caster.h). `hits` is resized to rays.size(). Out-of-range links in
+  // options.ignored_links are ignored. Changes no state: a run that casts rays steps
+  // exactly as one that does not.
   void ray_cast(const std::vector<Ray>& rays, std::vector<RayHit>* hits,
                 const RayCastOptions& options = {}) const;
 
