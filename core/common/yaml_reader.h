@@ -79,6 +79,11 @@ class YamlReader {
 
 // Levenshtein distance, for "did you mean" hints on misspelt keys and names.
 [[nodiscard]] std::size_t edit_distance(const std::string& a, const std::string& b);
+// "; did you mean 'bottle'?" for a candidate within two edits of `name`, else "".
+[[nodiscard]] std::string did_you_mean(const std::string& name,
+                                       const std::vector<std::string>& candidates);
+// "a, b, c".
+[[nodiscard]] std::string comma_list(const std::vector<std::string>& names);
 
 // URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll).
 [[nodiscard]] Eigen::Matrix3d rpy_to_rotation(const Eigen::Vector3d& rpy);

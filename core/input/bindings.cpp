@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 
+#include "core/common/shipped_files.h"
 #include "core/common/yaml_reader.h"
 #include "core/robot/robot_registry.h"
 
@@ -441,15 +442,7 @@ std::string bindings_to_yaml(const Bindings& b) {
 
 std::string bindings_dir() { return assets_dir() + "/bindings"; }
 
-std::vector<std::string> shipped_bindings_names() {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(bindings_dir(), ec)) {
-    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> shipped_bindings_names() { return yaml_stems(bindings_dir()); }
 
 Expected<Bindings> load_shipped_bindings(const std::string& name) {
   const std::string path = bindings_dir() + "/" + name + ".yaml";

@@ -15,6 +15,7 @@
 #include <utility>
 #include <variant>
 
+#include "core/common/shipped_files.h"
 #include "core/common/yaml_reader.h"
 #include "core/robot/robot_registry.h"
 
@@ -180,26 +181,6 @@ std::string join(const std::string& path, const std::string& key) {
   return YamlReader::join(path, key);
 }
 std::string index(const std::string& path, std::size_t i) { return YamlReader::index(path, i); }
-
-std::string comma_list(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
-// "; did you mean 'bottle'?" for a close candidate, else "".
-std::string did_you_mean(const std::string& name, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_distance = 3;  // only suggest close matches, like YamlReader's keys
-  for (const std::string& c : candidates) {
-    const std::size_t d = edit_distance(name, c);
-    if (d < best_distance) {
-      best_distance = d;
-      best = c;
-    }
-  }
-  return best.empty() ? std::string() : "; did you mean '" + best + "'?";
-}
 
 const char* input_name(int input) {
   static constexpr const char* kNames[] = {"x1", "x2", "x3"};
@@ -1528,30 +1509,12 @@ std::string templates_dir() {
   return (fs::path(assets_dir()) / ".." / "templates").lexically_normal().string();
 }
 
-std::vector<std::string> shipped_template_names() {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(templates_dir(), ec)) {
-    if (entry.path().extension() == ".yaml" && entry.is_regular_file(ec)) {
-      names.push_back(entry.path().stem().string());
-    }
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> shipped_template_names() { return yaml_stems(templates_dir()); }
 
 Expected<Template> resolve_template(const std::string& name_or_path) {
-  std::error_code ec;
-  if (fs::is_regular_file(name_or_path, ec)) return load_template_file(name_or_path);
-  const std::string shipped = templates_dir() + "/" + name_or_path + ".yaml";
-  if (name_or_path.find('/') == std::string::npos && fs::is_regular_file(shipped, ec)) {
-    return load_template_file(shipped);
-  }
-  const std::vector<std::string> names = shipped_template_names();
-  return Diagnostic{name_or_path, 0, 0,
-                    "no such template file, and no shipped template of that name (shipped: " +
-                        (names.empty() ? std::string("none") : comma_list(names)) + ")",
-                    ""};
+  Expected<std::string> path = resolve_shipped_yaml(name_or_path, templates_dir(), "template");
+  if (!path.ok()) return path.error();
+  return load_template_file(path.value());
 }
 
 }  // namespace scs::sct

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/shipped_files.h"
 #include "core/common/yaml_reader.h"
 #include "core/robot/robot_registry.h"
 
@@ -321,16 +322,6 @@ Expected<Scene> load_scene_by_name(const std::string& name) {
   return load_scene_file(path);
 }
 
-std::vector<std::string> available_scene_names() {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(assets_dir() + "/scenes", ec)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".yaml") {
-      names.push_back(entry.path().stem().string());
-    }
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> available_scene_names() { return yaml_stems(assets_dir() + "/scenes"); }
 
 }  // namespace scs

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/shipped_files.h"
 #include "core/common/yaml_reader.h"
 #include "core/robot/robot_registry.h"
 #include "core/sct/sct_yaml.h"
@@ -50,26 +51,6 @@ std::vector<std::string> names_of(const Named<E> (&table)[N]) {
   std::vector<std::string> out;
   for (const auto& e : table) out.emplace_back(e.name);
   return out;
-}
-
-std::string comma_list(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
-// "; did you mean 'x'?" for a close candidate, else "".
-std::string did_you_mean(const std::string& name, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_distance = 3;
-  for (const std::string& c : candidates) {
-    const std::size_t d = edit_distance(name, c);
-    if (d < best_distance) {
-      best_distance = d;
-      best = c;
-    }
-  }
-  return best.empty() ? std::string() : "; did you mean '" + best + "'?";
 }
 
 class Parser {
@@ -447,30 +428,12 @@ std::vector<int> participant_conditions(const Protocol& p, int number) {
 
 std::string studies_dir() { return assets_dir() + "/studies"; }
 
-std::vector<std::string> shipped_protocol_names() {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(studies_dir(), ec)) {
-    if (entry.path().extension() == ".yaml" && entry.is_regular_file(ec)) {
-      names.push_back(entry.path().stem().string());
-    }
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> shipped_protocol_names() { return yaml_stems(studies_dir()); }
 
 Expected<Protocol> resolve_protocol(const std::string& name_or_path) {
-  std::error_code ec;
-  if (fs::is_regular_file(name_or_path, ec)) return load_protocol_file(name_or_path);
-  const std::string shipped = studies_dir() + "/" + name_or_path + ".yaml";
-  if (name_or_path.find('/') == std::string::npos && fs::is_regular_file(shipped, ec)) {
-    return load_protocol_file(shipped);
-  }
-  const std::vector<std::string> names = shipped_protocol_names();
-  return Diagnostic{name_or_path, 0, 0,
-                    "no such protocol file, and no shipped protocol of that name (shipped: " +
-                        (names.empty() ? std::string("none") : comma_list(names)) + ")",
-                    ""};
+  Expected<std::string> path = resolve_shipped_yaml(name_or_path, studies_dir(), "protocol");
+  if (!path.ok()) return path.error();
+  return load_protocol_file(path.value());
 }
 
 }  // namespace scs::study

@@ -60,6 +60,19 @@ inline SceneObject cylinder(const std::string& name, double radius, double lengt
   return o;
 }
 
+// A free sphere centred at p_WO.
+inline SceneObject sphere(const std::string& name, double radius, const Eigen::Vector3d& p_WO) {
+  SceneObject o;
+  o.name = name;
+  Geometry g;
+  g.type = Geometry::Type::kSphere;
+  g.radius_m = radius;
+  o.parts.push_back(g);
+  o.mass_kg = 0.1;
+  o.X_WO.translation() = p_WO;
+  return o;
+}
+
 inline Scene scene_with(std::vector<SceneObject> objects) {
   Scene s;
   s.name = "perception-test";

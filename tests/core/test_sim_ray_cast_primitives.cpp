@@ -13,6 +13,7 @@ namespace {
 using test::cylinder;
 using test::panda_in;
 using test::scene_with;
+using test::sphere;
 
 // One ray, the robot out of the way.
 RayHit cast(const Simulation& sim, const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB) {
@@ -21,18 +22,6 @@ RayHit cast(const Simulation& sim, const Eigen::Vector3d& p_WA, const Eigen::Vec
   no_robot.hit_robot = false;
   sim.ray_cast({{p_WA, p_WB}}, &hits, no_robot);
   return hits.at(0);
-}
-
-SceneObject sphere(const std::string& name, double radius, const Eigen::Vector3d& p_WO) {
-  SceneObject o;
-  o.name = name;
-  Geometry g;
-  g.type = Geometry::Type::kSphere;
-  g.radius_m = radius;
-  o.parts.push_back(g);
-  o.mass_kg = 0.1;
-  o.X_WO.translation() = p_WO;
-  return o;
 }
 
 TEST(SimRayCastPrimitives, CylinderSideAndCapAreHitExactly) {
