@@ -1,7 +1,8 @@
-// `scstudio validate`: checks Shared Control Template files the way the loader reads them,
-// printing every error of every file.
+// `scstudio validate`: checks Shared Control Template files and study protocols the way
+// their loaders read them, printing every error of every file.
 #include <deque>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include "app/args.h"
 #include "app/commands.h"
 #include "core/sct/sct_yaml.h"
+#include "core/study/protocol.h"
 
 namespace scs::app {
 namespace {
@@ -18,12 +20,19 @@ constexpr const char* kUsage =
     "\n"
     "Checks Shared Control Template files (docs/sct-yaml.md): YAML syntax, keys, units,\n"
     "frame references, transitions, and that the goal state is reachable from the initial\n"
-    "state. A NAME that is not a file is a shipped template (templates/NAME.yaml).\n"
+    "state. A NAME that is not a file is a shipped template (templates/NAME.yaml), else a\n"
+    "shipped study protocol (studies/NAME.yaml).\n"
+    "A file whose top-level keys have `conditions` (and no `states`) is a study protocol\n"
+    "(docs/study-protocol.md), checked by the protocol loader: keys, robots, scenes,\n"
+    "templates, objects, questionnaires.\n"
     "Prints every error as `file:line:col: message (key path)` on stderr and, for each\n"
-    "valid file, `FILE: ok (N states, goal G reachable in K transitions)` on stdout.\n"
+    "valid file, `FILE: ok (N states, goal G reachable in K transitions)` or\n"
+    "`FILE: ok (protocol ID: N conditions, DESIGN, ORDER order, T trials + P practice per\n"
+    "condition)` on stdout.\n"
     "Exit code 0 if every file is valid, 2 if any is not.\n"
     "  --json  machine-readable output on stdout:\n"
-    "          [{\"file\", \"ok\", \"errors\": [{\"line\", \"column\", \"message\", \"key\"}]}]\n";
+    "          [{\"file\", \"kind\", \"ok\", \"errors\": [{\"line\", \"column\", \"message\",\n"
+    "          \"key\"}]}] (kind: template or protocol)\n";
 
 // Fewest transitions from the initial state to the goal (the loader checked there is a way).
 int transitions_to_goal(const sct::Template& t) {
@@ -46,15 +55,56 @@ std::string plural(std::size_t n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
 }
 
-// A file, else the shipped template of that name.
-std::string template_path(const std::string& arg) {
+// A file, else the shipped template of that name, else the shipped protocol.
+std::string file_path(const std::string& arg) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(arg, ec)) return arg;
   if (arg.find('/') == std::string::npos) {
-    const std::string shipped = sct::templates_dir() + "/" + arg + ".yaml";
-    if (std::filesystem::is_regular_file(shipped, ec)) return shipped;
+    for (const std::string& dir : {sct::templates_dir(), study::studies_dir()}) {
+      const std::string shipped = dir + "/" + arg + ".yaml";
+      if (std::filesystem::is_regular_file(shipped, ec)) return shipped;
+    }
   }
   return {};
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string protocol_line(const study::Protocol& p) {
+  const char* order = p.order == study::OrderDesign::kLatinSquare ? "latin_square"
+                      : p.order == study::OrderDesign::kFixed     ? "fixed"
+                                                                  : "random";
+  return "protocol " + p.id + ": " + plural(p.conditions.size(), "condition") + ", " +
+         (p.design == study::Design::kWithin ? "within-subject" : "between-subject") + ", " +
+         order + " order, " + std::to_string(p.trials_per_condition) + " trials + " +
+         std::to_string(p.practice_trials) + " practice per condition";
+}
+
+// A protocol file: the loader's one diagnostic, or its summary line.
+void validate_protocol(const std::string& arg, const std::string& path, bool json,
+                       nlohmann::json& report, bool& all_ok) {
+  const Expected<study::Protocol> p = study::load_protocol_file(path);
+  all_ok = all_ok && p.ok();
+  if (json) {
+    nlohmann::json entry{
+        {"file", arg}, {"kind", "protocol"}, {"ok", p.ok()}, {"errors", nlohmann::json::array()}};
+    if (p) {
+      entry["id"] = p->id;
+      entry["conditions"] = p->conditions.size();
+    } else {
+      const Diagnostic& d = p.error();
+      entry["errors"].push_back(
+          {{"line", d.line}, {"column", d.column}, {"message", d.message}, {"key", d.element}});
+    }
+    report.push_back(std::move(entry));
+  } else if (p) {
+    std::cout << arg << ": ok (" << protocol_line(*p) << ")\n";
+  } else {
+    std::cerr << p.error().str() << "\n";
+  }
 }
 
 }  // namespace
@@ -77,22 +127,33 @@ int cmd_validate(const std::vector<std::string>& argv) {
   for (const std::string& arg : args.positionals()) {
     std::vector<Diagnostic> errors;
     Expected<sct::Template> t = Diagnostic{};
-    if (const std::string path = template_path(arg); !path.empty()) {
+    if (const std::string path = file_path(arg); !path.empty()) {
+      if (study::looks_like_protocol(read_text(path), path)) {
+        validate_protocol(arg, path, json, report, all_ok);
+        continue;
+      }
       t = sct::load_template_file(path, &errors);
     } else {
       const std::vector<std::string> names = sct::shipped_template_names();
       std::string shipped;
       for (const std::string& n : names) shipped += (shipped.empty() ? "" : ", ") + n;
-      errors.push_back(Diagnostic{arg, 0, 0,
-                                  "no such file, and no shipped template of that name (shipped: " +
-                                      (shipped.empty() ? std::string("none") : shipped) + ")",
-                                  ""});
+      std::string protocols;
+      for (const std::string& n : study::shipped_protocol_names()) {
+        protocols += (protocols.empty() ? "" : ", ") + n;
+      }
+      errors.push_back(Diagnostic{
+          arg, 0, 0,
+          "no such file, and no shipped template of that name (shipped: " +
+              (shipped.empty() ? std::string("none") : shipped) +
+              "; protocols: " + (protocols.empty() ? std::string("none") : protocols) + ")",
+          ""});
     }
     const bool ok = errors.empty() && t.ok();
     all_ok = all_ok && ok;
     if (!ok && errors.empty()) errors.push_back(t.error());
     if (json) {
-      nlohmann::json entry{{"file", arg}, {"ok", ok}, {"errors", nlohmann::json::array()}};
+      nlohmann::json entry{
+          {"file", arg}, {"kind", "template"}, {"ok", ok}, {"errors", nlohmann::json::array()}};
       for (const Diagnostic& d : errors) {
         entry["errors"].push_back(
             {{"line", d.line}, {"column", d.column}, {"message", d.message}, {"key", d.element}});

@@ -439,6 +439,16 @@ Expected<Protocol> load_protocol_file(const std::string& path) {
   return load_protocol_string(text.str(), path);
 }
 
+bool looks_like_protocol(const std::string& yaml, const std::string& path) {
+  try {
+    const YAML::Node root = YAML::Load(yaml);
+    if (root.IsMap()) return root["conditions"] && !root["states"];
+  } catch (const YAML::Exception&) {
+    // Not YAML: the folder decides.
+  }
+  return fs::path(path).parent_path().filename() == "studies";
+}
+
 std::vector<int> participant_conditions(const Protocol& p, int number) {
   const int n = static_cast<int>(p.conditions.size());
   if (p.design == Design::kBetween) return {(std::max(number, 1) - 1) % std::max(n, 1)};

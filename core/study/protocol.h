@@ -105,6 +105,11 @@ struct Protocol {
                                                       const std::string& source_name);
 [[nodiscard]] Expected<Protocol> load_protocol_file(const std::string& path);
 
+// Whether a file's text is a protocol rather than a template: its top-level map has a
+// `conditions` key and no `states` key (a template has states; a protocol never does). A
+// text that is not YAML is a protocol when `path` lies in a folder named `studies`.
+[[nodiscard]] bool looks_like_protocol(const std::string& yaml, const std::string& path);
+
 // The conditions participant `number` (1-based) runs, in order (one for a between-subject
 // design: conditions assigned in turn).
 [[nodiscard]] std::vector<int> participant_conditions(const Protocol& p, int number);

@@ -160,6 +160,62 @@ TEST(CliValidate, ShippedTemplatesValidateByName) {
   }
 }
 
+// A protocol is told from a template by its top-level keys, wherever the file lies.
+constexpr const char* kProtocol = R"(id: p
+title: A protocol
+trials_per_condition: 2
+practice_trials: 1
+conditions:
+  - id: a
+    robot: jacco
+    scene: shelf
+    control: {scheme: classic_modes}
+    task: {kind: shelf, objects: [shelf_can], time_limit_s: 240}
+)";
+
+TEST(CliValidate, AProtocolIsCheckedByTheProtocolLoader) {
+  const std::string dir = test::make_temp_dir("cli-validate-protocol");
+  const std::string bad = dir + "/bad.yaml";
+  const std::string good = dir + "/good.yaml";
+  test::write_file(bad, kProtocol);
+  std::string fixed = kProtocol;
+  fixed.replace(fixed.find("jacco"), 5, "jaco");
+  test::write_file(good, fixed);
+  const auto r = test::run_scstudio({"validate", good, bad});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, good +
+                       ": ok (protocol p: 1 condition, within-subject, latin_square order, 2 "
+                       "trials + 1 practice per condition)\n");
+  EXPECT_EQ(r.err, bad +
+                       ":7:12: no robot 'jacco' (known: jaco, panda); did you mean 'jaco'? "
+                       "(conditions[0].robot)\n");
+
+  const auto j = test::run_scstudio({"validate", "--json", bad});
+  EXPECT_EQ(j.exit_code, 2);
+  const auto report = nlohmann::json::parse(j.out);
+  ASSERT_EQ(report.size(), 1u);
+  EXPECT_EQ(report[0]["kind"], "protocol");
+  EXPECT_EQ(report[0]["ok"], false);
+  ASSERT_EQ(report[0]["errors"].size(), 1u);
+  EXPECT_EQ(report[0]["errors"][0]["line"], 7);
+  EXPECT_EQ(report[0]["errors"][0]["column"], 12);
+  EXPECT_EQ(report[0]["errors"][0]["key"], "conditions[0].robot");
+}
+
+TEST(CliValidate, ShippedProtocolsValidateByName) {
+  const auto r = test::run_scstudio(
+      {"validate", "arbitration-reach", "dof-shelf-jaco", "sct-pour-automaton", "pour"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out,
+            "arbitration-reach: ok (protocol arbitration-reach: 4 conditions, within-subject, "
+            "latin_square order, 4 trials + 0 practice per condition)\n"
+            "dof-shelf-jaco: ok (protocol dof-shelf-jaco: 2 conditions, within-subject, "
+            "latin_square order, 3 trials + 1 practice per condition)\n"
+            "sct-pour-automaton: ok (protocol sct-pour-automaton: 2 conditions, "
+            "within-subject, latin_square order, 5 trials + 1 practice per condition)\n"
+            "pour: ok (5 states, goal retreat reachable in 4 transitions)\n");
+}
+
 TEST(CliValidate, HelpAndUsageErrors) {
   const auto help = test::run_scstudio({"validate", "--help"});
   EXPECT_EQ(help.exit_code, 0);
@@ -171,7 +227,7 @@ TEST(CliValidate, HelpAndUsageErrors) {
   EXPECT_EQ(bad_option.exit_code, 2);
   EXPECT_THAT(bad_option.err, HasSubstr("unknown option --jsn"));
   const auto top = test::run_scstudio({"--help"});
-  EXPECT_THAT(top.out, HasSubstr("  validate    check Shared Control Template files"));
+  EXPECT_THAT(top.out, HasSubstr("  validate    check template and study protocol files"));
 }
 
 }  // namespace
