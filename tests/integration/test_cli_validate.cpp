@@ -213,7 +213,7 @@ TEST(CliValidate, ShippedProtocolsValidateByName) {
             "latin_square order, 3 trials + 1 practice per condition)\n"
             "sct-pour-automaton: ok (protocol sct-pour-automaton: 2 conditions, "
             "within-subject, latin_square order, 5 trials + 1 practice per condition)\n"
-            "pour: ok (5 states, goal retreat reachable in 4 transitions)\n");
+            "pour: ok (5 states, goal done reachable in 4 transitions)\n");
 }
 
 TEST(CliValidate, HelpAndUsageErrors) {
