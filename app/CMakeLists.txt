@@ -7,3 +7,8 @@ if(SCS_BUILD_GUI)
   target_compile_definitions(scstudio PRIVATE SCS_WITH_GUI=1)
 endif()
 install(TARGETS scstudio RUNTIME DESTINATION bin)
+# A study session records the app's version and commit (core/study/study_log.h).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SCS_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cmd_study.cpp PROPERTIES
+  COMPILE_DEFINITIONS "SCS_VERSION=\"${PROJECT_VERSION}\";SCS_GIT_COMMIT=\"${SCS_GIT_COMMIT}\"")

@@ -19,5 +19,8 @@ int cmd_trials(const std::vector<std::string>& args);
 int cmd_dof_study(const std::vector<std::string>& args);
 int cmd_train_agent(const std::vector<std::string>& args);
 int cmd_arbitration_study(const std::vector<std::string>& args);
+int cmd_study(const std::vector<std::string>& args);
+int cmd_study_run(const std::vector<std::string>& args);
+int cmd_export(const std::vector<std::string>& args);
 
 }  // namespace scs::app

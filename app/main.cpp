@@ -20,11 +20,13 @@ constexpr const char* kUsage =
     "  run         run the simulation headless and print a summary\n"
     "  screenshot  render one frame offscreen to an image (needs X: xvfb-run -a)\n"
     "  bench       benchmarks: `bench render` measures the renderer's frame rate\n"
-    "  validate    check Shared Control Template files (every error of every file)\n"
+    "  validate    check template and study protocol files (every error of every file)\n"
     "  trials      the automaton's experiments (Table II): random starts, success rates\n"
     "  dof-study   the Shelf task with a scripted user, classic vs adaptive DoF control\n"
     "  train-agent train the reach task's deep Q-network (arbitration study) and save it\n"
-    "  arbitration-study  reach and grasp with scripted users, arbitration methods compared\n";
+    "  arbitration-study  reach and grasp with scripted users, arbitration methods compared\n"
+    "  study       run a study session headless (study run), summarise a study (study summary)\n"
+    "  export      a study database as tidy CSV files with a datapackage.json\n"
 
 }  // namespace
 
@@ -46,6 +48,8 @@ int main(int argc, char** argv) {
     if (cmd == "dof-study") return scs::app::cmd_dof_study(rest);
     if (cmd == "train-agent") return scs::app::cmd_train_agent(rest);
     if (cmd == "arbitration-study") return scs::app::cmd_arbitration_study(rest);
+    if (cmd == "study") return scs::app::cmd_study(rest);
+    if (cmd == "export") return scs::app::cmd_export(rest);
     std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
     return scs::app::kExitBadInput;
   }

@@ -183,6 +183,7 @@ Expected<ArbitrationStudyResult> run_arbitration_study(
       }
       const Command cmd = controller.next_command(input, loop);
       const SampleRecord sample = loop.tick(cmd);
+      if (options.on_tick) options.on_tick(sample, loop, controller);
       for (const SimEvent& e : sample.events) {
         if (e.kind == SimEvent::Kind::kStateRestored) result.failure = "physics blew up";
       }

@@ -14,6 +14,7 @@
 // (kinematic: thousands of runs a second, for statistics over seeds).
 // Deterministic given the seeds.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -70,6 +71,10 @@ struct ArbitrationStudyOptions {
   int max_steps_per_trial = 400;
   double timeout_s = 300.0;   // simulated, per trial
   double grasp_wait_s = 1.5;  // at the goal, the user holds "close" this long for a grasp
+  // Called after every control tick of the whole pipeline (a study log samples the run
+  // through it); it only looks, so the run is the same with or without it.
+  std::function<void(const SampleRecord&, const ControlLoop&, const ArbitrationController&)>
+      on_tick;
 };
 
 struct ArbitrationStudyResult {

@@ -290,6 +290,7 @@ bool ShelfSession::step(const Subgoal& g, DofObjectResult* out) {
   }
   const SampleRecord sample = loop_.tick(cmd);
   ++tick_;
+  if (options_.on_tick) options_.on_tick(sample, loop_, controller_);
   out->max_contact_force_N = std::max(out->max_contact_force_N, sim_.contact_force_W().norm());
   for (const SimEvent& e : sample.events) {
     if (e.kind == SimEvent::Kind::kStateRestored) failure = "physics blew up";
@@ -323,7 +324,9 @@ bool ShelfSession::retrieve(const std::string& object, DofObjectResult* out) {
 void ShelfSession::settle() {
   const long long ticks = std::llround(kSettle_s / sim_.dt_s());
   for (long long i = 0; i < ticks && failure.empty(); ++i) {
-    for (const SimEvent& e : loop_.tick(Command{}).events) {
+    const SampleRecord sample = loop_.tick(Command{});
+    if (options_.on_tick) options_.on_tick(sample, loop_, controller_);
+    for (const SimEvent& e : sample.events) {
       if (e.kind == SimEvent::Kind::kStateRestored) failure = "physics blew up";
     }
   }

@@ -18,11 +18,14 @@
 // Deterministic for a seed.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "core/adaptive_dof/dof_modes.h"
 #include "core/common/diagnostic.h"
+#include "core/control/adaptive_dof_controller.h"
+#include "core/control/control_loop.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
 
@@ -35,6 +38,10 @@ struct DofStudyOptions {
   std::uint64_t user_seed = 1;  // which participant, and their reactions (dof_scripted_user.h)
   double timeout_s = 240.0;     // simulated, for the whole task
   double reached_m = 0.012;     // a position subgoal is reached within this
+  // Called after every control tick (a study log samples the run through it); it only
+  // looks, so the run is the same with or without it.
+  std::function<void(const SampleRecord&, const ControlLoop&, const AdaptiveDofController&)>
+      on_tick;
 };
 
 // One object's retrieval (one trial).

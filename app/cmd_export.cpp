@@ -1,0 +1,52 @@
+// `scstudio export`: a study database as tidy CSV files with a Frictionless Data package
+// (core/study/study_export.h does the work).
+#include <iostream>
+
+#include "app/args.h"
+#include "app/commands.h"
+#include "core/study/study_export.h"
+
+namespace scs::app {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: scstudio export FILE --out DIR [--no-notes]\n"
+    "\n"
+    "Writes the study database FILE as tidy CSV files into DIR (created if needed), one per\n"
+    "kind of observation (participants, sessions, trials, events, samples, trial metrics,\n"
+    "questionnaire items and scores, notes), long format, snake_case columns with units in\n"
+    "their names, and datapackage.json describing every column (docs/study-data.md).\n"
+    "  --no-notes  leave the experimenter's free-text notes out (a data set for sharing)\n"
+    "Prints one line per file written. Exit code 0 on success, 2 on bad input.\n";
+
+}  // namespace
+
+int cmd_export(const std::vector<std::string>& argv) {
+  Args args(argv, {"--out"}, {"--no-notes", "--help"});
+  if (args.has("--help")) {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  if (!args.ok() || args.positionals().size() != 1 || !args.value("--out")) {
+    std::cerr << "scstudio export: "
+              << (!args.ok()                       ? args.error()
+                  : args.positionals().size() != 1 ? std::string("expected one study database FILE")
+                                                   : std::string("--out DIR is required"))
+              << "\n"
+              << kUsage;
+    return kExitBadInput;
+  }
+  study::ExportOptions options;
+  options.notes = !args.has("--no-notes");
+  const std::string out = *args.value("--out");
+  const Expected<study::ExportSummary> r = study::export_study(args.positionals()[0], out, options);
+  if (!r) {
+    std::cerr << "scstudio export: " << r.error().str() << "\n";
+    return kExitBadInput;
+  }
+  for (const std::string& f : r->files) std::cout << out << "/" << f << "\n";
+  std::cout << r->rows << " rows in " << r->files.size() << " files\n";
+  return kExitOk;
+}
+
+}  // namespace scs::app

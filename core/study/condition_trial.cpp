@@ -1,0 +1,374 @@
+#include "core/study/condition_trial.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "core/arbitration/agent_factory.h"
+#include "core/control/arbitration_study.h"
+#include "core/control/dof_study.h"
+#include "core/control/sct_controller.h"
+#include "core/sct/sct_yaml.h"
+#include "core/study/template_hand_user.h"
+
+namespace scs::study {
+namespace {
+
+// Events every scheme shares: grasps, releases, the physics guard.
+void sim_events(const SampleRecord& sample, TrialSink& sink) {
+  for (const SimEvent& e : sample.events) {
+    if (e.kind == SimEvent::Kind::kGrasped) sink.event(sample.t_s, "grasp", e.what);
+    if (e.kind == SimEvent::Kind::kReleased) sink.event(sample.t_s, "release", e.what);
+    if (e.kind == SimEvent::Kind::kStateRestored)
+      sink.event(sample.t_s, "physics_restored", e.what);
+  }
+}
+
+// The peak contact force as the automaton's experiments judge it (sct_trials): the maximum
+// over the trial of 10-tick means, so a one-tick spike at a grasp does not count alone.
+class PeakForce {
+ public:
+  void add(double force_N) {
+    window_N_ += force_N;
+    if (++ticks_ % 10 == 0) {
+      peak_N_ = std::max(peak_N_, window_N_ / 10.0);
+      window_N_ = 0.0;
+    }
+  }
+  [[nodiscard]] double peak_N() const { return peak_N_; }
+
+ private:
+  double window_N_ = 0.0, peak_N_ = 0.0;
+  long long ticks_ = 0;
+};
+
+ScriptedUserProfile profile_of(SyntheticUser user) {
+  return user == SyntheticUser::kBeginner ? beginner_profile() : expert_profile();
+}
+
+Expected<TrialOutcome> run_dof(const Condition& c, std::uint64_t seed, TrialResources& res,
+                               TrialSink& sink) {
+  Expected<const Robot*> robot = res.robot(c.robot);
+  if (!robot) return robot.error();
+  Expected<const Scene*> scene = res.scene(c.scene);
+  if (!scene) return scene.error();
+  DofStudyOptions options;
+  options.scheme = c.control.scheme == ControlScheme::kAdaptiveDof ? adof::DofScheme::kAdaptive
+                                                                   : adof::DofScheme::kClassic;
+  if (!c.task.objects.empty()) options.objects = c.task.objects;
+  options.user_seed = seed;
+  options.timeout_s = c.task.time_limit_s;
+  int switches = 0;
+  FinalState final_state;
+  options.on_tick = [&](const SampleRecord& s, const ControlLoop& loop,
+                        const AdaptiveDofController& controller) {
+    const adof::DofModeController& modes = controller.modes();
+    if (modes.counters().mode_switches != switches) {
+      switches = modes.counters().mode_switches;
+      sink.event(s.t_s, "mode_switch", std::to_string(modes.cardinal_index()));
+    }
+    sim_events(s, sink);
+    sink.tick(s, loop,
+              {static_cast<double>(modes.cardinal_index()), modes.adaptive_active() ? 1.0 : 0.0,
+               static_cast<double>(modes.counters().selection_gestures)});
+    final_state.capture(loop);
+  };
+  const Expected<DofStudyResult> r = run_dof_study(**robot, **scene, options);
+  if (!r) return r.error();
+  TrialOutcome out;
+  out.success = r->success;
+  out.failure = r->failure;
+  out.duration_s = r->time_s;
+  double peak_N = 0.0, fig5_s = 0.0;
+  for (const DofObjectResult& o : r->objects) {
+    peak_N = std::max(peak_N, o.max_contact_force_N);
+    fig5_s += o.time_s;
+  }
+  out.metrics_json = nlohmann::json{
+      {"objects_placed", r->placed},
+      {"mode_switches", r->counters.mode_switches},
+      {"selection_gestures", r->counters.selection_gestures},
+      {"accepts", r->counters.accepts},
+      {"fig5_time_s", fig5_s},
+      {"peak_contact_force_N",
+       peak_N}}.dump();
+  out.final_state_json = final_state.json();
+  return out;
+}
+
+Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, std::uint64_t seed,
+                                       TrialResources& res, TrialSink& sink) {
+  Expected<const Robot*> robot = res.robot(c.robot);
+  if (!robot) return robot.error();
+  Expected<const Scene*> scene = res.scene(c.scene);
+  if (!scene) return scene.error();
+  Expected<std::shared_ptr<const arb::ReachAgent>> agent = res.reach_agent();
+  if (!agent) return agent.error();
+  Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings();
+  if (!settings) return settings.error();
+  ArbitrationStudyOptions options;
+  options.method = arb::arbitration_method_from_name(c.control.arbitration_method)
+                       .value_or(arb::ArbitrationMethod::kAdaptive);
+  options.user = profile_of(user);
+  options.user_seed = seed;
+  options.settings = *settings;
+  options.settings.seed = seed;  // the goal order of this trial
+  options.timeout_s = c.task.time_limit_s;
+  FinalState final_state;
+  PeakForce peak;
+  options.on_tick = [&](const SampleRecord& s, const ControlLoop& loop,
+                        const ArbitrationController& controller) {
+    double beta = 1.0, alpha = 1.0, e_x = 1.0;
+    if (!controller.steps().empty()) {
+      const arb::ArbitrationStep& st = controller.steps().back().result;
+      beta = st.beta;
+      alpha = st.alpha;
+      e_x = st.e_x;
+    }
+    sim_events(s, sink);
+    peak.add(loop.sim().contact_force_W().norm());
+    sink.tick(s, loop, {beta, alpha, e_x});
+    final_state.capture(loop);
+  };
+  const Expected<ArbitrationStudyResult> r =
+      run_arbitration_study(**robot, **scene, options, *agent);
+  if (!r) return r.error();
+  TrialOutcome out;
+  out.success = r->success;
+  out.failure = r->failure;
+  out.duration_s = r->time_s;
+  out.metrics_json = nlohmann::json{
+      {"steps", r->total_steps()},
+      {"goals_grasped",
+       static_cast<int>(std::count_if(r->trials.begin(), r->trials.end(),
+                                      [](const ArbitrationTrial& t) { return t.done(); }))},
+      {"intervention_share", r->intervention_share()},
+      {"robot_authority", r->robot_authority()},
+      {"assisted_fraction", r->assisted_fraction()},
+      {"peak_contact_force_10ms_N",
+       peak.peak_N()}}.dump();
+  out.final_state_json = final_state.json();
+  return out;
+}
+
+// The templates a template condition runs in turn: pouring starts with the bottle in the
+// hand, so the grasp template runs first (as the paper's trials and sct_trials do).
+std::vector<std::string> template_sequence(const std::string& name) {
+  if (name == "pour") return {"grasp", "pour"};
+  return {name};
+}
+
+struct TemplateRun {
+  long long ticks = 0, autonomy_ticks = 0;
+  int transitions = 0;
+  PeakForce peak;
+  bool reached = false;
+  std::string failure, state;
+};
+
+// One template to its goal (or the time limit); the hand user or the automaton drives.
+Expected<void> run_one_template(const sct::Template& t, const Condition& c, SyntheticUser user,
+                                std::uint64_t seed, ControlLoop& loop, TrialSink& sink,
+                                TemplateRun& run) {
+  Expected<std::unique_ptr<SctController>> made = SctController::create(t, loop, nullptr);
+  if (!made) return made.error();
+  SctController& sct = *made.value();
+  std::optional<TemplateHandUser> hand;
+  if (c.control.automaton) {
+    sct.set_autonomy(true);  // the participant hands over at once
+    sink.event(loop.sim().time_s(), "autonomy_on", t.name);
+  } else {
+    hand.emplace(profile_of(user), seed);
+  }
+  const long long max_ticks = std::llround(c.task.time_limit_s / loop.sim().dt_s());
+  while (run.ticks < max_ticks) {
+    const double t_s = loop.sim().time_s();
+    if (hand) sct.set_x_override(hand->x(t_s, sct.ghost_x()));
+    const bool on = sct.autonomy_on();
+    const Command command = sct.next_command(run.ticks, t_s, loop);
+    if (on && !sct.autonomy_on()) sink.event(t_s, "autonomy_off", "goal reached");
+    const SampleRecord sample = loop.tick(command);
+    ++run.ticks;
+    run.autonomy_ticks += on ? 1 : 0;
+    run.state = t.name + "/" + sct.engine().templ().states[sct.engine().state()].name;
+    if (sct.last().entered) {
+      ++run.transitions;
+      sink.event(sample.t_s, "state_transition", run.state);
+    }
+    sim_events(sample, sink);
+    for (const SimEvent& e : sample.events) {
+      if (e.kind == SimEvent::Kind::kStateRestored) run.failure = "physics blew up";
+    }
+    run.peak.add(loop.sim().contact_force_W().norm());
+    const sct::SciaStep& a = sct.automaton_step();
+    sink.tick(sample, loop,
+              {static_cast<double>(sct.engine().state()), on ? 1.0 : 0.0, a.kappa, a.best_loss,
+               sct.last_x().x(), sct.last_x().y(), sct.last_x().z()});
+    if (!run.failure.empty()) return {};
+    if (sct.last().goal_reached) {
+      run.reached = true;
+      return {};
+    }
+  }
+  run.failure = "time limit in " + run.state;
+  return {};
+}
+
+Expected<TrialOutcome> run_template(const Condition& c, SyntheticUser user, std::uint64_t seed,
+                                    TrialResources& res, TrialSink& sink) {
+  Expected<const Robot*> robot = res.robot(c.robot);
+  if (!robot) return robot.error();
+  Expected<const Scene*> scene = res.scene(c.scene);
+  if (!scene) return scene.error();
+  std::vector<sct::Template> templates;
+  for (const std::string& name : template_sequence(c.control.template_name)) {
+    Expected<sct::Template> t = sct::resolve_template(name);
+    if (!t) return t.error();
+    templates.push_back(std::move(t.value()));
+  }
+  ControlLoopOptions loop_options;
+  loop_options.ik.seed = seed;
+  Expected<std::unique_ptr<ControlLoop>> created =
+      ControlLoop::create((*robot)->model, (*robot)->spec, **scene, loop_options);
+  if (!created) return created.error();
+  ControlLoop& loop = *created.value();
+  TemplateRun run;
+  for (std::size_t k = 0; k < templates.size(); ++k) {
+    run.reached = false;
+    Expected<void> ok = run_one_template(templates[k], c, user, seed + k, loop, sink, run);
+    if (!ok) return ok.error();
+    if (!run.reached) break;
+  }
+  TrialOutcome out;
+  out.success = run.reached && run.failure.empty();
+  out.failure = out.success ? "" : (run.failure.empty() ? "goal not reached" : run.failure);
+  out.duration_s = loop.sim().time_s();
+  out.metrics_json = nlohmann::json{
+      {"state_transitions", run.transitions},
+      {"automaton_share",
+       run.ticks > 0 ? static_cast<double>(run.autonomy_ticks) / run.ticks : 0.0},
+      {"peak_contact_force_10ms_N", run.peak.peak_N()},
+      {"final_state",
+       run.state}}.dump();
+  out.final_state_json = final_state_json(loop);
+  return out;
+}
+
+}  // namespace
+
+const char* user_name(SyntheticUser u) {
+  return u == SyntheticUser::kBeginner ? "beginner" : "expert";
+}
+
+std::optional<SyntheticUser> synthetic_user_from_name(const std::string& name) {
+  if (name == "beginner") return SyntheticUser::kBeginner;
+  if (name == "expert") return SyntheticUser::kExpert;
+  return std::nullopt;
+}
+
+std::vector<std::string> trial_channels(const Condition& c) {
+  switch (c.control.scheme) {
+    case ControlScheme::kClassicModes:
+    case ControlScheme::kAdaptiveDof:
+      return {"cardinal_mode", "adaptive_dof_active", "selection_gestures"};
+    case ControlScheme::kArbitration:
+      return {"beta", "alpha", "e_x"};
+    case ControlScheme::kTemplate:
+      return {"sct_state", "autonomy_on", "kappa", "loss", "x_1", "x_2", "x_3"};
+    case ControlScheme::kDirect:
+      return {};
+  }
+  return {};
+}
+
+Expected<const Robot*> TrialResources::robot(const std::string& id) {
+  auto it = robots_.find(id);
+  if (it == robots_.end()) {
+    Expected<Robot> r = resolve_robot(id);
+    if (!r) return r.error();
+    it = robots_.emplace(id, std::make_unique<Robot>(std::move(r.value()))).first;
+  }
+  return static_cast<const Robot*>(it->second.get());
+}
+
+Expected<const Scene*> TrialResources::scene(const std::string& name) {
+  auto it = scenes_.find(name);
+  if (it == scenes_.end()) {
+    Expected<Scene> s = load_scene_by_name(name);
+    if (!s) return s.error();
+    it = scenes_.emplace(name, std::make_unique<Scene>(std::move(s.value()))).first;
+  }
+  return static_cast<const Scene*>(it->second.get());
+}
+
+Expected<std::shared_ptr<const arb::ReachAgent>> TrialResources::reach_agent() {
+  if (!agent_) {
+    Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings();
+    if (!settings) return settings.error();
+    Expected<std::shared_ptr<const arb::ReachAgent>> a =
+        arb::make_reach_agent("dqn", settings->task);
+    if (!a) return a.error();
+    agent_ = *a;
+  }
+  return agent_;
+}
+
+Expected<TrialOutcome> run_condition_trial(const Condition& c, SyntheticUser user,
+                                           std::uint64_t trial_seed, TrialResources& resources,
+                                           TrialSink& sink) {
+  switch (c.control.scheme) {
+    case ControlScheme::kClassicModes:
+    case ControlScheme::kAdaptiveDof:
+      return run_dof(c, trial_seed, resources, sink);
+    case ControlScheme::kArbitration:
+      return run_arbitration(c, user, trial_seed, resources, sink);
+    case ControlScheme::kTemplate:
+      return run_template(c, user, trial_seed, resources, sink);
+    case ControlScheme::kDirect:
+      break;
+  }
+  return Diagnostic{"", c.line, 0,
+                    std::string("condition '") + c.id + "': no scripted user drives the " +
+                        scheme_name(c.control.scheme) + " scheme yet",
+                    "conditions"};
+}
+
+void FinalState::capture(const ControlLoop& loop) {
+  const Simulation& sim = loop.sim();
+  t_s = sim.time_s();
+  q_rad.assign(sim.q().data(), sim.q().data() + sim.q().size());
+  X_WT = loop.tcp_pose();
+  grasped_object = sim.grasped_object_name();
+  X_WO.resize(static_cast<std::size_t>(sim.object_count()));
+  names.resize(X_WO.size());
+  for (int i = 0; i < sim.object_count(); ++i) {
+    X_WO[static_cast<std::size_t>(i)] = sim.object_pose(i);
+    names[static_cast<std::size_t>(i)] = sim.scene().objects[static_cast<std::size_t>(i)].name;
+  }
+}
+
+std::string FinalState::json() const {
+  // nlohmann writes doubles with max_digits10: they read back to the same bits.
+  const auto pose = [](const Eigen::Isometry3d& X) {
+    const Eigen::Quaterniond q(X.linear());
+    return nlohmann::json::array({X.translation().x(), X.translation().y(), X.translation().z(),
+                                  q.w(), q.x(), q.y(), q.z()});
+  };
+  nlohmann::json j{{"t_s", t_s},
+                   {"q_rad", q_rad},
+                   {"X_WT_xyz_wxyz", pose(X_WT)},
+                   {"grasped_object", grasped_object}};
+  nlohmann::json objects = nlohmann::json::object();
+  for (std::size_t i = 0; i < X_WO.size(); ++i) objects[names[i]] = pose(X_WO[i]);
+  j["objects_xyz_wxyz"] = std::move(objects);
+  return j.dump();
+}
+
+std::string final_state_json(const ControlLoop& loop) {
+  FinalState f;
+  f.capture(loop);
+  return f.json();
+}
+
+}  // namespace scs::study

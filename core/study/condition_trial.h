@@ -1,0 +1,90 @@
+#pragma once
+// One trial of a protocol's condition, run headless with a scripted user as the synthetic
+// participant, every tick shown to a TrialSink (the session engine's sampler):
+// - classic modes / adaptive DoF, shelf task: the Shelf task's scripted user
+//   (core/control/dof_study.h), one run of the task (all its objects) per trial;
+// - arbitration, reach and grasp: the reach task's scripted user with the beginner or
+//   expert profile (core/control/arbitration_study.h), every goal cube once per trial;
+// - a template with the automaton: the participant presses the autonomy button at the
+//   start and lets the automaton carry the task through (as sct_trials does);
+// - a template driven by hand: core/study/template_hand_user.h.
+// Deterministic given the condition, the user and the trial's seed.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/diagnostic.h"
+#include "core/control/control_loop.h"
+#include "core/robot/robot_registry.h"
+#include "core/sim/scene.h"
+#include "core/study/protocol.h"
+
+namespace scs::arb {
+class ReachAgent;
+}
+
+namespace scs::study {
+
+enum class SyntheticUser { kBeginner, kExpert };
+[[nodiscard]] const char* user_name(SyntheticUser u);
+[[nodiscard]] std::optional<SyntheticUser> synthetic_user_from_name(const std::string& name);
+
+// Sees every control tick of a trial; `channel` holds the values of the condition's method
+// variables (trial_channels()) after the tick.
+class TrialSink {
+ public:
+  virtual ~TrialSink() = default;
+  virtual void tick(const SampleRecord& sample, const ControlLoop& loop,
+                    const std::vector<double>& channel) = 0;
+  virtual void event(double t_s, const std::string& kind, const std::string& detail) = 0;
+};
+
+// The method variables a condition's samples carry, with units in their names.
+[[nodiscard]] std::vector<std::string> trial_channels(const Condition& c);
+
+struct TrialOutcome {
+  bool success = false;
+  std::string failure;    // empty on success
+  double duration_s = 0;  // simulated completion time
+  std::string metrics_json = "{}";
+  std::string final_state_json = "{}";
+};
+
+// What trials share: robots and scenes loaded once, the arbitration agent.
+class TrialResources {
+ public:
+  [[nodiscard]] Expected<const Robot*> robot(const std::string& id);
+  [[nodiscard]] Expected<const Scene*> scene(const std::string& name);
+  [[nodiscard]] Expected<std::shared_ptr<const arb::ReachAgent>> reach_agent();
+
+ private:
+  std::map<std::string, std::unique_ptr<Robot>> robots_;
+  std::map<std::string, std::unique_ptr<Scene>> scenes_;
+  std::shared_ptr<const arb::ReachAgent> agent_;
+};
+
+[[nodiscard]] Expected<TrialOutcome> run_condition_trial(const Condition& c, SyntheticUser user,
+                                                         std::uint64_t trial_seed,
+                                                         TrialResources& resources,
+                                                         TrialSink& sink);
+
+// The robot and the scene's objects at the end of a trial, every number round-tripping
+// exactly (a replay compares it bit for bit). capture() copies, json() writes.
+struct FinalState {
+  double t_s = 0.0;
+  std::vector<double> q_rad;
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  std::string grasped_object;
+  std::vector<std::string> names;
+  std::vector<Eigen::Isometry3d> X_WO;
+  void capture(const ControlLoop& loop);
+  [[nodiscard]] std::string json() const;
+};
+[[nodiscard]] std::string final_state_json(const ControlLoop& loop);
+
+}  // namespace scs::study
