@@ -27,6 +27,7 @@ constexpr const char* kUsage =
     "  arbitration-study  reach and grasp with scripted users, arbitration methods compared\n"
     "  study       run a study session headless (study run), summarise a study (study summary)\n"
     "  export      a study database as tidy CSV files with a datapackage.json\n"
+    "  replay      run a logged study trial again and compare its final state bit for bit\n";
 
 }  // namespace
 
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
     if (cmd == "arbitration-study") return scs::app::cmd_arbitration_study(rest);
     if (cmd == "study") return scs::app::cmd_study(rest);
     if (cmd == "export") return scs::app::cmd_export(rest);
+    if (cmd == "replay") return scs::app::cmd_replay(rest);
     std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
     return scs::app::kExitBadInput;
   }

@@ -1,0 +1,72 @@
+// `scstudio replay`: runs a logged trial again and compares the final state bit for bit
+// (core/study/trial_replay.h does the work).
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/args.h"
+#include "app/commands.h"
+#include "core/study/trial_replay.h"
+
+namespace scs::app {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: scstudio replay FILE --participant ID --trial N [--json]\n"
+    "\n"
+    "Runs trial N (1-based, the participant's completed trials in the session's order) of\n"
+    "the participant's last session in the study database FILE again, from the protocol\n"
+    "stored in FILE, the trial's synthetic user and its seed, and compares the final state\n"
+    "(joints, hand, objects) with the logged one bit for bit.\n"
+    "Exit code 0 when they match, 1 when not, 2 on bad input.\n"
+    "  --json  {\"trial_id\", \"condition_id\", \"trial_index\", \"match\", ...} on stdout\n";
+
+}  // namespace
+
+int cmd_replay(const std::vector<std::string>& argv) {
+  Args args(argv, {"--participant", "--trial"}, {"--json", "--help"});
+  if (args.has("--help")) {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  const long long n = args.integer("--trial", 0);
+  std::string problem = args.ok() ? "" : args.error();
+  if (problem.empty() && args.positionals().size() != 1)
+    problem = "expected one study database FILE";
+  if (problem.empty() && !args.value("--participant")) problem = "--participant ID is required";
+  if (problem.empty() && n < 1) problem = "--trial N (from 1) is required";
+  if (!problem.empty()) {
+    std::cerr << "scstudio replay: " << problem << "\n" << kUsage;
+    return kExitBadInput;
+  }
+  const Expected<study::ReplayResult> r =
+      study::replay_trial(args.positionals()[0], *args.value("--participant"), static_cast<int>(n));
+  if (!r) {
+    std::cerr << "scstudio replay: " << r.error().str() << "\n";
+    return kExitBadInput;
+  }
+  if (args.has("--json")) {
+    std::cout
+        << nlohmann::json{{"trial_id", r->trial_id},
+                          {"condition_id", r->key.condition_id},
+                          {"condition_position", r->key.condition_position},
+                          {"trial_index", r->key.trial_index},
+                          {"user", r->user},
+                          {"seed", r->seed},
+                          {"match", r->match()},
+                          {"logged_final_state", nlohmann::json::parse(r->logged_final_state)},
+                          {"replayed_final_state", nlohmann::json::parse(r->replayed_final_state)}}
+               .dump(2)
+        << "\n";
+  } else {
+    std::cout << "trial " << n << " (" << r->key.condition_id << " trial " << r->key.trial_index
+              << ", " << r->user << " seed " << r->seed << "): final state "
+              << (r->match() ? "matches the log bit for bit" : "differs from the log") << "\n";
+    if (!r->match()) {
+      std::cout << "logged:   " << r->logged_final_state
+                << "\nreplayed: " << r->replayed_final_state << "\n";
+    }
+  }
+  return r->match() ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace scs::app
