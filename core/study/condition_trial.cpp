@@ -171,7 +171,11 @@ struct TemplateRun {
 Expected<void> run_one_template(const sct::Template& t, const Condition& c, SyntheticUser user,
                                 std::uint64_t seed, ControlLoop& loop, TrialSink& sink,
                                 TemplateRun& run) {
-  Expected<std::unique_ptr<SctController>> made = SctController::create(t, loop, nullptr);
+  // The automaton samples its candidates from its own RNG: each trial its own stream, so
+  // repeated trials are repetitions, not copies.
+  SctControllerOptions options;
+  options.automaton.seed = seed;
+  Expected<std::unique_ptr<SctController>> made = SctController::create(t, loop, nullptr, options);
   if (!made) return made.error();
   SctController& sct = *made.value();
   std::optional<TemplateHandUser> hand;
