@@ -117,6 +117,7 @@ Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, s
   options.timeout_s = c.task.time_limit_s;
   FinalState final_state;
   PeakForce peak;
+  double last_t_s = 0.0;
   options.on_tick = [&](const SampleRecord& s, const ControlLoop& loop,
                         const ArbitrationController& controller) {
     double beta = 1.0, alpha = 1.0, e_x = 1.0;
@@ -126,6 +127,9 @@ Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, s
       alpha = st.alpha;
       e_x = st.e_x;
     }
+    // Each goal has its own control loop whose clock starts at 0; the trial's goes on.
+    if (s.t_s < last_t_s) sink.t_offset_s += last_t_s;
+    last_t_s = s.t_s;
     sim_events(s, sink);
     peak.add(loop.sim().contact_force_W().norm());
     sink.tick(s, loop, {beta, alpha, e_x});

@@ -42,6 +42,9 @@ class TrialSink {
   virtual void tick(const SampleRecord& sample, const ControlLoop& loop,
                     const std::vector<double>& channel) = 0;
   virtual void event(double t_s, const std::string& kind, const std::string& detail) = 0;
+  // Added to the times of the ticks and events: a trial that runs several control loops
+  // in turn (one per goal) keeps one clock.
+  double t_offset_s = 0.0;
 };
 
 // The method variables a condition's samples carry, with units in their names.

@@ -21,14 +21,15 @@ class LogSink final : public TrialSink {
       ticks_per_s_ = std::max<std::int64_t>(1, std::llround(1.0 / loop.sim().dt_s()));
     }
     ++ticks_;
+    const double t_s = s.t_s + t_offset_s;
     if (report_ && ticks_ % ticks_per_s_ == 0) {
-      progress_.trial_time_s = s.t_s;
+      progress_.trial_time_s = t_s;
       report_(progress_);
     }
     if ((ticks_ - 1) % every_ != 0) return;
     TickSample t;
     t.step = ticks_;
-    t.t_s = s.t_s;
+    t.t_s = t_s;
     t.joints = static_cast<int>(std::min<Eigen::Index>(s.q.size(), kMaxSampleJoints));
     for (int i = 0; i < t.joints; ++i) t.q_rad[static_cast<std::size_t>(i)] = s.q[i];
     for (int i = 0; i < 3; ++i) t.p_WT_m[static_cast<std::size_t>(i)] = s.X_WT.translation()[i];
@@ -43,7 +44,7 @@ class LogSink final : public TrialSink {
   }
 
   void event(double t_s, const std::string& kind, const std::string& detail) override {
-    log_.push_event(t_s, kind, detail);
+    log_.push_event(t_s + t_offset_s, kind, detail);
   }
 
  private:

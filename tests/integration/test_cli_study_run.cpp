@@ -232,6 +232,12 @@ TEST(CliStudyRun, ASessionKilledMidTrialResumesAndEveryPlannedTrialEndsUpComplet
                      "condition_position || '|' || trial_index = '" +
                      slot + "'"),
               std::vector<std::string>{"2"});
+    // Every trial's samples have one clock, going forwards (the arbitration trial runs a
+    // control loop per goal, each from 0).
+    EXPECT_EQ(d.rows("SELECT COUNT(*) FROM (SELECT t_s - LAG(t_s) OVER (PARTITION BY trial_id "
+                     "ORDER BY step) AS dt FROM samples) WHERE dt <= 0"),
+              std::vector<std::string>{"0"});
+    EXPECT_EQ(d.rows("SELECT COUNT(*) > 1000 FROM samples"), std::vector<std::string>{"1"});
     // The trials completed before the kill were not run again.
     for (const std::string& id : completed_before) {
       EXPECT_EQ(d.rows("SELECT status FROM trials WHERE trial_id = " + id),
