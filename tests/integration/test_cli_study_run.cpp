@@ -158,8 +158,14 @@ TEST(CliStudyRun, ASessionKilledMidTrialResumesAndEveryPlannedTrialEndsUpComplet
   const std::string protocol = dir + "/quick.yaml";
   const std::string db = dir + "/study.db";
   test::write_file(protocol, kQuick);
-  const std::vector<std::string> run = {"study", "run",    protocol, "--participant", "P01", "--db",
-                                        db,      "--user", "expert", "--seed",        "3"};
+  test::write_file(dir + "/answers.yaml",
+                   "direct:\n  nasa_tlx: {mental_demand: 40, physical_demand: 20, "
+                   "temporal_demand: 35, performance: 25, effort: 45, frustration: 30}\n"
+                   "adaptive:\n  nasa_tlx: {mental_demand: 20, physical_demand: 10, "
+                   "temporal_demand: 15, performance: 10, effort: 25, frustration: 10}\n");
+  const std::vector<std::string> run = {
+      "study",  "run", protocol,    "--participant",      "P01", "--db", db, "--user", "expert",
+      "--seed", "3",   "--answers", dir + "/answers.yaml"};
   const pid_t pid = spawn_scstudio(run, dir + "/first.log");
 
   // Wait until two trials are completed and the third is running with samples committed,
@@ -238,6 +244,11 @@ TEST(CliStudyRun, ASessionKilledMidTrialResumesAndEveryPlannedTrialEndsUpComplet
                      "ORDER BY step) AS dt FROM samples) WHERE dt <= 0"),
               std::vector<std::string>{"0"});
     EXPECT_EQ(d.rows("SELECT COUNT(*) > 1000 FROM samples"), std::vector<std::string>{"1"});
+    // Each condition's questionnaire once, item by item, with its score.
+    EXPECT_EQ(d.rows("SELECT COUNT(*) FROM questionnaire_items"), std::vector<std::string>{"12"});
+    EXPECT_EQ(d.rows("SELECT condition_id, scale, score FROM questionnaire_scores ORDER BY "
+                     "condition_id"),
+              (std::vector<std::string>{"adaptive|raw|15.0", "direct|raw|32.5"}));
     // The trials completed before the kill were not run again.
     for (const std::string& id : completed_before) {
       EXPECT_EQ(d.rows("SELECT status FROM trials WHERE trial_id = " + id),
