@@ -169,6 +169,7 @@ struct TemplateRun {
   PeakForce peak;
   bool reached = false;
   std::string failure, state;
+  std::vector<bool> held;  // per scene object: grasped at some time of the trial
 };
 
 // One template to its goal (or the time limit); the hand user or the automaton drives.
@@ -209,6 +210,8 @@ Expected<void> run_one_template(const sct::Template& t, const Condition& c, Synt
       if (e.kind == SimEvent::Kind::kStateRestored) run.failure = "physics blew up";
     }
     run.peak.add(loop.sim().contact_force_W().norm());
+    if (const int g = loop.sim().grasped_object(); g >= 0)
+      run.held[static_cast<std::size_t>(g)] = true;
     const sct::SciaStep& a = sct.automaton_step();
     sink.tick(sample, loop,
               {static_cast<double>(sct.engine().state()), on ? 1.0 : 0.0, a.kappa, a.best_loss,
@@ -242,12 +245,14 @@ Expected<TrialOutcome> run_template(const Condition& c, SyntheticUser user, std:
   if (!created) return created.error();
   ControlLoop& loop = *created.value();
   TemplateRun run;
+  run.held.assign(static_cast<std::size_t>(loop.sim().object_count()), false);
   for (std::size_t k = 0; k < templates.size(); ++k) {
     run.reached = false;
     Expected<void> ok = run_one_template(templates[k], c, user, seed + k, loop, sink, run);
     if (!ok) return ok.error();
     if (!run.reached) break;
   }
+  if (run.reached && run.failure.empty()) run.failure = disturbed_object(loop.sim(), run.held);
   TrialOutcome out;
   out.success = run.reached && run.failure.empty();
   out.failure = out.success ? "" : (run.failure.empty() ? "goal not reached" : run.failure);
@@ -340,6 +345,19 @@ Expected<TrialOutcome> run_condition_trial(const Condition& c, SyntheticUser use
                     std::string("condition '") + c.id + "': no scripted user drives the " +
                         scheme_name(c.control.scheme) + " scheme yet",
                     "conditions"};
+}
+
+std::string disturbed_object(const Simulation& sim, const std::vector<bool>& held) {
+  for (int i = 0; i < sim.object_count(); ++i) {
+    if (held[static_cast<std::size_t>(i)]) continue;
+    const SceneObject& o = sim.scene().objects[static_cast<std::size_t>(i)];
+    const Eigen::Isometry3d X_WO = sim.object_pose(i);
+    if ((X_WO.translation() - o.X_WO.translation()).norm() > 0.01) return o.name + " pushed";
+    if (Eigen::AngleAxisd(X_WO.linear() * o.X_WO.linear().transpose()).angle() > 0.1) {
+      return o.name + " tipped";
+    }
+  }
+  return "";
 }
 
 void FinalState::capture(const ControlLoop& loop) {

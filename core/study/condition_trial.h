@@ -76,6 +76,12 @@ class TrialResources {
                                                          TrialResources& resources,
                                                          TrialSink& sink);
 
+// The template task's judge beyond its goal state: what the hand did not hold (`held`, per
+// scene object) stays where the scene put it, upright ("no significant collision", as the
+// automaton's experiments judge the mug: 1 cm, 0.1 rad). The failure ("mug pushed", "mug
+// tipped"), empty when nothing was disturbed.
+[[nodiscard]] std::string disturbed_object(const Simulation& sim, const std::vector<bool>& held);
+
 // The robot and the scene's objects at the end of a trial, every number round-tripping
 // exactly (a replay compares it bit for bit). capture() copies, json() writes.
 struct FinalState {
