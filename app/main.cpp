@@ -21,11 +21,14 @@ constexpr const char* kUsage =
     "  screenshot  render one frame offscreen to an image (needs X: xvfb-run -a)\n"
     "  bench       benchmarks: `bench render` the renderer's frame rate, `bench gui` the window's\n"
     "              (needs X: xvfb-run -a)\n"
-    "  validate    check Shared Control Template files (every error of every file)\n"
+    "  validate    check template and study protocol files (every error of every file)\n"
     "  trials      the automaton's experiments (Table II): random starts, success rates\n"
     "  dof-study   the Shelf task with a scripted user, classic vs adaptive DoF control\n"
     "  train-agent train the reach task's deep Q-network (arbitration study) and save it\n"
-    "  arbitration-study  reach and grasp with scripted users, arbitration methods compared\n";
+    "  arbitration-study  reach and grasp with scripted users, arbitration methods compared\n"
+    "  study       run a study session headless (study run), summarise a study (study summary)\n"
+    "  export      a study database as tidy CSV files with a datapackage.json\n"
+    "  replay      run a logged study trial again and compare its final state bit for bit\n";
 
 }  // namespace
 
@@ -47,6 +50,9 @@ int main(int argc, char** argv) {
     if (cmd == "dof-study") return scs::app::cmd_dof_study(rest);
     if (cmd == "train-agent") return scs::app::cmd_train_agent(rest);
     if (cmd == "arbitration-study") return scs::app::cmd_arbitration_study(rest);
+    if (cmd == "study") return scs::app::cmd_study(rest);
+    if (cmd == "export") return scs::app::cmd_export(rest);
+    if (cmd == "replay") return scs::app::cmd_replay(rest);
     std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
     return scs::app::kExitBadInput;
   }
