@@ -19,6 +19,7 @@
 #include "app/commands.h"
 #include "app/render_cli.h"
 #include "app/robot_options.h"
+#include "core/common/quantile.h"
 #include "core/robot/robot_registry.h"
 
 #ifdef SCS_WITH_GUI
@@ -99,15 +100,6 @@ double seconds_since_process_start() {
   const double since_boot =
       static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
   return std::max(0.0, since_boot - start_ticks / ticks_per_s);
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 int bench_render(const std::vector<std::string>& argv) {
@@ -231,7 +223,7 @@ int bench_render(const std::vector<std::string>& argv) {
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (i >= warmup) frame_ms.push_back(ms);
   }
-  const double median_ms = percentile(frame_ms, 0.5);
+  const double median_ms = quantile(frame_ms, 0.5);
   const double fps = median_ms > 0.0 ? 1000.0 / median_ms : 0.0;
   double mean_ms = 0.0;
   for (double ms : frame_ms) mean_ms += ms / static_cast<double>(frame_ms.size());
@@ -247,8 +239,8 @@ int bench_render(const std::vector<std::string>& argv) {
     j["frames"] = frames;
     j["fps"] = fps;
     j["frame_ms"] = {{"median", median_ms},
-                     {"p10", percentile(frame_ms, 0.1)},
-                     {"p90", percentile(frame_ms, 0.9)},
+                     {"p10", quantile(frame_ms, 0.1)},
+                     {"p90", quantile(frame_ms, 0.9)},
                      {"mean", mean_ms}};
     j["triangles_drawn"] = stats.triangles_drawn;
     j["draw_calls"] = stats.draw_calls;
@@ -278,8 +270,8 @@ int bench_render(const std::vector<std::string>& argv) {
               << "  msaa " << offscreen->msaa_samples() << "x, shadows "
               << render::to_string(stats.shadows) << "\n"
               << "  fps (median): " << fps << "\n"
-              << "  frame ms: median " << median_ms << ", p10 " << percentile(frame_ms, 0.1)
-              << ", p90 " << percentile(frame_ms, 0.9) << "\n"
+              << "  frame ms: median " << median_ms << ", p10 " << quantile(frame_ms, 0.1)
+              << ", p90 " << quantile(frame_ms, 0.9) << "\n"
               << "  triangles drawn per frame: " << stats.triangles_drawn << " in "
               << stats.draw_calls << " draw calls\n"
               << "  meshes: " << stats.meshes_loaded << " (" << stats.meshes_simplified

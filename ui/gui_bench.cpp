@@ -18,6 +18,7 @@
 #include <memory>
 #include <numbers>
 
+#include "core/common/quantile.h"
 #include "ui/gui_main.h"
 #include "ui/main_window.h"
 #include "ui/task_dock.h"
@@ -32,15 +33,6 @@ Diagnostic bench_error(const std::string& message) {
   d.file = "bench gui";
   d.message = message;
   return d;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 double cpu_ms(clockid_t clock) {
@@ -308,11 +300,11 @@ void summarise(const Measurement& m, double dt_s, double seconds, GuiBenchResult
   }
   const std::vector<double> per_second(r->frames_per_second.begin(), r->frames_per_second.end());
   r->frames = static_cast<int>(m.frames.size());
-  r->fps = percentile(per_second, 0.5);
-  r->fps_p10 = percentile(per_second, 0.1);
+  r->fps = quantile(per_second, 0.5);
+  r->fps_p10 = quantile(per_second, 0.1);
   r->busiest_frame_ms = cpu_ms.empty() ? 0.0 : *std::max_element(cpu_ms.begin(), cpu_ms.end());
-  r->median_frame_busy_ms = percentile(cpu_ms, 0.5);
-  r->median_paint_ms = percentile(paint_ms, 0.5);
+  r->median_frame_busy_ms = quantile(cpu_ms, 0.5);
+  r->median_paint_ms = quantile(paint_ms, 0.5);
   r->real_time_factor =
       static_cast<double>(m.after.ticks - m.before.ticks) * dt_s / (m.wall_s * m.after.speed);
   r->dropped_s = m.after.dropped_s - m.before.dropped_s;

@@ -7,15 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "core/common/quantile.h"
+
 namespace scs::study {
 namespace {
-
-double quantile_sorted(const std::vector<double>& v, double p) {
-  const double h = (static_cast<double>(v.size()) - 1.0) * p;
-  const auto lo = static_cast<std::size_t>(h);
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 const unsigned char* text_or_empty(sqlite3_stmt* s, int col) {
   const unsigned char* t = sqlite3_column_text(s, col);
