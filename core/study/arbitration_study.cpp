@@ -181,6 +181,7 @@ Expected<ArbitrationStudyResult> run_arbitration_study(
           press_at_s = -1.0;
         }
       }
+      if (options.on_user_input) options.on_user_input(input);
       const Command cmd = controller.next_command(input, loop);
       const SampleRecord sample = loop.tick(cmd);
       if (options.on_tick) options.on_tick(sample, loop, controller);

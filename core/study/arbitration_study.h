@@ -75,6 +75,9 @@ struct ArbitrationStudyOptions {
   // through it); it only looks, so the run is the same with or without it.
   std::function<void(const SampleRecord&, const ControlLoop&, const ArbitrationController&)>
       on_tick;
+  // Called before every tick of the whole pipeline with the user's input (a study log
+  // records the trial's input through it).
+  std::function<void(const InputCommand&)> on_user_input;
 };
 
 struct ArbitrationStudyResult {

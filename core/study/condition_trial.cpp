@@ -11,6 +11,7 @@
 #include "core/study/arbitration_study.h"
 #include "core/study/dof_study.h"
 #include "core/study/template_hand_user.h"
+#include "core/study/trial_recording.h"
 
 namespace scs::study {
 namespace {
@@ -48,7 +49,7 @@ ScriptedUserProfile profile_of(SyntheticUser user) {
 }
 
 Expected<TrialOutcome> run_dof(const Condition& c, std::uint64_t seed, TrialResources& res,
-                               TrialSink& sink) {
+                               TrialSink& sink, TrialRecorder& recorder) {
   Expected<const Robot*> robot = res.robot(c.robot);
   if (!robot) return robot.error();
   Expected<const Scene*> scene = res.scene(c.scene);
@@ -59,6 +60,8 @@ Expected<TrialOutcome> run_dof(const Condition& c, std::uint64_t seed, TrialReso
   if (!c.task.objects.empty()) options.objects = c.task.objects;
   options.user_seed = seed;
   options.timeout_s = c.task.time_limit_s;
+  options.on_user_command = [&](const adof::DofCommand* u) { recorder.dof(u); };
+  options.on_arm_reset = [&] { recorder.arm_reset(); };
   int switches = 0;
   FinalState final_state;
   options.on_tick = [&](const SampleRecord& s, const ControlLoop& loop,
@@ -98,7 +101,8 @@ Expected<TrialOutcome> run_dof(const Condition& c, std::uint64_t seed, TrialReso
 }
 
 Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, std::uint64_t seed,
-                                       TrialResources& res, TrialSink& sink) {
+                                       TrialResources& res, TrialSink& sink,
+                                       TrialRecorder& recorder) {
   Expected<const Robot*> robot = res.robot(c.robot);
   if (!robot) return robot.error();
   Expected<const Scene*> scene = res.scene(c.scene);
@@ -115,6 +119,7 @@ Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, s
   options.settings = *settings;
   options.settings.seed = seed;  // the goal order of this trial
   options.timeout_s = c.task.time_limit_s;
+  options.on_user_input = [&](const InputCommand& input) { recorder.arbitration(input); };
   FinalState final_state;
   PeakForce peak;
   double last_t_s = 0.0;
@@ -156,13 +161,6 @@ Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, s
   return out;
 }
 
-// The templates a template condition runs in turn: pouring starts with the bottle in the
-// hand, so the grasp template runs first (as the paper's trials and sct_trials do).
-std::vector<std::string> template_sequence(const std::string& name) {
-  if (name == "pour") return {"grasp", "pour"};
-  return {name};
-}
-
 struct TemplateRun {
   long long ticks = 0, autonomy_ticks = 0;
   int transitions = 0;
@@ -175,7 +173,7 @@ struct TemplateRun {
 // One template to its goal (or the time limit); the hand user or the automaton drives.
 Expected<void> run_one_template(const sct::Template& t, const Condition& c, SyntheticUser user,
                                 std::uint64_t seed, ControlLoop& loop, TrialSink& sink,
-                                TemplateRun& run) {
+                                TrialRecorder& recorder, TemplateRun& run) {
   // The automaton samples its candidates from its own RNG: each trial its own stream, so
   // repeated trials are repetitions, not copies.
   SctControllerOptions options;
@@ -190,10 +188,14 @@ Expected<void> run_one_template(const sct::Template& t, const Condition& c, Synt
   } else {
     hand.emplace(profile_of(user), seed);
   }
+  recorder.template_start(c.control.automaton);
   const long long max_ticks = std::llround(c.task.time_limit_s / loop.sim().dt_s());
   while (run.ticks < max_ticks) {
     const double t_s = loop.sim().time_s();
-    if (hand) sct.set_x_override(hand->x(t_s, sct.ghost_x()));
+    std::optional<Eigen::Vector3d> x;
+    if (hand) x = hand->x(t_s, sct.ghost_x());
+    recorder.template_x(x);
+    if (x) sct.set_x_override(x);
     const bool on = sct.autonomy_on();
     const Command command = sct.next_command(run.ticks, t_s, loop);
     if (on && !sct.autonomy_on()) sink.event(t_s, "autonomy_off", "goal reached");
@@ -227,7 +229,7 @@ Expected<void> run_one_template(const sct::Template& t, const Condition& c, Synt
 }
 
 Expected<TrialOutcome> run_template(const Condition& c, SyntheticUser user, std::uint64_t seed,
-                                    TrialResources& res, TrialSink& sink) {
+                                    TrialResources& res, TrialSink& sink, TrialRecorder& recorder) {
   Expected<const Robot*> robot = res.robot(c.robot);
   if (!robot) return robot.error();
   Expected<const Scene*> scene = res.scene(c.scene);
@@ -248,7 +250,8 @@ Expected<TrialOutcome> run_template(const Condition& c, SyntheticUser user, std:
   run.held.assign(static_cast<std::size_t>(loop.sim().object_count()), false);
   for (std::size_t k = 0; k < templates.size(); ++k) {
     run.reached = false;
-    Expected<void> ok = run_one_template(templates[k], c, user, seed + k, loop, sink, run);
+    Expected<void> ok =
+        run_one_template(templates[k], c, user, seed + k, loop, sink, recorder, run);
     if (!ok) return ok.error();
     if (!run.reached) break;
   }
@@ -268,7 +271,21 @@ Expected<TrialOutcome> run_template(const Condition& c, SyntheticUser user, std:
   return out;
 }
 
+Diagnostic no_scripted_user(const Condition& c) {
+  return Diagnostic{"", c.line, 0,
+                    std::string("condition '") + c.id + "': no scripted user drives the " +
+                        scheme_name(c.control.scheme) + " scheme yet",
+                    "conditions"};
+}
+
 }  // namespace
+
+// The templates a template condition runs in turn: pouring starts with the bottle in the
+// hand, so the grasp template runs first (as the paper's trials and sct_trials do).
+std::vector<std::string> template_sequence(const std::string& name) {
+  if (name == "pour") return {"grasp", "pour"};
+  return {name};
+}
 
 const char* user_name(SyntheticUser u) {
   return u == SyntheticUser::kBeginner ? "beginner" : "expert";
@@ -330,21 +347,24 @@ Expected<std::shared_ptr<const arb::ReachAgent>> TrialResources::reach_agent() {
 Expected<TrialOutcome> run_condition_trial(const Condition& c, SyntheticUser user,
                                            std::uint64_t trial_seed, TrialResources& resources,
                                            TrialSink& sink) {
+  TrialRecorder recorder(c, trial_seed);
+  Expected<TrialOutcome> out = no_scripted_user(c);
   switch (c.control.scheme) {
     case ControlScheme::kClassicModes:
     case ControlScheme::kAdaptiveDof:
-      return run_dof(c, trial_seed, resources, sink);
-    case ControlScheme::kArbitration:
-      return run_arbitration(c, user, trial_seed, resources, sink);
-    case ControlScheme::kTemplate:
-      return run_template(c, user, trial_seed, resources, sink);
-    case ControlScheme::kDirect:
+      out = run_dof(c, trial_seed, resources, sink, recorder);
       break;
+    case ControlScheme::kArbitration:
+      out = run_arbitration(c, user, trial_seed, resources, sink, recorder);
+      break;
+    case ControlScheme::kTemplate:
+      out = run_template(c, user, trial_seed, resources, sink, recorder);
+      break;
+    case ControlScheme::kDirect:
+      return no_scripted_user(c);
   }
-  return Diagnostic{"", c.line, 0,
-                    std::string("condition '") + c.id + "': no scripted user drives the " +
-                        scheme_name(c.control.scheme) + " scheme yet",
-                    "conditions"};
+  if (out) out->input_recording = recorder.finish();
+  return out;
 }
 
 std::string disturbed_object(const Simulation& sim, const std::vector<bool>& held) {

@@ -56,7 +56,12 @@ struct TrialOutcome {
   double duration_s = 0;  // simulated completion time
   std::string metrics_json = "{}";
   std::string final_state_json = "{}";
+  // What the participant did, tick by tick (core/study/trial_recording.h): a replay's input.
+  std::string input_recording;
 };
+
+// The templates a template condition runs in turn (a new SctController each, on one loop).
+[[nodiscard]] std::vector<std::string> template_sequence(const std::string& name);
 
 // What trials share: robots and scenes loaded once, the arbitration agent.
 class TrialResources {

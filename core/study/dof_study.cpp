@@ -280,6 +280,7 @@ bool ShelfSession::step(const Subgoal& g, DofObjectResult* out) {
   const adof::DofCommand user_cmd =
       user_.act(t, controller_.modes(), u_wanted, left, R_EW * Eigen::Vector3d::UnitZ());
   controller_.set_command_override(user_cmd);
+  if (options_.on_user_command) options_.on_user_command(&user_cmd);
   const Command cmd = controller_.next_command(tick_, t, loop_);
   if (first_motion_s_ < 0.0 && (!cmd.is_zero() || cmd.gripper != GripperCommand::kNone)) {
     first_motion_s_ = t;
@@ -324,6 +325,7 @@ bool ShelfSession::retrieve(const std::string& object, DofObjectResult* out) {
 void ShelfSession::settle() {
   const long long ticks = std::llround(kSettle_s / sim_.dt_s());
   for (long long i = 0; i < ticks && failure.empty(); ++i) {
+    if (options_.on_user_command) options_.on_user_command(nullptr);
     const SampleRecord sample = loop_.tick(Command{});
     if (options_.on_tick) options_.on_tick(sample, loop_, controller_);
     for (const SimEvent& e : sample.events) {
@@ -383,6 +385,7 @@ Expected<DofStudyResult> run_dof_study(const Robot& robot, const Scene& scene,
       loop.sim().set_joint_positions(loop.home());
       loop.reset_target_to_actual();
       controller.start_new_trial();
+      if (options.on_arm_reset) options.on_arm_reset();
     }
     DofObjectResult object;
     const bool ok = session.retrieve(options.objects[k], &object);

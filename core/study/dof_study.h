@@ -42,6 +42,11 @@ struct DofStudyOptions {
   // looks, so the run is the same with or without it.
   std::function<void(const SampleRecord&, const ControlLoop&, const AdaptiveDofController&)>
       on_tick;
+  // Called before every tick with what the user commands (null while nobody does: the
+  // settling at the end), and before the first tick after the experimenter put the arm
+  // back at home: a study log records the trial's input through them.
+  std::function<void(const adof::DofCommand*)> on_user_command;
+  std::function<void()> on_arm_reset;
 };
 
 // One object's retrieval (one trial).

@@ -210,6 +210,7 @@ Expected<SessionReport> run_session(const Protocol& protocol, StudyLog& log,
       result.success = outcome->success;
       result.metrics_json = outcome->metrics_json;
       result.final_state_json = outcome->final_state_json;
+      result.input_recording = outcome->input_recording;
       if (!outcome->failure.empty())
         log.push_event(outcome->duration_s, "failure", outcome->failure);
       if (auto r = log.end_trial(*trial, result); !r) return r.error();

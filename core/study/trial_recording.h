@@ -1,0 +1,56 @@
+#pragma once
+// A study trial's input recording: what the participant (a scripted user) gave the
+// condition's controller at every tick, and what the experimenter did between ticks, in
+// the command-level recording format (core/input/command_recording.h). The recording is
+// all a replay needs besides the protocol: core/study/trial_replay.h feeds it back as the
+// only source of user input.
+//
+// Per scheme (docs/input-recording.md):
+// - classic modes / adaptive DoF: axes c_1, c_2; buttons next_mode, previous_mode,
+//   fallback, accept (adof::DofCommand). Events: reset_arm (the experimenter puts the arm
+//   back at home before the next object), settle (from here on nobody commands).
+// - arbitration: buttons, one per held action, one per held discrete action and one per
+//   discrete press (InputCommand). Event: next_goal (the next goal's control loop, a fresh
+//   scene, starts at this tick).
+// - template: axes x_1, x_2, x_3 (the stick, by hand; no command line with the automaton).
+//   Events: template (the next SCT of the condition's sequence starts), autonomy_on (the
+//   participant presses the autonomy button).
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/adaptive_dof/dof_modes.h"
+#include "core/input/command_recording.h"
+#include "core/input/input_mapper.h"
+#include "core/study/protocol.h"
+
+namespace scs::study {
+
+// The header a condition's recordings have (names of the axes and buttons).
+[[nodiscard]] CommandRecordingHeader recording_header(const Condition& c, std::uint64_t seed);
+
+class TrialRecorder {
+ public:
+  TrialRecorder(const Condition& c, std::uint64_t seed) : recorder_(recording_header(c, seed)) {}
+  // One of these per tick, before the tick: ticks are counted by them.
+  void dof(const adof::DofCommand* command);  // null: nobody commands
+  void arbitration(const InputCommand& input);
+  void template_x(const std::optional<Eigen::Vector3d>& x);
+  // Before the next tick.
+  void arm_reset() { recorder_.event(tick_, "reset_arm"); }
+  void template_start(bool autonomy_pressed);
+  [[nodiscard]] std::string finish() { return recorder_.finish(tick_); }
+
+ private:
+  CommandRecorder recorder_;
+  std::int64_t tick_ = 0;
+  bool settling_ = false;
+};
+
+// The recorded command, as the controller takes it.
+[[nodiscard]] adof::DofCommand dof_command(const CommandSample& s);
+[[nodiscard]] InputCommand arbitration_input(const CommandSample& s, std::int64_t loop_tick);
+[[nodiscard]] Eigen::Vector3d template_x(const CommandSample& s);
+
+}  // namespace scs::study
