@@ -15,8 +15,8 @@ constexpr const char* kUsage =
     "\n"
     "Runs trial N (1-based, the participant's completed trials in the session's order) of\n"
     "the participant's last session in the study database FILE again, from the protocol\n"
-    "stored in FILE, the trial's synthetic user and its seed, and compares the final state\n"
-    "(joints, hand, objects) with the logged one bit for bit.\n"
+    "stored in FILE and the trial's input recording (the only user input), and compares\n"
+    "the final state (joints, hand, objects) with the logged one bit for bit.\n"
     "Exit code 0 when they match, 1 when not, 2 on bad input.\n"
     "  --json  {\"trial_id\", \"condition_id\", \"trial_index\", \"match\", ...} on stdout\n";
 
@@ -52,6 +52,8 @@ int cmd_replay(const std::vector<std::string>& argv) {
                           {"trial_index", r->key.trial_index},
                           {"user", r->user},
                           {"seed", r->seed},
+                          {"recorded_ticks", r->recorded_ticks},
+                          {"recording_bytes", r->recording_bytes},
                           {"match", r->match()},
                           {"logged_final_state", nlohmann::json::parse(r->logged_final_state)},
                           {"replayed_final_state", nlohmann::json::parse(r->replayed_final_state)}}
@@ -59,7 +61,8 @@ int cmd_replay(const std::vector<std::string>& argv) {
         << "\n";
   } else {
     std::cout << "trial " << n << " (" << r->key.condition_id << " trial " << r->key.trial_index
-              << ", " << r->user << " seed " << r->seed << "): final state "
+              << ", " << r->recorded_ticks << " recorded ticks, " << r->recording_bytes
+              << " bytes): final state "
               << (r->match() ? "matches the log bit for bit" : "differs from the log") << "\n";
     if (!r->match()) {
       std::cout << "logged:   " << r->logged_final_state

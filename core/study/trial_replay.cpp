@@ -3,10 +3,15 @@
 #include <sqlite3.h>
 
 #include <filesystem>
-#include <sstream>
 
+#include "core/adaptive_dof/adaptive_dof_controller.h"
+#include "core/arbitration/arbitration_controller.h"
+#include "core/arbitration/arbitration_settings.h"
+#include "core/sct/sct_controller.h"
+#include "core/sct/sct_yaml.h"
 #include "core/study/condition_trial.h"
 #include "core/study/protocol.h"
+#include "core/study/trial_recording.h"
 
 namespace scs::study {
 namespace {
@@ -50,14 +55,181 @@ class ReadOnlyDb {
   sqlite3* db_ = nullptr;
 };
 
-// Sees nothing: a replay only wants the final state.
-class NullSink final : public TrialSink {
- public:
-  void tick(const SampleRecord&, const ControlLoop&, const std::vector<double>&) override {}
-  void event(double, const std::string&, const std::string&) override {}
-};
+Diagnostic unknown_event(const std::string& event, std::int64_t tick) {
+  return Diagnostic{
+      "", 0, 0, "input recording: unknown event '" + event + "' at tick " + std::to_string(tick),
+      "event"};
+}
+
+Expected<std::string> replay_dof(const Condition& c, const CommandRecording& rec,
+                                 TrialResources& res) {
+  Expected<const Robot*> robot = res.robot(c.robot);
+  if (!robot) return robot.error();
+  Expected<const Scene*> scene = res.scene(c.scene);
+  if (!scene) return scene.error();
+  // As run_dof_study builds them.
+  Expected<std::unique_ptr<ControlLoop>> created =
+      ControlLoop::create((*robot)->model, (*robot)->spec, **scene, ControlLoopOptions{});
+  if (!created) return created.error();
+  ControlLoop& loop = *created.value();
+  AdaptiveDofControllerOptions options;
+  options.scheme = c.control.scheme == ControlScheme::kAdaptiveDof ? adof::DofScheme::kAdaptive
+                                                                   : adof::DofScheme::kClassic;
+  Expected<std::unique_ptr<AdaptiveDofController>> made =
+      AdaptiveDofController::create(loop, nullptr, options);
+  if (!made) return made.error();
+  AdaptiveDofController& controller = *made.value();
+  CommandPlayback play(rec);
+  std::vector<std::string> events;
+  bool settling = false;
+  std::int64_t user_tick = 0;  // the controller's ticks: the settling is not one of them
+  for (std::int64_t tick = 0; tick < rec.end_tick; ++tick) {
+    const CommandSample* s = play.at(tick, events);
+    for (const std::string& e : events) {
+      if (e == "reset_arm") {
+        loop.sim().set_joint_positions(loop.home());
+        loop.reset_target_to_actual();
+        controller.start_new_trial();
+      } else if (e == "settle") {
+        settling = true;
+      } else {
+        return unknown_event(e, tick);
+      }
+    }
+    Command cmd;
+    if (!settling) {
+      if (s != nullptr) controller.set_command_override(dof_command(*s));
+      cmd = controller.next_command(user_tick++, loop.sim().time_s(), loop);
+    }
+    (void)loop.tick(cmd);
+  }
+  return final_state_json(loop);
+}
+
+Expected<std::string> replay_arbitration(const Condition& c, const CommandRecording& rec,
+                                         TrialResources& res) {
+  Expected<const Robot*> robot = res.robot(c.robot);
+  if (!robot) return robot.error();
+  Expected<const Scene*> scene = res.scene(c.scene);
+  if (!scene) return scene.error();
+  Expected<std::shared_ptr<const arb::ReachAgent>> agent = res.reach_agent();
+  if (!agent) return agent.error();
+  Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings();
+  if (!settings) return settings.error();
+  settings->seed = static_cast<std::uint64_t>(rec.header.seed);  // the goal order
+  std::unique_ptr<ArbitrationController> controller;
+  std::unique_ptr<ControlLoop> loop;
+  int goal = 0;
+  std::int64_t loop_tick = 0;
+  // One control loop per goal, each on a fresh scene (as run_arbitration_study does).
+  const auto next_loop = [&]() -> Expected<void> {
+    controller.reset();
+    Expected<std::unique_ptr<ControlLoop>> created =
+        ControlLoop::create((*robot)->model, (*robot)->spec, **scene, ControlLoopOptions{});
+    if (!created) return created.error();
+    loop = std::move(created.value());
+    ArbitrationControllerOptions options;
+    options.method = arb::arbitration_method_from_name(c.control.arbitration_method)
+                         .value_or(arb::ArbitrationMethod::kAdaptive);
+    options.first_trial = goal++;
+    Expected<std::unique_ptr<ArbitrationController>> made =
+        ArbitrationController::create(*loop, *settings, options, *agent);
+    if (!made) return made.error();
+    controller = std::move(made.value());
+    loop_tick = 0;
+    return {};
+  };
+  if (auto ok = next_loop(); !ok) return ok.error();
+  CommandPlayback play(rec);
+  std::vector<std::string> events;
+  for (std::int64_t tick = 0; tick < rec.end_tick; ++tick) {
+    const CommandSample* s = play.at(tick, events);
+    for (const std::string& e : events) {
+      if (e != "next_goal") return unknown_event(e, tick);
+      if (auto ok = next_loop(); !ok) return ok.error();
+    }
+    InputCommand input;
+    if (s != nullptr) input = arbitration_input(*s, loop_tick);
+    input.tick = loop_tick++;
+    (void)loop->tick(controller->next_command(input, *loop));
+  }
+  return final_state_json(*loop);
+}
+
+Expected<std::string> replay_template(const Condition& c, const CommandRecording& rec,
+                                      TrialResources& res) {
+  Expected<const Robot*> robot = res.robot(c.robot);
+  if (!robot) return robot.error();
+  Expected<const Scene*> scene = res.scene(c.scene);
+  if (!scene) return scene.error();
+  std::vector<sct::Template> templates;
+  for (const std::string& name : template_sequence(c.control.template_name)) {
+    Expected<sct::Template> t = sct::resolve_template(name);
+    if (!t) return t.error();
+    templates.push_back(std::move(t.value()));
+  }
+  const auto seed = static_cast<std::uint64_t>(rec.header.seed);
+  ControlLoopOptions loop_options;
+  loop_options.ik.seed = seed;
+  Expected<std::unique_ptr<ControlLoop>> created =
+      ControlLoop::create((*robot)->model, (*robot)->spec, **scene, loop_options);
+  if (!created) return created.error();
+  ControlLoop& loop = *created.value();
+  std::unique_ptr<SctController> sct;
+  std::size_t k = 0;
+  CommandPlayback play(rec);
+  std::vector<std::string> events;
+  for (std::int64_t tick = 0; tick < rec.end_tick; ++tick) {
+    const CommandSample* s = play.at(tick, events);
+    for (const std::string& e : events) {
+      if (e == "template" && k < templates.size()) {
+        sct.reset();
+        SctControllerOptions options;
+        options.automaton.seed = seed + k;  // as run_template seeds each template's automaton
+        Expected<std::unique_ptr<SctController>> made =
+            SctController::create(templates[k++], loop, nullptr, options);
+        if (!made) return made.error();
+        sct = std::move(made.value());
+      } else if (e == "autonomy_on" && sct) {
+        sct->set_autonomy(true);  // the participant's press
+      } else {
+        return unknown_event(e, tick);
+      }
+    }
+    if (!sct) return unknown_event("(no template started)", tick);
+    if (s != nullptr) sct->set_x_override(template_x(*s));
+    (void)loop.tick(sct->next_command(tick, loop.sim().time_s(), loop));
+  }
+  return final_state_json(loop);
+}
 
 }  // namespace
+
+Expected<std::string> replay_recording(const Condition& c, const CommandRecording& recording,
+                                       TrialResources& resources) {
+  const CommandRecordingHeader want = recording_header(c, 0);
+  const CommandRecordingHeader& got = recording.header;
+  if (got.command != want.command || got.axes != want.axes || got.buttons != want.buttons ||
+      got.dt_s != want.dt_s) {
+    return Diagnostic{"", 0, 0,
+                      "input recording: a '" + got.command +
+                          "' recording does not fit condition '" + c.id + "' (" +
+                          scheme_name(c.control.scheme) + ", '" + want.command + "' commands)",
+                      "command"};
+  }
+  switch (c.control.scheme) {
+    case ControlScheme::kClassicModes:
+    case ControlScheme::kAdaptiveDof:
+      return replay_dof(c, recording, resources);
+    case ControlScheme::kArbitration:
+      return replay_arbitration(c, recording, resources);
+    case ControlScheme::kTemplate:
+      return replay_template(c, recording, resources);
+    case ControlScheme::kDirect:
+      break;
+  }
+  return Diagnostic{"", 0, 0, "condition '" + c.id + "': no replay for its scheme", "command"};
+}
 
 Expected<ReplayResult> replay_trial(const std::string& db_path, const std::string& participant_id,
                                     int n) {
@@ -76,7 +248,7 @@ Expected<ReplayResult> replay_trial(const std::string& db_path, const std::strin
   }
   const auto trials = db.rows(
       "SELECT trial_id, condition_id, condition_position, trial_index, practice, "
-      "final_state_json FROM trials WHERE status = 'completed' AND session_id = " +
+      "final_state_json, input_recording FROM trials WHERE status = 'completed' AND session_id = " +
       session[0][0] + " ORDER BY condition_position, trial_index");
   if (n < 1 || n > static_cast<int>(trials.size())) {
     return fail("participant '" + participant_id + "' has " + std::to_string(trials.size()) +
@@ -89,18 +261,31 @@ Expected<ReplayResult> replay_trial(const std::string& db_path, const std::strin
   r.logged_final_state = t[5];
   const auto who =
       db.rows("SELECT detail FROM events WHERE kind = 'synthetic_user' AND trial_id = " + t[0]);
-  std::istringstream detail(who.empty() ? "" : who[0][0]);
-  std::string word;
-  detail >> r.user >> word >> r.seed;
-  const std::optional<SyntheticUser> user = synthetic_user_from_name(r.user);
-  if (!user || word != "seed") return fail("trial " + t[0] + " has no synthetic user to replay");
+  if (!who.empty()) r.user = who[0][0].substr(0, who[0][0].find(' '));
+  const std::string which = "trial " + std::to_string(n) + " (" + r.key.condition_id +
+                            (r.key.practice ? " practice trial " : " trial ") +
+                            std::to_string(r.key.trial_index) + ")";
+  if (t[6].empty()) {
+    return fail(which +
+                " has no input recording (it was logged before the study log stored them), so "
+                "it cannot be replayed");
+  }
+  r.recording_bytes = t[6].size();
+  Expected<CommandRecording> recording =
+      parse_command_recording(t[6], db_path + ": " + which + "'s input recording");
+  if (!recording) return recording.error();
+  r.seed = static_cast<std::uint64_t>(recording->header.seed);
+  r.recorded_ticks = recording->end_tick;
   const Condition* c = protocol->condition(r.key.condition_id);
-  if (c == nullptr) return fail("trial " + t[0] + ": no condition '" + r.key.condition_id + "'");
+  if (c == nullptr) return fail(which + ": no condition '" + r.key.condition_id + "'");
   TrialResources resources;
-  NullSink sink;
-  const Expected<TrialOutcome> outcome = run_condition_trial(*c, *user, r.seed, resources, sink);
-  if (!outcome) return outcome.error();
-  r.replayed_final_state = outcome->final_state_json;
+  Expected<std::string> replayed = replay_recording(*c, *recording, resources);
+  if (!replayed) {
+    Diagnostic d = replayed.error();
+    if (d.file.empty()) d.file = db_path + ": " + which;
+    return d;
+  }
+  r.replayed_final_state = *replayed;
   return r;
 }
 
