@@ -1,5 +1,6 @@
 #include "core/input/command_recording.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -78,16 +79,29 @@ CommandSample sample_from(const json& j, const CommandRecordingHeader& h) {
 }  // namespace
 
 CommandRecorder::CommandRecorder(CommandRecordingHeader header) : header_(std::move(header)) {
-  text_ = json{{"format", kFormat},         {"version", kVersion},        {"level", "command"},
-               {"dt_s", header_.dt_s},      {"robot", header_.robot},     {"scene", header_.scene},
-               {"seed", header_.seed},      {"command", header_.command}, {"axes", header_.axes},
-               {"buttons", header_.buttons}}
-              .dump() +
-          "\n";
+  append(json{{"format", kFormat},
+              {"version", kVersion},
+              {"level", "command"},
+              {"dt_s", header_.dt_s},
+              {"robot", header_.robot},
+              {"scene", header_.scene},
+              {"seed", header_.seed},
+              {"command", header_.command},
+              {"axes", header_.axes},
+              {"buttons", header_.buttons}}
+             .dump() +
+         "\n");
+}
+
+void CommandRecorder::append(const std::string& line) {
+  if (blocks_.empty() || blocks_.back().size() + line.size() > kBlock) {
+    blocks_.emplace_back().reserve(std::max(kBlock, line.size()));
+  }
+  blocks_.back() += line;
 }
 
 void CommandRecorder::event(std::int64_t tick, const std::string& name) {
-  text_ += json{{"tick", tick}, {"event", name}}.dump() + "\n";
+  append(json{{"tick", tick}, {"event", name}}.dump() + "\n");
 }
 
 void CommandRecorder::command(std::int64_t tick, const CommandSample& sample) {
@@ -95,14 +109,20 @@ void CommandRecorder::command(std::int64_t tick, const CommandSample& sample) {
   std::string bits(sample.buttons.size(), '0');
   for (std::size_t i = 0; i < bits.size(); ++i) bits[i] = sample.buttons[i] != 0 ? '1' : '0';
   // nlohmann writes doubles with max_digits10: they read back to the same bits.
-  text_ += json{{"tick", tick}, {"axes", sample.axes}, {"buttons", bits}}.dump() + "\n";
+  append(json{{"tick", tick}, {"axes", sample.axes}, {"buttons", bits}}.dump() + "\n");
   last_ = sample;
   have_last_ = true;
 }
 
 std::string CommandRecorder::finish(std::int64_t end_tick) {
-  text_ += json{{"end_tick", end_tick}}.dump() + "\n";
-  return std::move(text_);
+  append(json{{"end_tick", end_tick}}.dump() + "\n");
+  std::size_t size = 0;
+  for (const std::string& b : blocks_) size += b.size();
+  std::string text;
+  text.reserve(size);
+  for (const std::string& b : blocks_) text += b;
+  blocks_.clear();
+  return text;
 }
 
 Expected<CommandRecording> parse_command_recording(const std::string& text,

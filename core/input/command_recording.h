@@ -49,8 +49,12 @@ class CommandRecorder {
   [[nodiscard]] const CommandRecordingHeader& header() const { return header_; }
 
  private:
+  void append(const std::string& line);
   CommandRecordingHeader header_;
-  std::string text_;
+  // In blocks of kBlock bytes: a growing trial never copies what it has recorded (a 4 MB
+  // string's reallocation would stall the control tick that causes it).
+  static constexpr std::size_t kBlock = 1 << 16;
+  std::vector<std::string> blocks_;
   CommandSample last_;
   bool have_last_ = false;
 };
