@@ -5,6 +5,10 @@
 //   the writer runs as it would in a session.
 // - BM_StudyLogWriterThroughput: samples per second the writer sustains (samples_per_s):
 //   200 000 samples pushed at once into a ring that holds them all, until all are written.
+// - BM_TrialRecorderDofTick: what recording the trial's input adds to a control tick (a
+//   DoF command that changes every tick, the worst case: every tick is a line).
+// - BM_StudyLogEndTrialWithRecording/bytes: a trial's end (durable commit of its row)
+//   with an input recording of that size, against 0 bytes.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -13,6 +17,7 @@
 
 #include "bench/bench_stats.h"
 #include "core/study/study_log.h"
+#include "core/study/trial_recording.h"
 #include "support/test_paths.h"
 
 namespace scs::study {
@@ -76,6 +81,55 @@ void BM_StudyLogWriterThroughput(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_StudyLogWriterThroughput)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_TrialRecorderDofTick(benchmark::State& state) {
+  Condition c;
+  c.control.scheme = ControlScheme::kAdaptiveDof;
+  TrialRecorder recorder(c, 1);
+  adof::DofCommand command;
+  std::vector<double> us;
+  std::int64_t tick = 0;
+  for (auto _ : state) {
+    command.c = Eigen::Vector2d(0.5 + 1e-6 * static_cast<double>(tick), -0.25);
+    ++tick;
+    const auto t0 = std::chrono::steady_clock::now();
+    recorder.dof(&command);
+    const auto t1 = std::chrono::steady_clock::now();
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  state.counters["bytes_per_tick"] =
+      static_cast<double>(recorder.finish().size()) / static_cast<double>(tick);
+  bench::report_latency(state, us);
+}
+BENCHMARK(BM_TrialRecorderDofTick)->Iterations(60000)->UseRealTime();
+
+void BM_StudyLogEndTrialWithRecording(benchmark::State& state) {
+  std::int64_t trial = 0;
+  auto log = open_trial(trial);
+  const std::int64_t session = 1;
+  TrialResult result;
+  result.input_recording.assign(static_cast<std::size_t>(state.range(0)), 'x');
+  std::vector<double> ms;
+  int index = 2;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    (void)log->end_trial(trial, result);
+    const auto t1 = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    state.PauseTiming();
+    trial = log->begin_trial(session, {"c", 1, index++, false}, {}).value();
+    state.ResumeTiming();
+  }
+  bench::report_latency(state, ms, "ms");
+}
+BENCHMARK(BM_StudyLogEndTrialWithRecording)
+    ->Arg(0)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Arg(4000000)
+    ->Iterations(20)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace scs::study
