@@ -144,7 +144,11 @@ Expected<ArbitrationStudyResult> run_arbitration_study(
     result.agent = controller.agent().name();
 
     const Simulation& sim = loop.sim();
-    const long long max_ticks = std::llround(options.timeout_s / sim.dt_s());
+    double limit_s = options.timeout_s;
+    if (options.run_timeout_s > 0.0)
+      limit_s = std::min(limit_s, options.run_timeout_s - t_offset_s);
+    const long long max_ticks = std::llround(limit_s / sim.dt_s());
+    bool stopped = false;
     double press_at_s = -1.0;  // the planned press, -1 while none is planned
     ScriptedUser::Press press;
     double closing_since_s = -1.0;
@@ -188,6 +192,10 @@ Expected<ArbitrationStudyResult> run_arbitration_study(
         if (e.kind == SimEvent::Kind::kStateRestored) result.failure = "physics blew up";
       }
       if (!result.failure.empty()) break;
+      if (options.stop && options.stop()) {
+        stopped = true;
+        break;
+      }
       if (controller.trial().steps > options.max_steps_per_trial) {
         result.failure = "more than " + std::to_string(options.max_steps_per_trial) +
                          " steps for '" + controller.current_goal() + "'";
@@ -205,8 +213,15 @@ Expected<ArbitrationStudyResult> run_arbitration_study(
       record.t_s += t_offset_s - sim.time_s();
       result.steps.push_back(record);
     }
+    if (result.failure.empty() && stopped) {
+      result.failure = "stopped reaching '" + controller.current_goal() + "'";
+    }
     if (result.failure.empty() && !done) {
-      result.failure = "timeout reaching '" + controller.current_goal() + "'";
+      const bool run_limit =
+          options.run_timeout_s > 0.0 && t_offset_s + limit_s >= options.run_timeout_s - 1e-9;
+      result.failure = run_limit
+                           ? "time limit of the run reached at '" + controller.current_goal() + "'"
+                           : "timeout reaching '" + controller.current_goal() + "'";
     }
     if (!result.failure.empty() || controller.phase() == ArbitrationController::Phase::kFinished) {
       break;

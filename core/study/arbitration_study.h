@@ -69,12 +69,17 @@ struct ArbitrationStudyOptions {
   arb::ArbitrationSettings settings;  // its seed shuffles the goals and seeds the annealer
   ArbitrationControllerOptions controller;
   int max_steps_per_trial = 400;
-  double timeout_s = 300.0;   // simulated, per trial
+  double timeout_s = 300.0;  // simulated, per trial (one goal)
+  // Simulated, for the whole run (every goal): a goal gets what the earlier ones left.
+  // 0: no limit but the per-goal one.
+  double run_timeout_s = 0.0;
   double grasp_wait_s = 1.5;  // at the goal, the user holds "close" this long for a grasp
   // Called after every control tick of the whole pipeline (a study log samples the run
   // through it); it only looks, so the run is the same with or without it.
   std::function<void(const SampleRecord&, const ControlLoop&, const ArbitrationController&)>
       on_tick;
+  // Asked after every tick: true ends the run there (an experimenter's abort).
+  std::function<bool()> stop;
 };
 
 struct ArbitrationStudyResult {

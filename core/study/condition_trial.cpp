@@ -47,8 +47,8 @@ ScriptedUserProfile profile_of(SyntheticUser user) {
   return user == SyntheticUser::kBeginner ? beginner_profile() : expert_profile();
 }
 
-Expected<TrialOutcome> run_dof(const Condition& c, std::uint64_t seed, TrialResources& res,
-                               TrialSink& sink) {
+Expected<TrialOutcome> run_dof(const Condition& c, SyntheticUser user, std::uint64_t seed,
+                               TrialResources& res, TrialSink& sink) {
   Expected<const Robot*> robot = res.robot(c.robot);
   if (!robot) return robot.error();
   Expected<const Scene*> scene = res.scene(c.scene);
@@ -58,7 +58,9 @@ Expected<TrialOutcome> run_dof(const Condition& c, std::uint64_t seed, TrialReso
                                                                    : adof::DofScheme::kClassic;
   if (!c.task.objects.empty()) options.objects = c.task.objects;
   options.user_seed = seed;
+  options.beginner = user == SyntheticUser::kBeginner;
   options.timeout_s = c.task.time_limit_s;
+  options.stop = [&sink] { return sink.stop_requested(); };
   int switches = 0;
   FinalState final_state;
   options.on_tick = [&](const SampleRecord& s, const ControlLoop& loop,
@@ -115,6 +117,8 @@ Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, s
   options.settings = *settings;
   options.settings.seed = seed;  // the goal order of this trial
   options.timeout_s = c.task.time_limit_s;
+  options.run_timeout_s = c.task.time_limit_s;  // per trial: every goal within it
+  options.stop = [&sink] { return sink.stop_requested(); };
   FinalState final_state;
   PeakForce peak;
   double last_t_s = 0.0;
@@ -156,6 +160,14 @@ Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, s
   return out;
 }
 
+// How long after a template starts the participant presses the autonomy button: a
+// deliberate press (a decision, not a key held in a stream), so the slow range of its
+// profile's response times, uniform (core/study/arbitration_study.h).
+double autonomy_press_delay_s(const ScriptedUserProfile& p, std::uint64_t seed) {
+  std::mt19937_64 rng(seed ^ 0xa5a5a5a5a5a5a5a5ULL);  // not the automaton's stream
+  return std::uniform_real_distribution<double>(p.slow_min_s, p.slow_max_s)(rng);
+}
+
 // The templates a template condition runs in turn: pouring starts with the bottle in the
 // hand, so the grasp template runs first (as the paper's trials and sct_trials do).
 std::vector<std::string> template_sequence(const std::string& name) {
@@ -184,9 +196,9 @@ Expected<void> run_one_template(const sct::Template& t, const Condition& c, Synt
   if (!made) return made.error();
   SctController& sct = *made.value();
   std::optional<TemplateHandUser> hand;
+  double press_at_s = -1.0;  // when the participant presses the autonomy button
   if (c.control.automaton) {
-    sct.set_autonomy(true);  // the participant hands over at once
-    sink.event(loop.sim().time_s(), "autonomy_on", t.name);
+    press_at_s = loop.sim().time_s() + autonomy_press_delay_s(profile_of(user), seed);
   } else {
     hand.emplace(profile_of(user), seed);
   }
@@ -194,6 +206,14 @@ Expected<void> run_one_template(const sct::Template& t, const Condition& c, Synt
   while (run.ticks < max_ticks) {
     const double t_s = loop.sim().time_s();
     if (hand) sct.set_x_override(hand->x(t_s, sct.ghost_x()));
+    if (press_at_s >= 0.0 && t_s >= press_at_s) {
+      sct.set_x_override(std::nullopt);
+      sct.set_autonomy(true);  // the participant hands over
+      sink.event(t_s, "autonomy_on", t.name);
+      press_at_s = -1.0;
+    } else if (press_at_s >= 0.0) {
+      sct.set_x_override(Eigen::Vector3d::Zero());  // before the press: hands off the stick
+    }
     const bool on = sct.autonomy_on();
     const Command command = sct.next_command(run.ticks, t_s, loop);
     if (on && !sct.autonomy_on()) sink.event(t_s, "autonomy_off", "goal reached");
@@ -217,6 +237,10 @@ Expected<void> run_one_template(const sct::Template& t, const Condition& c, Synt
               {static_cast<double>(sct.engine().state()), on ? 1.0 : 0.0, a.kappa, a.best_loss,
                sct.last_x().x(), sct.last_x().y(), sct.last_x().z()});
     if (!run.failure.empty()) return {};
+    if (sink.stop_requested()) {
+      run.failure = "stopped in " + run.state;
+      return {};
+    }
     if (sct.last().goal_reached) {
       run.reached = true;
       return {};
@@ -333,7 +357,7 @@ Expected<TrialOutcome> run_condition_trial(const Condition& c, SyntheticUser use
   switch (c.control.scheme) {
     case ControlScheme::kClassicModes:
     case ControlScheme::kAdaptiveDof:
-      return run_dof(c, trial_seed, resources, sink);
+      return run_dof(c, user, trial_seed, resources, sink);
     case ControlScheme::kArbitration:
       return run_arbitration(c, user, trial_seed, resources, sink);
     case ControlScheme::kTemplate:

@@ -2,13 +2,16 @@
 // One trial of a protocol's condition, run headless with a scripted user as the synthetic
 // participant, every tick shown to a TrialSink (the session engine's sampler):
 // - classic modes / adaptive DoF, shelf task: the Shelf task's scripted user
-//   (core/study/dof_study.h), one run of the task (all its objects) per trial;
+//   (core/study/dof_study.h), practised (expert) or new to the control (beginner), one
+//   run of the task (all its objects) per trial;
 // - arbitration, reach and grasp: the reach task's scripted user with the beginner or
 //   expert profile (core/study/arbitration_study.h), every goal cube once per trial;
 // - a template with the automaton: the participant presses the autonomy button at the
-//   start and lets the automaton carry the task through (as sct_trials does);
+//   start of each template, after a deliberate reaction time of its profile (the robot
+//   stands still until then), and lets the automaton carry the task through;
 // - a template driven by hand: core/study/template_hand_user.h.
-// Deterministic given the condition, the user and the trial's seed.
+// The task's time limit holds for the whole trial. Deterministic given the condition, the
+// user and the trial's seed.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -42,6 +45,8 @@ class TrialSink {
   virtual void tick(const SampleRecord& sample, const ControlLoop& loop,
                     const std::vector<double>& channel) = 0;
   virtual void event(double t_s, const std::string& kind, const std::string& detail) = 0;
+  // Asked after every tick: true ends the trial there (the experimenter aborted it).
+  [[nodiscard]] virtual bool stop_requested() { return false; }
   // Added to the times of the ticks and events: a trial that runs several control loops
   // in turn (one per goal) keeps one clock.
   double t_offset_s = 0.0;

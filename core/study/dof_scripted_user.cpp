@@ -9,7 +9,7 @@ namespace scs {
 using adof::DofSet;
 using adof::Motion;
 
-DofUserProfile draw_dof_user(std::uint64_t seed) {
+DofUserProfile draw_dof_user(std::uint64_t seed, bool beginner) {
   // Its own stream (not the user's per-press one), so the profile does not shift the
   // reaction times drawn later.
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
@@ -17,6 +17,15 @@ DofUserProfile draw_dof_user(std::uint64_t seed) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
   };
   DofUserProfile p;
+  if (beginner) {
+    p.press_interval_s = uniform(0.35, 0.6);
+    p.press_extra_max_s = 0.6;
+    p.helps_cos = uniform(0.2, 0.4);
+    p.good_cos = uniform(0.75, 0.9);
+    p.accept_ratio = uniform(2.5, 3.5);
+    p.height_jitter_m = 0.03;
+    return p;
+  }
   p.press_interval_s = uniform(0.25, 0.4);
   p.press_extra_max_s = 0.3;
   p.helps_cos = uniform(0.2, 0.4);

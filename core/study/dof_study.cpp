@@ -308,6 +308,10 @@ bool ShelfSession::retrieve(const std::string& object, DofObjectResult* out) {
     lining_up_ = false;
     while (!step(g, out)) {
       if (!failure.empty()) return false;
+      if (options_.stop && options_.stop()) {
+        failure = "stopped at '" + g.what + "'";
+        return false;
+      }
       if (tick_ >= max_ticks_) {
         failure = "timeout at '" + g.what + "'";
         return false;
@@ -326,6 +330,7 @@ void ShelfSession::settle() {
   for (long long i = 0; i < ticks && failure.empty(); ++i) {
     const SampleRecord sample = loop_.tick(Command{});
     if (options_.on_tick) options_.on_tick(sample, loop_, controller_);
+    if (options_.stop && options_.stop()) failure = "stopped while settling";
     for (const SimEvent& e : sample.events) {
       if (e.kind == SimEvent::Kind::kStateRestored) failure = "physics blew up";
     }
@@ -373,7 +378,8 @@ Expected<DofStudyResult> run_dof_study(const Robot& robot, const Scene& scene,
   Motion metric;
   metric << 1, 1, 1, settings.metric.rotation_length_m, settings.metric.rotation_length_m,
       settings.metric.rotation_length_m, settings.metric.gripper_length_m;
-  DofScriptedUser user(draw_dof_user(options.user_seed), metric, options.user_seed);
+  DofScriptedUser user(draw_dof_user(options.user_seed, options.beginner), metric,
+                       options.user_seed);
   ShelfSession session(loop, controller, user, options);
 
   DofStudyResult result;

@@ -36,12 +36,15 @@ struct DofStudyOptions {
   std::vector<std::string> objects = {"shelf_can", "shelf_box"};  // retrieved in this order
   std::string basket = "basket";
   std::uint64_t user_seed = 1;  // which participant, and their reactions (dof_scripted_user.h)
+  bool beginner = false;        // the participant's experience (draw_dof_user)
   double timeout_s = 240.0;     // simulated, for the whole task
   double reached_m = 0.012;     // a position subgoal is reached within this
   // Called after every control tick (a study log samples the run through it); it only
   // looks, so the run is the same with or without it.
   std::function<void(const SampleRecord&, const ControlLoop&, const AdaptiveDofController&)>
       on_tick;
+  // Asked after every tick: true ends the run there (an experimenter's abort).
+  std::function<bool()> stop;
 };
 
 // One object's retrieval (one trial).
