@@ -19,7 +19,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: scstudio study run PROTOCOL --participant ID --db FILE [--user beginner|expert]\n"
-    "                          [--answers FILE] [--seed K] [--resume] [--json]\n"
+    "                          [--answers FILE] [--actions FILE] [--seed K] [--resume] [--json]\n"
     "       scstudio study summary FILE [--json]\n"
     "\n"
     "run      one participant through one protocol (a file or a shipped protocol's name),\n"
@@ -120,7 +120,7 @@ int cmd_study_summary(const std::vector<std::string>& argv) {
 
 constexpr const char* kRunUsage =
     "usage: scstudio study run PROTOCOL --participant ID --db FILE [--user beginner|expert]\n"
-    "                          [--answers FILE] [--seed K] [--resume] [--json]\n"
+    "                          [--answers FILE] [--actions FILE] [--seed K] [--resume] [--json]\n"
     "\n"
     "Runs participant ID (a pseudonym, never a name) through PROTOCOL (a file, or a shipped\n"
     "protocol's name) headless, a scripted user standing in for the participant, and logs\n"
@@ -129,6 +129,8 @@ constexpr const char* kRunUsage =
     "the order of the conditions.\n"
     "  --user U     the scripted participant: beginner or expert (default expert)\n"
     "  --answers F  questionnaire answers (YAML, docs/study-protocol.md); else missing\n"
+    "  --actions F  a scripted experimenter (YAML, docs/study-sessions.md): at condition k\n"
+    "               trial i, t_s (or end): pause (duration_s), abort, repeat, skip, note\n"
     "  --seed K     the session's seed (default 1): same protocol, participant, seed and\n"
     "               user give the same session\n"
     "  --resume     go on with the participant's interrupted session: the interrupted trial\n"
@@ -136,7 +138,8 @@ constexpr const char* kRunUsage =
     "  --json       the session's trials as JSON on stdout\n"
     "On a terminal a progress line shows participant, condition, trial and elapsed time.\n"
     "Exit code 0 when the session completed, 2 on bad input: a database that cannot be\n"
-    "written or is not a study database, a protocol changed since the study began.\n";
+    "written or is not a study database, a protocol changed since the study began, a\n"
+    "participant who has completed the study already.\n";
 
 std::string host_name() {
   char buf[256] = {};
@@ -180,7 +183,14 @@ void print_report(const study::SessionReport& r, const study::SessionOptions& o)
     std::cout << "  " << t.key.condition_id << " trial " << t.key.trial_index
               << (t.key.practice ? " (practice)" : "") << ": ";
     if (!t.this_run) {
-      std::cout << "completed before\n";
+      std::cout << study::status_name(t.status) << " before\n";
+      continue;
+    }
+    if (t.status != study::TrialStatus::kCompleted) {
+      std::cout << study::status_name(t.status) << " (attempt " << t.attempt << ")";
+      if (t.status == study::TrialStatus::kAborted)
+        std::cout << " at " << num(t.duration_s) << " s";
+      std::cout << "\n";
       continue;
     }
     std::cout << (t.success ? "success" : "failure") << " in " << num(t.duration_s) << " s"
@@ -205,6 +215,8 @@ nlohmann::json report_json(const study::SessionReport& r, const study::SessionOp
                       {"condition_position", t.key.condition_position},
                       {"trial_index", t.key.trial_index},
                       {"practice", t.key.practice},
+                      {"attempt", t.attempt},
+                      {"status", study::status_name(t.status)},
                       {"run_now", t.this_run}};
     if (t.this_run) {
       tj["success"] = t.success;
@@ -219,7 +231,7 @@ nlohmann::json report_json(const study::SessionReport& r, const study::SessionOp
 }  // namespace
 
 int cmd_study_run(const std::vector<std::string>& argv) {
-  Args args(argv, {"--participant", "--db", "--user", "--answers", "--seed"},
+  Args args(argv, {"--participant", "--db", "--user", "--answers", "--actions", "--seed"},
             {"--resume", "--json", "--help"});
   if (args.has("--help")) {
     std::cout << kRunUsage;
@@ -257,6 +269,13 @@ int cmd_study_run(const std::vector<std::string>& argv) {
     if (!a) return fail(a.error());
     options.answers = std::move(a.value());
   }
+  std::optional<study::ExperimenterScript> script;
+  if (const auto actions = args.value("--actions")) {
+    Expected<study::ExperimenterScript> a = study::load_experimenter_script_file(*actions);
+    if (!a) return fail(a.error());
+    script.emplace(std::move(a.value()));
+    options.script = &*script;
+  }
   Expected<std::unique_ptr<study::StudyLog>> log =
       study::StudyLog::open(*args.value("--db"), protocol->id, protocol->text);
   if (!log) return fail(log.error());
@@ -265,6 +284,12 @@ int cmd_study_run(const std::vector<std::string>& argv) {
   const Expected<study::SessionReport> report = study::run_session(*protocol, **log, options);
   line.done();
   if (!report) return fail(report.error());
+  for (const study::ScriptedAction& a : report->actions_not_taken) {
+    std::cerr << "scstudio study run: " << *args.value("--actions") << ":" << a.line
+              << ": warning: " << study::action_name(a.request.action) << " at condition "
+              << a.condition << " trial " << a.trial << " attempt " << a.attempt
+              << " was not taken: the session never got there\n";
+  }
   if (args.has("--json")) {
     std::cout << report_json(*report, options).dump(2) << "\n";
   } else {

@@ -2,17 +2,67 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <set>
 
 namespace scs::study {
 namespace {
 
-// Pushes the trial's ticks into the study log at the protocol's sample rate.
+// What the experimenter asked for, where the engine stands: requests from the control
+// (another thread's) and the script's actions that are due.
+struct Experimenter {
+  SessionControl& control;
+  ExperimenterScript* script = nullptr;
+  StudyLog& log;
+  std::int64_t session = 0;
+  std::string error;  // the first note that could not be saved
+
+  std::vector<ExperimenterRequest> take(const TrialKey& key, int attempt, double t_s, bool at_end) {
+    std::vector<ExperimenterRequest> out;
+    if (script != nullptr) {
+      out = script->due(key.condition_position, key.trial_index, attempt, t_s, at_end);
+    }
+    for (ExperimenterRequest& r : control.take()) out.push_back(std::move(r));
+    return out;
+  }
+  // A pause: the simulation (and its time) stands still until resume (or the pause's
+  // wall time); `event` logs at the trial time t_s.
+  template <typename Event>
+  void pause(const ExperimenterRequest& r, double t_s, Event&& event) {
+    event(t_s, "pause", r.pause_s > 0.0 ? "for " + seconds(r.pause_s) : std::string());
+    const double waited_s = control.wait_for_resume(r.pause_s);
+    event(t_s, "resume", "after " + seconds(waited_s));
+  }
+  void note(const ExperimenterRequest& r) {
+    if (auto ok = log.add_note(session, r.text); !ok && error.empty()) error = ok.error().str();
+  }
+  static std::string seconds(double s) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3f s", s);
+    return text;
+  }
+};
+
+enum class TrialStop { kNone, kAbort, kRepeat, kSkip };
+
+// Pushes the trial's ticks into the study log at the protocol's sample rate, and applies
+// the experimenter's requests at each tick boundary.
 class LogSink final : public TrialSink {
  public:
   LogSink(StudyLog& log, double sample_rate_hz, SessionProgress progress,
-          const std::function<void(const SessionProgress&)>& report)
-      : log_(log), rate_hz_(sample_rate_hz), progress_(std::move(progress)), report_(report) {}
+          const std::function<void(const SessionProgress&)>& report, Experimenter& experimenter,
+          TrialKey key, int attempt)
+      : log_(log),
+        rate_hz_(sample_rate_hz),
+        progress_(std::move(progress)),
+        report_(report),
+        experimenter_(experimenter),
+        key_(std::move(key)),
+        attempt_(attempt) {}
+
+  [[nodiscard]] bool stop_requested() override { return stop_ != TrialStop::kNone; }
+  [[nodiscard]] TrialStop stop() const { return stop_; }
 
   void tick(const SampleRecord& s, const ControlLoop& loop,
             const std::vector<double>& channel) override {
@@ -26,7 +76,10 @@ class LogSink final : public TrialSink {
       progress_.trial_time_s = t_s;
       report_(progress_);
     }
-    if ((ticks_ - 1) % every_ != 0) return;
+    if ((ticks_ - 1) % every_ != 0) {
+      if (stop_ == TrialStop::kNone) act(t_s);
+      return;
+    }
     TickSample t;
     t.step = ticks_;
     t.t_s = t_s;
@@ -41,6 +94,7 @@ class LogSink final : public TrialSink {
       t.channel[static_cast<std::size_t>(i)] = channel[static_cast<std::size_t>(i)];
     }
     log_.push_sample(t);
+    if (stop_ == TrialStop::kNone) act(t_s);
   }
 
   void event(double t_s, const std::string& kind, const std::string& detail) override {
@@ -48,10 +102,57 @@ class LogSink final : public TrialSink {
   }
 
  private:
+  // The experimenter's requests at this tick boundary (the tick's time t_s).
+  void act(double t_s) {
+    // Until none is left: what was posted during a pause applies at the tick it paused.
+    std::vector<ExperimenterRequest> requests = experimenter_.take(key_, attempt_, t_s, false);
+    for (; !requests.empty() && stop_ == TrialStop::kNone;
+         requests = experimenter_.take(key_, attempt_, t_s, false)) {
+      apply(requests, t_s);
+    }
+  }
+
+  void apply(const std::vector<ExperimenterRequest>& requests, double t_s) {
+    for (const ExperimenterRequest& r : requests) {
+      const auto event = [this](double t, const char* kind, const std::string& detail) {
+        log_.push_event(t, kind, detail);
+      };
+      switch (r.action) {
+        case ExperimenterAction::kPause:
+          experimenter_.pause(r, t_s, event);
+          break;
+        case ExperimenterAction::kNote:
+          experimenter_.note(r);
+          event(t_s, "note", "");
+          break;
+        case ExperimenterAction::kAbortTrial:
+        case ExperimenterAction::kRepeatTrial:
+        case ExperimenterAction::kSkipCondition:
+          if (stop_ != TrialStop::kNone) break;  // the first one ends the trial
+          stop_ = r.action == ExperimenterAction::kAbortTrial    ? TrialStop::kAbort
+                  : r.action == ExperimenterAction::kRepeatTrial ? TrialStop::kRepeat
+                                                                 : TrialStop::kSkip;
+          event(t_s,
+                stop_ == TrialStop::kAbort    ? "abort"
+                : stop_ == TrialStop::kRepeat ? "repeat"
+                                              : "skip_condition",
+                "");
+          break;
+        case ExperimenterAction::kStart:
+        case ExperimenterAction::kResume:
+          break;
+      }
+    }
+  }
+
   StudyLog& log_;
   double rate_hz_;
   SessionProgress progress_;
   const std::function<void(const SessionProgress&)>& report_;
+  Experimenter& experimenter_;
+  TrialKey key_;
+  int attempt_ = 1;
+  TrialStop stop_ = TrialStop::kNone;
   std::int64_t every_ = 0, ticks_per_s_ = 1000, ticks_ = 0;
 };
 
@@ -90,13 +191,38 @@ Expected<void> give_questionnaires(const Protocol& p, StudyLog& log, std::int64_
   return {};
 }
 
-bool same_slot(const TrialKey& a, const TrialKey& b) {
-  return a.condition_position == b.condition_position && a.trial_index == b.trial_index;
-}
+using Slot = std::pair<int, int>;  // condition position, trial index
+Slot slot_of(const TrialKey& k) { return {k.condition_position, k.trial_index}; }
+
+// Where the session stands: what ran before (a resumed session's rows) and in this call.
+struct SessionState {
+  std::map<Slot, TrialStatus> last_status;  // of each slot's last attempt
+  std::map<Slot, int> attempts;
+  std::map<int, std::int64_t> last_trial;  // per condition position: its last trial row
+  std::map<int, double> last_t_s;          // and that row's end (trial time)
+  std::int64_t last_trial_id = 0;          // of the session
+  double last_trial_t_s = 0.0;             // its end
+  int skip_position = 0;                   // a condition being skipped
+  void add(const TrialKey& key, std::int64_t trial_id, TrialStatus status, double t_s) {
+    last_status[slot_of(key)] = status;
+    ++attempts[slot_of(key)];
+    last_trial[key.condition_position] = trial_id;
+    last_t_s[key.condition_position] = t_s;
+    last_trial_id = trial_id;
+    last_trial_t_s = t_s;
+  }
+  // A slot is done when its last attempt ended (completed, aborted or skipped); an
+  // interrupted one runs again.
+  [[nodiscard]] bool done(const TrialKey& key) const {
+    const auto it = last_status.find(slot_of(key));
+    return it != last_status.end() && it->second != TrialStatus::kInterrupted &&
+           it->second != TrialStatus::kRunning;
+  }
+};
 
 // The session to run in: a new one, or the participant's interrupted one on resume.
 Expected<std::int64_t> open_session(StudyLog& log, const SessionOptions& options,
-                                    SessionReport& report, std::vector<TrialKey>& done) {
+                                    SessionReport& report, std::vector<TrialRow>& before) {
   std::optional<InterruptedSession> interrupted;
   for (const InterruptedSession& s : log.interrupted_sessions()) {
     if (s.participant_id == options.participant_id) interrupted = s;
@@ -121,9 +247,7 @@ Expected<std::int64_t> open_session(StudyLog& log, const SessionOptions& options
   }
   if (auto r = log.resume_session(interrupted->session_id); !r) return r.error();
   report.resumed = true;
-  for (const TrialRow& t : interrupted->trials) {
-    if (t.status == TrialStatus::kCompleted) done.push_back(t.key);
-  }
+  before = interrupted->trials;
   return interrupted->session_id;
 }
 
@@ -149,9 +273,192 @@ std::uint64_t trial_seed(std::uint64_t session_seed, int participant_number, con
   return h % 1000000007ULL + 1;  // small enough for every runner's seed arithmetic
 }
 
+namespace {
+
+// One call of run_session: the plan from where the session stands to its end.
+class SessionRun {
+ public:
+  SessionRun(const Protocol& protocol, StudyLog& log, const SessionOptions& options,
+             SessionReport& report, Experimenter& experimenter)
+      : p_(protocol), log_(log), o_(options), report_(report), experimenter_(experimenter) {}
+
+  Expected<void> run(const std::vector<TrialRow>& before) {
+    for (const TrialRow& t : before)
+      state_.add(t.key, t.trial_id, t.status, t.duration_s.value_or(0.0));
+    const std::vector<TrialKey> plan = session_plan(p_, report_.participant_number);
+    for (std::size_t n = 0; n < plan.size(); ++n) {
+      const TrialKey& key = plan[n];
+      if (state_.done(key)) {
+        const Slot slot = slot_of(key);
+        report_.trials.push_back(
+            {key, state_.attempts[slot], state_.last_status[slot], false, "", 0.0, false});
+      } else {
+        if (n == 0 || plan[n - 1].condition_position != key.condition_position) {
+          experimenter_.control.wait_for_start();  // the condition's instructions
+        }
+        if (state_.skip_position != key.condition_position &&
+            between(key, 0, state_.last_trial_id, state_.last_trial_t_s, false) ==
+                TrialStop::kSkip) {
+          state_.skip_position = key.condition_position;
+        }
+        Expected<void> ran =
+            state_.skip_position == key.condition_position ? skip(key) : run_slot(key);
+        if (!ran) return ran;
+      }
+      const bool last_of_condition =
+          n + 1 == plan.size() || plan[n + 1].condition_position != key.condition_position;
+      if (last_of_condition) {
+        const Condition& c = *p_.condition(key.condition_id);
+        if (auto r = questionnaires(key.condition_id, c.questionnaires,
+                                    state_.last_trial[key.condition_position],
+                                    state_.last_t_s[key.condition_position]);
+            !r) {
+          return r;
+        }
+      }
+    }
+    return questionnaires(kEndOfSession, p_.end_questionnaires, state_.last_trial_id, 0.0);
+  }
+
+ private:
+  // The trial's attempts until one ends for good (completed, aborted, or skipping).
+  Expected<void> run_slot(const TrialKey& key) {
+    for (;;) {
+      const Expected<TrialStop> stop = run_attempt(key, state_.attempts[slot_of(key)] + 1);
+      if (!stop) return stop.error();
+      if (*stop == TrialStop::kRepeat) continue;
+      if (*stop == TrialStop::kSkip) state_.skip_position = key.condition_position;
+      return {};
+    }
+  }
+
+  Expected<TrialStop> run_attempt(const TrialKey& key, int attempt) {
+    const Condition& c = *p_.condition(key.condition_id);
+    const SessionProgress progress{
+        o_.participant_id,      key.condition_id,
+        key.condition_position, static_cast<int>(report_.order.size()),
+        key.trial_index,        p_.practice_trials + p_.trials_per_condition,
+        key.practice,           0.0};
+    if (o_.progress) o_.progress(progress);
+    Expected<std::int64_t> trial = log_.begin_trial(report_.session_id, key, trial_channels(c));
+    if (!trial) return trial.error();
+    // Who stands in for the participant, and with which seed: a replay runs it again.
+    const std::uint64_t seed = trial_seed(o_.seed, report_.participant_number, key);
+    log_.push_event(0.0, "synthetic_user",
+                    std::string(user_name(o_.user)) + " seed " + std::to_string(seed));
+    LogSink sink(log_, p_.sample_rate_hz, progress, o_.progress, experimenter_, key, attempt);
+    const Expected<TrialOutcome> outcome = run_condition_trial(c, o_.user, seed, resources_, sink);
+    if (!outcome) {
+      TrialResult aborted;
+      aborted.status = TrialStatus::kAborted;
+      (void)log_.end_trial(*trial, aborted);
+      (void)log_.end_session(report_.session_id, SessionStatus::kAborted);
+      return outcome.error();
+    }
+    const bool completed = sink.stop() == TrialStop::kNone;
+    TrialResult result;
+    result.status = completed ? TrialStatus::kCompleted : TrialStatus::kAborted;
+    result.duration_s = outcome->duration_s;
+    if (completed) result.success = outcome->success;  // an aborted trial is not judged
+    result.metrics_json = outcome->metrics_json;
+    result.final_state_json = outcome->final_state_json;
+    if (completed && !outcome->failure.empty()) {
+      log_.push_event(outcome->duration_s, "failure", outcome->failure);
+    }
+    if (auto r = log_.end_trial(*trial, result); !r) return r.error();
+    state_.add(key, *trial, result.status, outcome->duration_s);
+    report_.trials.push_back({key, attempt, result.status, completed && outcome->success,
+                              completed ? outcome->failure : "", outcome->duration_s, true});
+    // What the experimenter asks for now the attempt has ended: an abort followed by a
+    // repeat runs the trial again.
+    TrialStop stop = sink.stop();
+    const TrialStop after = between(key, attempt, *trial, outcome->duration_s, true);
+    if (stop == TrialStop::kNone || (stop == TrialStop::kAbort && after != TrialStop::kNone)) {
+      stop = after;
+    }
+    if (!experimenter_.error.empty()) {
+      return Diagnostic{log_.path(), 0, 0, "cannot save a note: " + experimenter_.error, ""};
+    }
+    return stop;
+  }
+
+  // The experimenter's requests between trials: after the attempt `attempt` of `key` ended
+  // (`after`; its events go with that trial, at its end t_s), or before `key` starts (they
+  // go with the trial that ended last). Repeat only after a trial; abort has nothing to end.
+  TrialStop between(const TrialKey& key, int attempt, std::int64_t trial_id, double t_s,
+                    bool after) {
+    const std::vector<ExperimenterRequest> requests =
+        after ? experimenter_.take(key, attempt, t_s, true) : experimenter_.control.take();
+    const auto event = [&](double t, const char* kind, const std::string& detail) {
+      if (trial_id != 0) (void)log_.add_trial_event(trial_id, t, kind, detail);
+    };
+    TrialStop out = TrialStop::kNone;
+    for (const ExperimenterRequest& r : requests) {
+      if (r.action == ExperimenterAction::kPause) experimenter_.pause(r, t_s, event);
+      if (r.action == ExperimenterAction::kNote) {
+        experimenter_.note(r);
+        event(t_s, "note", "");
+      }
+      if (r.action == ExperimenterAction::kRepeatTrial && after && out == TrialStop::kNone) {
+        out = TrialStop::kRepeat;
+        event(t_s, "repeat", "");
+      }
+      if (r.action == ExperimenterAction::kSkipCondition && out == TrialStop::kNone) {
+        out = TrialStop::kSkip;
+        event(t_s, "skip_condition", "");
+      }
+    }
+    return out;
+  }
+
+  // A trial of a condition the experimenter skipped: a row marked skipped, nothing run.
+  Expected<void> skip(const TrialKey& key) {
+    const Condition& c = *p_.condition(key.condition_id);
+    Expected<std::int64_t> trial = log_.begin_trial(report_.session_id, key, trial_channels(c));
+    if (!trial) return trial.error();
+    TrialResult result;
+    result.status = TrialStatus::kSkipped;
+    if (auto r = log_.end_trial(*trial, result); !r) return r;
+    state_.add(key, *trial, TrialStatus::kSkipped, 0.0);
+    report_.trials.push_back(
+        {key, state_.attempts[slot_of(key)], TrialStatus::kSkipped, false, "", 0.0, true});
+    return {};
+  }
+
+  // The questionnaires at `where` unless the session gave them already (the marker event
+  // `questionnaires` on the trial before them says so): a resume after a crash between a
+  // condition's last trial and its questionnaires still gives them.
+  Expected<void> questionnaires(const std::string& where, const std::vector<std::string>& ids,
+                                std::int64_t trial_id, double t_s) {
+    if (log_.has_event(report_.session_id, "questionnaires", where)) return {};
+    if (auto r = give_questionnaires(p_, log_, report_.session_id, where, ids, o_, report_); !r) {
+      return r;
+    }
+    if (trial_id == 0) return {};
+    return log_.add_trial_event(trial_id, t_s, "questionnaires", where);
+  }
+
+  const Protocol& p_;
+  StudyLog& log_;
+  const SessionOptions& o_;
+  SessionReport& report_;
+  Experimenter& experimenter_;
+  SessionState state_;
+  TrialResources resources_;
+};
+
+}  // namespace
+
 Expected<SessionReport> run_session(const Protocol& protocol, StudyLog& log,
                                     const SessionOptions& options) {
   SessionReport report;
+  if (const std::optional<std::int64_t> done = log.completed_session(options.participant_id)) {
+    return Diagnostic{log.path(), 0, 0,
+                      "participant '" + options.participant_id + "' has completed study '" +
+                          protocol.id + "' already (session " + std::to_string(*done) +
+                          "): a new session needs a new participant ID",
+                      ""};
+  }
   std::optional<int> number = log.participant_number(options.participant_id);
   if (!number) {
     if (options.resume) {
@@ -163,75 +470,20 @@ Expected<SessionReport> run_session(const Protocol& protocol, StudyLog& log,
     number = *added;
   }
   report.participant_number = *number;
-  std::vector<TrialKey> done;
-  Expected<std::int64_t> session = open_session(log, options, report, done);
+  std::vector<TrialRow> before;
+  Expected<std::int64_t> session = open_session(log, options, report, before);
   if (!session) return session.error();
   report.session_id = *session;
   for (const int c : participant_conditions(protocol, *number)) {
     report.order.push_back(protocol.conditions[static_cast<std::size_t>(c)].id);
   }
-
-  const std::vector<TrialKey> plan = session_plan(protocol, *number);
-  const int per_condition = protocol.practice_trials + protocol.trials_per_condition;
-  TrialResources resources;
-  std::set<int> ran_in_condition;  // positions with a trial run by this call
-  for (std::size_t n = 0; n < plan.size(); ++n) {
-    const TrialKey& key = plan[n];
-    const Condition& c = *protocol.condition(key.condition_id);
-    const bool already =
-        std::any_of(done.begin(), done.end(), [&](const TrialKey& d) { return same_slot(d, key); });
-    if (already) {
-      report.trials.push_back({key, TrialStatus::kCompleted, false, "", 0.0, false});
-    } else {
-      const SessionProgress progress{options.participant_id, key.condition_id,
-                                     key.condition_position, static_cast<int>(report.order.size()),
-                                     key.trial_index,        per_condition,
-                                     key.practice,           0.0};
-      if (options.progress) options.progress(progress);
-      Expected<std::int64_t> trial = log.begin_trial(*session, key, trial_channels(c));
-      if (!trial) return trial.error();
-      // Who stands in for the participant, and with which seed: a replay runs it again.
-      const std::uint64_t seed = trial_seed(options.seed, *number, key);
-      log.push_event(0.0, "synthetic_user",
-                     std::string(user_name(options.user)) + " seed " + std::to_string(seed));
-      LogSink sink(log, protocol.sample_rate_hz, progress, options.progress);
-      const Expected<TrialOutcome> outcome =
-          run_condition_trial(c, options.user, seed, resources, sink);
-      if (!outcome) {
-        TrialResult aborted;
-        aborted.status = TrialStatus::kAborted;
-        (void)log.end_trial(*trial, aborted);
-        (void)log.end_session(*session, SessionStatus::kAborted);
-        return outcome.error();
-      }
-      TrialResult result;
-      result.status = TrialStatus::kCompleted;
-      result.duration_s = outcome->duration_s;
-      result.success = outcome->success;
-      result.metrics_json = outcome->metrics_json;
-      result.final_state_json = outcome->final_state_json;
-      if (!outcome->failure.empty())
-        log.push_event(outcome->duration_s, "failure", outcome->failure);
-      if (auto r = log.end_trial(*trial, result); !r) return r.error();
-      report.trials.push_back({key, TrialStatus::kCompleted, outcome->success, outcome->failure,
-                               outcome->duration_s, true});
-      ran_in_condition.insert(key.condition_position);
-    }
-    const bool last_of_condition =
-        n + 1 == plan.size() || plan[n + 1].condition_id != key.condition_id;
-    if (last_of_condition && ran_in_condition.count(key.condition_position) != 0) {
-      if (auto r = give_questionnaires(protocol, log, *session, key.condition_id, c.questionnaires,
-                                       options, report);
-          !r) {
-        return r.error();
-      }
-    }
-  }
-  if (auto r = give_questionnaires(protocol, log, *session, kEndOfSession,
-                                   protocol.end_questionnaires, options, report);
-      !r) {
+  SessionControl own_control;  // the script's pauses wait on it when no one else's is given
+  Experimenter experimenter{options.control != nullptr ? *options.control : own_control,
+                            options.script, log, *session, ""};
+  if (auto r = SessionRun(protocol, log, options, report, experimenter).run(before); !r) {
     return r.error();
   }
+  if (options.script != nullptr) report.actions_not_taken = options.script->not_done();
   if (auto r = log.end_session(*session, SessionStatus::kCompleted); !r) return r.error();
   return report;
 }

@@ -7,11 +7,20 @@
 // study log with its samples (at the protocol's rate), events and metrics; questionnaire
 // answers (from an answers file, else missing) item by item with their scores.
 //
+// The experimenter acts through a SessionControl (core/study/session_control.h: pause,
+// abort, repeat, skip, note, start), from another thread or an ExperimenterScript; the
+// engine takes the requests at tick boundaries and between trials.
+//
 // Resume: a session whose process died is found in the log (its running trial was marked
-// interrupted when the log was opened); resuming runs every planned trial that has not
-// completed, the interrupted one again (its first attempt stays in the log, marked
-// interrupted). Each trial's seed depends only on (session seed, participant number,
-// condition, trial index), so a trial run again runs the same.
+// interrupted when the log was opened); resuming runs every planned trial whose last
+// attempt was interrupted or that never ran, the interrupted one again (its attempt stays
+// in the log, marked interrupted); a trial the experimenter aborted or skipped stays so.
+// A condition whose trials all ended but whose questionnaires were not given (the process
+// died in between: the `questionnaires` event marks them given) gets them on resume.
+// Each trial's seed depends only on (session seed, participant number, condition, trial
+// index), so a trial run again (resumed or repeated) runs the same.
+//
+// A participant who has completed a session of the study is refused a new one.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -22,6 +31,7 @@
 #include "core/study/condition_trial.h"
 #include "core/study/protocol.h"
 #include "core/study/session_answers.h"
+#include "core/study/session_control.h"
 #include "core/study/study_log.h"
 
 namespace scs::study {
@@ -45,10 +55,13 @@ struct SessionOptions {
   std::optional<Answers> answers;
   SessionInfo info;  // app version, commit, host (participant and seed are set from above)
   std::function<void(const SessionProgress&)> progress;  // at trial starts and every 1 s sim
+  SessionControl* control = nullptr;     // the experimenter's requests (another thread's)
+  ExperimenterScript* script = nullptr;  // a scripted experimenter (headless)
 };
 
 struct SessionTrial {
   TrialKey key;
+  int attempt = 1;
   TrialStatus status = TrialStatus::kCompleted;
   bool success = false;
   std::string failure;
@@ -64,6 +77,7 @@ struct SessionReport {
   std::vector<SessionTrial> trials;
   int answers = 0;  // questionnaire items written
   int scores = 0;
+  std::vector<ScriptedAction> actions_not_taken;  // of the script: their trial never got there
 };
 
 // The planned trials of participant `number`, in the session's order.

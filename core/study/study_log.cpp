@@ -466,7 +466,8 @@ Expected<void> StudyLog::end_trial(std::int64_t trial_id, const TrialResult& res
   Stmt update(db_, kFinishTrial);
   update.bind(1, std::string(status_name(result.status)))
       .bind(2, now_utc())
-      .bind(3, result.duration_s)
+      .bind(3, result.status == TrialStatus::kSkipped ? std::optional<double>()  // never ran
+                                                      : std::optional<double>(result.duration_s))
       .bind(4, result.success)
       .bind(5, result.metrics_json)
       .bind(6, result.final_state_json)
@@ -512,6 +513,42 @@ Expected<void> StudyLog::add_note(std::int64_t session_id, const std::string& te
   insert.bind(1, session_id).bind(2, current_trial_.load()).bind(3, now_utc()).bind(4, text);
   insert.step();
   return durable("the note");
+}
+
+Expected<void> StudyLog::add_trial_event(std::int64_t trial_id, double t_s, const std::string& kind,
+                                         const std::string& detail) {
+  std::lock_guard<std::mutex> lock(db_mutex_);
+  write_queued_locked();  // the events pushed before it go first
+  if (auto r = begin_durable(); !r) return r;
+  Stmt event(db_, kInsertEvent);
+  event.bind(1, trial_id).bind(2, t_s).bind(3, now_utc()).bind(4, kind).bind(5, detail);
+  if (event.step() != SQLITE_DONE) {
+    const Diagnostic d =
+        error("cannot save the " + kind + " event of trial " + std::to_string(trial_id));
+    rollback();
+    return d;
+  }
+  return durable("the " + kind + " event");
+}
+
+bool StudyLog::has_event(std::int64_t session_id, const std::string& kind,
+                         const std::string& detail) const {
+  std::lock_guard<std::mutex> lock(db_mutex_);
+  Stmt find(db_,
+            "SELECT 1 FROM events JOIN trials USING (trial_id) WHERE trials.session_id = ? AND "
+            "events.kind = ? AND events.detail = ? LIMIT 1");
+  find.bind(1, session_id).bind(2, kind).bind(3, detail);
+  return find.step() == SQLITE_ROW;
+}
+
+std::optional<std::int64_t> StudyLog::completed_session(const std::string& participant_id) const {
+  std::lock_guard<std::mutex> lock(db_mutex_);
+  Stmt find(db_,
+            "SELECT session_id FROM sessions WHERE participant_id = ? AND status = 'completed' "
+            "ORDER BY session_id LIMIT 1");
+  find.bind(1, participant_id);
+  if (find.step() != SQLITE_ROW) return std::nullopt;
+  return find.i64(0);
 }
 
 Expected<void> StudyLog::add_answer(std::int64_t session_id, const std::string& condition_id,

@@ -140,6 +140,16 @@ class StudyLog {
   [[nodiscard]] std::vector<TrialRow> trials(std::int64_t session_id) const;
 
   [[nodiscard]] Expected<void> add_note(std::int64_t session_id, const std::string& text);
+  // An event of a trial that has ended (the engine's markers, such as a condition's
+  // questionnaires given after it), committed durably before the call returns.
+  [[nodiscard]] Expected<void> add_trial_event(std::int64_t trial_id, double t_s,
+                                               const std::string& kind, const std::string& detail);
+  // Whether an event of this kind and detail belongs to one of the session's trials.
+  [[nodiscard]] bool has_event(std::int64_t session_id, const std::string& kind,
+                               const std::string& detail) const;
+  // The participant's completed session, if there is one.
+  [[nodiscard]] std::optional<std::int64_t> completed_session(
+      const std::string& participant_id) const;
   // One questionnaire answer, item by item (value as text: a number or free text).
   [[nodiscard]] Expected<void> add_answer(std::int64_t session_id, const std::string& condition_id,
                                           const std::string& questionnaire, const std::string& item,
