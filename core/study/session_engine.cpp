@@ -34,8 +34,11 @@ struct Experimenter {
     const double waited_s = control.wait_for_resume(r.pause_s);
     event(t_s, "resume", "after " + seconds(waited_s));
   }
-  void note(const ExperimenterRequest& r) {
-    if (auto ok = log.add_note(session, r.text); !ok && error.empty()) error = ok.error().str();
+  // A note on the running trial, or (trial_id) on one that has ended.
+  void note(const ExperimenterRequest& r, std::int64_t trial_id = 0) {
+    Expected<void> ok = trial_id != 0 ? log.add_trial_note(session, trial_id, r.text)
+                                      : log.add_note(session, r.text);
+    if (!ok && error.empty()) error = ok.error().str();
   }
   static std::string seconds(double s) {
     char text[32];
@@ -396,7 +399,7 @@ class SessionRun {
     for (const ExperimenterRequest& r : requests) {
       if (r.action == ExperimenterAction::kPause) experimenter_.pause(r, t_s, event);
       if (r.action == ExperimenterAction::kNote) {
-        experimenter_.note(r);
+        experimenter_.note(r, trial_id);
         event(t_s, "note", "");
       }
       if (r.action == ExperimenterAction::kRepeatTrial && after && out == TrialStop::kNone) {

@@ -505,12 +505,17 @@ std::vector<TrialRow> StudyLog::trials(std::int64_t session_id) const {
 }
 
 Expected<void> StudyLog::add_note(std::int64_t session_id, const std::string& text) {
+  return add_trial_note(session_id, current_trial_.load(), text);
+}
+
+Expected<void> StudyLog::add_trial_note(std::int64_t session_id, std::int64_t trial_id,
+                                        const std::string& text) {
   std::lock_guard<std::mutex> lock(db_mutex_);
   if (auto r = begin_durable(); !r) return r;
   Stmt insert(db_,
               "INSERT INTO notes (session_id, trial_id, wall_utc, text) VALUES (?, NULLIF(?, 0), "
               "?, ?)");
-  insert.bind(1, session_id).bind(2, current_trial_.load()).bind(3, now_utc()).bind(4, text);
+  insert.bind(1, session_id).bind(2, trial_id).bind(3, now_utc()).bind(4, text);
   insert.step();
   return durable("the note");
 }

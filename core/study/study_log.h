@@ -140,6 +140,9 @@ class StudyLog {
   [[nodiscard]] std::vector<TrialRow> trials(std::int64_t session_id) const;
 
   [[nodiscard]] Expected<void> add_note(std::int64_t session_id, const std::string& text);
+  // A note on a trial that has ended (taken between trials).
+  [[nodiscard]] Expected<void> add_trial_note(std::int64_t session_id, std::int64_t trial_id,
+                                              const std::string& text);
   // An event of a trial that has ended (the engine's markers, such as a condition's
   // questionnaires given after it), committed durably before the call returns.
   [[nodiscard]] Expected<void> add_trial_event(std::int64_t trial_id, double t_s,

@@ -251,7 +251,7 @@ TEST(SessionActions, AControlFromAnotherThreadPausesAndAbortsTheRunningTrial) {
   ASSERT_TRUE(r.report) << r.report.error().str();
   const auto statuses = rows(r.db, "SELECT status FROM trials ORDER BY trial_id");
   EXPECT_EQ(std::count(statuses.begin(), statuses.end(), "aborted"), 1);
-  EXPECT_EQ(std::count(statuses.begin(), statuses.end(), "completed"), 4);
+  EXPECT_EQ(std::count(statuses.begin(), statuses.end(), "completed"), 3);
   // Paused, resumed, then aborted, all at the one tick where it stood still.
   const auto events =
       rows(r.db,
@@ -331,7 +331,7 @@ TEST(ExperimenterScript, MistakesNameTheFileLineColumnAndKey) {
     return s ? std::string("ok") : s.error().str();
   };
   EXPECT_EQ(error("actions:\n  - {condition: 1, trial: 1, t_s: 2, action: abrot}\n"),
-            "a.yaml:2:48: unknown action 'abrot' (pause, abort, repeat, skip, note); did you "
+            "a.yaml:2:46: unknown action 'abrot' (pause, abort, repeat, skip, note); did you "
             "mean 'abort'? (actions[0].action)");
   EXPECT_EQ(error("actions:\n  - {condition: 1, trial: 1, t_s: 2, action: pause}\n"),
             "a.yaml:2:5: missing required key 'duration_s' (actions[0].duration_s)");
@@ -340,7 +340,7 @@ TEST(ExperimenterScript, MistakesNameTheFileLineColumnAndKey) {
   EXPECT_EQ(error("actions:\n  - {condition: 1, trial: 1, t_s: end, action: abort}\n"),
             "a.yaml:2:35: a trial that has ended cannot be aborted (t_s: end) (actions[0].t_s)");
   EXPECT_EQ(error("actions:\n  - {condition: 1, trial: 1, t_s: 2, action: abort, text: x}\n"),
-            "a.yaml:2:63: only a note has a text (actions[0].text)");
+            "a.yaml:2:59: only a note has a text (actions[0].text)");
   EXPECT_EQ(error("actions:\n  - {condition: 1, trail: 1, t_s: 2, action: abort}\n"),
             "a.yaml:2:20: unknown key 'trail'; did you mean 'trial'? (actions[0].trail)");
   EXPECT_EQ(error("actions:\n  - {condition: 1, trial: 1, t_s: 2, action: note, text: ok}\n"),

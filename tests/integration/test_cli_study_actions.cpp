@@ -144,7 +144,7 @@ TEST(CliStudyActions, AMistakeInTheActionsFileIsBadInputNamingItsLineColumnAndKe
                           dir + "/study.db", "--actions", dir + "/actions.yaml"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "scstudio study run: " + dir +
-                       "/actions.yaml:2:48: unknown action 'abrot' (pause, abort, repeat, skip, "
+                       "/actions.yaml:2:46: unknown action 'abrot' (pause, abort, repeat, skip, "
                        "note); did you mean 'abort'? (actions[0].action)\n");
 }
 
