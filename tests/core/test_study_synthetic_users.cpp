@@ -51,8 +51,9 @@ UserRun run_trial(const std::string& protocol, const std::string& condition, Syn
   return run;
 }
 
-// The Shelf task: the beginner presses more slowly and hesitates over the suggestions; the
-// same participant (seed) takes longer over the task.
+// The Shelf task: the beginner presses more slowly and hesitates over the suggestions; this
+// participant (seed) takes longer over the task in both conditions. Not every one does with
+// the adaptive DoF (docs/study-sessions.md: the session of seed 1 is not slower there).
 TEST(SyntheticUsers, TheShelfTasksBeginnerTakesLongerThanTheExpertInBothConditions) {
   TrialResources resources;
   for (const char* condition : {"classic", "adaptive"}) {
