@@ -69,7 +69,10 @@ struct ArbitrationStudyOptions {
   arb::ArbitrationSettings settings;  // its seed shuffles the goals and seeds the annealer
   ArbitrationControllerOptions controller;
   int max_steps_per_trial = 400;
-  double timeout_s = 300.0;   // simulated, per trial
+  double timeout_s = 300.0;  // simulated, per trial (one goal)
+  // Simulated, for the whole run (every goal): a goal gets what the earlier ones left.
+  // 0: no limit but the per-goal one.
+  double run_timeout_s = 0.0;
   double grasp_wait_s = 1.5;  // at the goal, the user holds "close" this long for a grasp
   // Called after every control tick of the whole pipeline (a study log samples the run
   // through it); it only looks, so the run is the same with or without it.
@@ -78,6 +81,8 @@ struct ArbitrationStudyOptions {
   // Called before every tick of the whole pipeline with the user's input (a study log
   // records the trial's input through it).
   std::function<void(const InputCommand&)> on_user_input;
+  // Asked after every tick: true ends the run there (an experimenter's abort).
+  std::function<bool()> stop;
 };
 
 struct ArbitrationStudyResult {

@@ -48,8 +48,8 @@ ScriptedUserProfile profile_of(SyntheticUser user) {
   return user == SyntheticUser::kBeginner ? beginner_profile() : expert_profile();
 }
 
-Expected<TrialOutcome> run_dof(const Condition& c, std::uint64_t seed, TrialResources& res,
-                               TrialSink& sink, TrialRecorder& recorder) {
+Expected<TrialOutcome> run_dof(const Condition& c, SyntheticUser user, std::uint64_t seed,
+                               TrialResources& res, TrialSink& sink, TrialRecorder& recorder) {
   Expected<const Robot*> robot = res.robot(c.robot);
   if (!robot) return robot.error();
   Expected<const Scene*> scene = res.scene(c.scene);
@@ -59,9 +59,11 @@ Expected<TrialOutcome> run_dof(const Condition& c, std::uint64_t seed, TrialReso
                                                                    : adof::DofScheme::kClassic;
   if (!c.task.objects.empty()) options.objects = c.task.objects;
   options.user_seed = seed;
+  options.beginner = user == SyntheticUser::kBeginner;
   options.timeout_s = c.task.time_limit_s;
   options.on_user_command = [&](const adof::DofCommand* u) { recorder.dof(u); };
   options.on_arm_reset = [&] { recorder.arm_reset(); };
+  options.stop = [&sink] { return sink.stop_requested(); };
   int switches = 0;
   FinalState final_state;
   options.on_tick = [&](const SampleRecord& s, const ControlLoop& loop,
@@ -120,6 +122,8 @@ Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, s
   options.settings.seed = seed;  // the goal order of this trial
   options.timeout_s = c.task.time_limit_s;
   options.on_user_input = [&](const InputCommand& input) { recorder.arbitration(input); };
+  options.run_timeout_s = c.task.time_limit_s;  // per trial: every goal within it
+  options.stop = [&sink] { return sink.stop_requested(); };
   FinalState final_state;
   PeakForce peak;
   double last_t_s = 0.0;
@@ -161,6 +165,14 @@ Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, s
   return out;
 }
 
+// How long after a template starts the participant presses the autonomy button: a
+// deliberate press (a decision, not a key held in a stream), so the slow range of its
+// profile's response times, uniform (core/study/arbitration_study.h).
+double autonomy_press_delay_s(const ScriptedUserProfile& p, std::uint64_t seed) {
+  std::mt19937_64 rng(seed ^ 0xa5a5a5a5a5a5a5a5ULL);  // not the automaton's stream
+  return std::uniform_real_distribution<double>(p.slow_min_s, p.slow_max_s)(rng);
+}
+
 struct TemplateRun {
   long long ticks = 0, autonomy_ticks = 0;
   int transitions = 0;
@@ -182,18 +194,27 @@ Expected<void> run_one_template(const sct::Template& t, const Condition& c, Synt
   if (!made) return made.error();
   SctController& sct = *made.value();
   std::optional<TemplateHandUser> hand;
+  double press_at_s = -1.0;  // when the participant presses the autonomy button
   if (c.control.automaton) {
-    sct.set_autonomy(true);  // the participant hands over at once
-    sink.event(loop.sim().time_s(), "autonomy_on", t.name);
+    press_at_s = loop.sim().time_s() + autonomy_press_delay_s(profile_of(user), seed);
   } else {
     hand.emplace(profile_of(user), seed);
   }
-  recorder.template_start(c.control.automaton);
+  recorder.template_start();
   const long long max_ticks = std::llround(c.task.time_limit_s / loop.sim().dt_s());
   while (run.ticks < max_ticks) {
     const double t_s = loop.sim().time_s();
     std::optional<Eigen::Vector3d> x;
     if (hand) x = hand->x(t_s, sct.ghost_x());
+    if (press_at_s >= 0.0 && t_s >= press_at_s) {
+      sct.set_x_override(std::nullopt);
+      sct.set_autonomy(true);  // the participant hands over
+      sink.event(t_s, "autonomy_on", t.name);
+      recorder.autonomy_press();
+      press_at_s = -1.0;
+    } else if (press_at_s >= 0.0) {
+      x = Eigen::Vector3d::Zero();  // before the press: hands off the stick
+    }
     recorder.template_x(x);
     if (x) sct.set_x_override(x);
     const bool on = sct.autonomy_on();
@@ -219,6 +240,10 @@ Expected<void> run_one_template(const sct::Template& t, const Condition& c, Synt
               {static_cast<double>(sct.engine().state()), on ? 1.0 : 0.0, a.kappa, a.best_loss,
                sct.last_x().x(), sct.last_x().y(), sct.last_x().z()});
     if (!run.failure.empty()) return {};
+    if (sink.stop_requested()) {
+      run.failure = "stopped in " + run.state;
+      return {};
+    }
     if (sct.last().goal_reached) {
       run.reached = true;
       return {};
@@ -352,7 +377,7 @@ Expected<TrialOutcome> run_condition_trial(const Condition& c, SyntheticUser use
   switch (c.control.scheme) {
     case ControlScheme::kClassicModes:
     case ControlScheme::kAdaptiveDof:
-      out = run_dof(c, trial_seed, resources, sink, recorder);
+      out = run_dof(c, user, trial_seed, resources, sink, recorder);
       break;
     case ControlScheme::kArbitration:
       out = run_arbitration(c, user, trial_seed, resources, sink, recorder);

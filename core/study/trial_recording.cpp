@@ -77,11 +77,6 @@ void TrialRecorder::template_x(const std::optional<Eigen::Vector3d>& x) {
   ++tick_;
 }
 
-void TrialRecorder::template_start(bool autonomy_pressed) {
-  recorder_.event(tick_, "template");
-  if (autonomy_pressed) recorder_.event(tick_, "autonomy_on");
-}
-
 adof::DofCommand dof_command(const CommandSample& s) {
   adof::DofCommand c;
   c.c = Eigen::Vector2d(s.axes[0], s.axes[1]);

@@ -39,7 +39,8 @@ class TrialRecorder {
   void template_x(const std::optional<Eigen::Vector3d>& x);
   // Before the next tick.
   void arm_reset() { recorder_.event(tick_, "reset_arm"); }
-  void template_start(bool autonomy_pressed);
+  void template_start() { recorder_.event(tick_, "template"); }
+  void autonomy_press() { recorder_.event(tick_, "autonomy_on"); }
   [[nodiscard]] std::string finish() { return recorder_.finish(tick_); }
 
  private:

@@ -179,10 +179,15 @@ Expected<std::string> replay_template(const Condition& c, const CommandRecording
   std::size_t k = 0;
   CommandPlayback play(rec);
   std::vector<std::string> events;
+  // The stick's value stays with the controller until the next command line; a new
+  // template's controller gets the held one again, a press lets go of it.
+  const CommandSample* applied = nullptr;
   for (std::int64_t tick = 0; tick < rec.end_tick; ++tick) {
     const CommandSample* s = play.at(tick, events);
+    bool pressed = false;
     for (const std::string& e : events) {
       if (e == "template" && k < templates.size()) {
+        applied = nullptr;
         sct.reset();
         SctControllerOptions options;
         options.automaton.seed = seed + k;  // as run_template seeds each template's automaton
@@ -191,13 +196,16 @@ Expected<std::string> replay_template(const Condition& c, const CommandRecording
         if (!made) return made.error();
         sct = std::move(made.value());
       } else if (e == "autonomy_on" && sct) {
-        sct->set_autonomy(true);  // the participant's press
+        sct->set_x_override(std::nullopt);  // hands off the stick
+        sct->set_autonomy(true);            // the participant's press
+        pressed = true;
       } else {
         return unknown_event(e, tick);
       }
     }
     if (!sct) return unknown_event("(no template started)", tick);
-    if (s != nullptr) sct->set_x_override(template_x(*s));
+    if (s != nullptr && s != applied && !pressed) sct->set_x_override(template_x(*s));
+    if (!pressed) applied = s;
     (void)loop.tick(sct->next_command(tick, loop.sim().time_s(), loop));
   }
   return final_state_json(loop);
