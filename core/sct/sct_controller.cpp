@@ -20,38 +20,70 @@ sct::WorldState world_state(const ControlLoop& loop) {
   return w;
 }
 
-Expected<std::unique_ptr<SctController>> SctController::create(
-    sct::Template t, const ControlLoop& loop, std::shared_ptr<InputPipeline> pipeline,
-    SctControllerOptions controller_options) {
+namespace {
+
+Expected<std::unique_ptr<sct::SctEngine>> make_engine(sct::Template t, const ControlLoop& loop) {
   std::vector<std::string> objects;
   for (const SceneObject& o : loop.sim().scene().objects) objects.push_back(o.name);
   sct::EngineOptions options;
   options.dt_s = loop.sim().dt_s();
   options.robot_id = loop.spec().id;
+  return sct::SctEngine::create(std::move(t), objects, options);
+}
+
+}  // namespace
+
+sct::SciaOptions SctController::automaton_options(const sct::Template& t) const {
+  sct::SciaOptions scia = options_.automaton;
   // The template's own automaton parameters (its `automaton:` block) win over the defaults.
-  sct::SciaOptions& scia = controller_options.automaton;
   if (t.automaton.n_samples) scia.n_samples = *t.automaton.n_samples;
   if (t.automaton.gamma) scia.gamma = *t.automaton.gamma;
   if (t.automaton.p_elite) scia.p_elite = *t.automaton.p_elite;
-  Expected<std::unique_ptr<sct::SctEngine>> engine =
-      sct::SctEngine::create(std::move(t), objects, options);
-  if (!engine) return engine.error();
-  std::shared_ptr<RobotAwareLoss> robot_loss;
-  if (controller_options.robot_aware_loss) {
-    robot_loss = std::make_shared<RobotAwareLoss>(loop, controller_options.robot_aware);
-    controller_options.automaton.extra_loss = make_extra_loss(robot_loss);
-    controller_options.automaton.extra_loss_weight = 1.0;  // the weights are the loss's own
+  if (robot_loss_) {
+    scia.extra_loss = make_extra_loss(robot_loss_);
+    scia.extra_loss_weight = 1.0;  // the weights are the loss's own
   }
-  if (controller_options.escape_blocked && !(controller_options.automaton.blocked_penalty > 0.0)) {
-    controller_options.automaton.blocked_penalty = 1.0;
-  }
+  if (options_.escape_blocked && !(scia.blocked_penalty > 0.0)) scia.blocked_penalty = 1.0;
+  return scia;
+}
+
+Expected<std::unique_ptr<SctController>> SctController::create(
+    sct::Template t, const ControlLoop& loop, std::shared_ptr<InputPipeline> pipeline,
+    SctControllerOptions controller_options) {
+  const sct::Template& def = t;
   std::unique_ptr<SctController> c(new SctController(controller_options));
-  c->robot_loss_ = std::move(robot_loss);
+  if (controller_options.robot_aware_loss) {
+    c->robot_loss_ = std::make_shared<RobotAwareLoss>(loop, controller_options.robot_aware);
+  }
+  c->automaton_ = sct::SciaAutomaton(c->automaton_options(def));
+  Expected<std::unique_ptr<sct::SctEngine>> engine = make_engine(std::move(t), loop);
+  if (!engine) return engine.error();
   c->engine_ = std::move(engine.value());
   c->pipeline_ = std::move(pipeline);
   c->engine_->reset(world_state(loop));
   c->automaton_.start(*c->engine_);  // the ghost plans from the initial state
   return c;
+}
+
+Expected<void> SctController::reload(sct::Template t, const ControlLoop& loop) {
+  sct::SciaOptions scia = automaton_options(t);
+  Expected<std::unique_ptr<sct::SctEngine>> made = make_engine(std::move(t), loop);
+  if (!made) return made.error();
+  std::unique_ptr<sct::SctEngine> engine = std::move(made.value());
+  const std::string& current =
+      engine_->templ().states[static_cast<std::size_t>(engine_->state())].name;
+  const int s = engine->templ().state_index(current);
+  if (s >= 0) {
+    engine->resume(world_state(loop), s, engine_->pose());
+  } else {
+    engine->reset(world_state(loop));
+  }
+  engine_ = std::move(engine);
+  automaton_ = sct::SciaAutomaton(std::move(scia));
+  automaton_.start(*engine_);
+  held_back_ticks_ = 0;
+  ghost_x_.setZero();
+  return {};
 }
 
 Command SctController::next_command(std::int64_t tick, double t_s, const ControlLoop& loop) {

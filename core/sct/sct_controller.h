@@ -58,6 +58,15 @@ class SctController final : public CommandSource {
       sct::Template t, const ControlLoop& loop, std::shared_ptr<InputPipeline> pipeline,
       SctControllerOptions options = {});
 
+  // Hot reload (template authoring): a new engine for `t` that goes on from where this one
+  // is, without touching the simulation. The current state, if `t` still has one of that
+  // name, continues from the engine's H_t (aligning onto the new manifold if it moved);
+  // else the initial state is entered from the actual TCP, with its alignment. The
+  // automaton starts afresh (Alg. 1 step zero: a new plan, (mu, kappa) reset, the blocked
+  // directions forgotten), with the new template's parameters; whether it drives is
+  // unchanged. On failure (an object the scene lacks) nothing changes.
+  [[nodiscard]] Expected<void> reload(sct::Template t, const ControlLoop& loop);
+
   [[nodiscard]] Command next_command(std::int64_t tick, double t_s,
                                      const ControlLoop& loop) override;
   void idle(double t_s) override;
@@ -89,11 +98,16 @@ class SctController final : public CommandSource {
 
  private:
   explicit SctController(const SctControllerOptions& options)
-      : automaton_(options.automaton),
+      : options_(options),
+        automaton_(options.automaton),
         ghost_every_ticks_(options.ghost_every_ticks),
         blocked_after_ticks_(std::max(1, options.blocked_after_ticks)) {}
   // One automaton tick on the engine's H_{t-1}, the robot-aware loss refreshed first.
   sct::SciaStep step_automaton(const ControlLoop& loop);
+  // The automaton's options for `t`: options_ with the template's `automaton:` block and
+  // the robot-aware loss.
+  [[nodiscard]] sct::SciaOptions automaton_options(const sct::Template& t) const;
+  SctControllerOptions options_;  // as given to create()
   std::unique_ptr<sct::SctEngine> engine_;
   std::shared_ptr<InputPipeline> pipeline_;
   std::optional<Eigen::Vector3d> x_override_;

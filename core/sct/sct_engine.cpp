@@ -325,17 +325,22 @@ Expected<std::unique_ptr<SctEngine>> SctEngine::create(Template t,
 }
 
 void SctEngine::reset(const WorldState& world) {
+  resume(world, t_.state_index(t_.initial), world.X_WT);
+}
+
+void SctEngine::resume(const WorldState& world, int s, const Eigen::Isometry3d& H) {
   Impl& im = *impl_;
   im.X_W_root[kRootBase] = orthonormal(world.X_WB);
   for (int i = 0; i < im.object_count && i < static_cast<int>(world.X_WO.size()); ++i) {
     im.X_W_root[static_cast<std::size_t>(kFirstObject + i)] =
         orthonormal(world.X_WO[static_cast<std::size_t>(i)]);
   }
-  H_ = orthonormal(world.X_WT);
+  H_ = orthonormal(H);
   im.grasped_object = world.grasped_object;  // held already: not a new grasp (chaining)
   came_from_ = -1;
   moving_to_.reset();
-  enter(t_.state_index(t_.initial), -1);
+  const bool known = s >= 0 && s < static_cast<int>(t_.states.size());
+  enter(known ? s : t_.state_index(t_.initial), -1);
 }
 
 // --- eq. (1): phi_s --------------------------------------------------------------------------

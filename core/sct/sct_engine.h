@@ -95,6 +95,10 @@ class SctEngine {
 
   // Back to the initial state with H = the actual TCP pose of `world`.
   void reset(const WorldState& world);
+  // Into state s with H = `H` (a hot reload: the previous engine's H_t), the world as in
+  // reset(). Entering s as a jump does: locks take H's orientation, and if H is not on
+  // M(s) the robot aligns (only while a command is given: with none nothing moves).
+  void resume(const WorldState& world, int s, const Eigen::Isometry3d& H);
   // Into state s as if a transition had led there (template authors debugging a state,
   // tests): orientation locks take the current orientation, an auto motion starts.
   void jump_to(int s) { enter(s, -1); }

@@ -70,6 +70,7 @@ Command TemplateCommandSource::next_command(std::int64_t tick, double t_s,
     const std::lock_guard<std::mutex> lock(mutex_);
     ring_size_ = 0;
   }
+  apply_pending_reload(loop);
   // Toggles from the GUI, at the one sync point of the tick (before the controller reads
   // the input): the automaton's command drives this very tick, as a button press would.
   const int toggles = pending_toggles_.exchange(0, std::memory_order_relaxed);
@@ -151,6 +152,54 @@ Command TemplateCommandSource::next_command(std::int64_t tick, double t_s,
   status_.automaton = std::move(automaton);
   ++status_.ticks;
   return cmd;
+}
+
+int TemplateCommandSource::request_reload(sct::Template t) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  pending_reload_ = std::move(t);  // a newer request replaces one not yet applied
+  return ++reload_requests_;
+}
+
+sct::Template TemplateCommandSource::definition() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return template_def_;
+}
+
+void TemplateCommandSource::apply_pending_reload(const ControlLoop& loop) {
+  std::optional<sct::Template> t;
+  int request = 0;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!pending_reload_) return;
+    t = std::move(pending_reload_);
+    pending_reload_.reset();
+    request = reload_requests_;
+  }
+  std::string error;
+  if (controller_) {
+    Expected<void> done = controller_->reload(*t, loop);
+    if (!done) error = done.error().str();
+  } else {
+    // Not running (the previous template could not run here): the new one starts afresh.
+    Expected<std::unique_ptr<SctController>> created = SctController::create(*t, loop, pipeline_);
+    if (created) {
+      controller_ = std::move(created.value());
+      controller_ticks_ = 0;
+      error_.clear();
+    } else {
+      error = created.error().str();
+    }
+  }
+  const std::lock_guard<std::mutex> lock(mutex_);
+  status_.reload_requests_done = request;
+  status_.reload_error = error;
+  if (!error.empty()) return;  // the running template stays
+  template_def_ = std::move(*t);
+  ++status_.revision;
+  status_.template_name = template_def_.name;
+  status_.states.clear();
+  for (const sct::State& s : template_def_.states) status_.states.push_back(s.name);
+  status_.goal = template_def_.state_index(template_def_.goal);
 }
 
 void TemplateCommandSource::idle(double t_s) {

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,7 +73,12 @@ struct TaskStatus {
   std::vector<OverlayShape> arrows;
   std::uint64_t last_sample_seq = 0;  // AutomatonSample::seq of the newest sample (0: none)
   std::string error;                  // the controller could not be created
-  std::int64_t ticks = 0;             // ticks run with this template
+  // Hot reloads (request_reload): how many were applied, and why the last one was not
+  // ("" = it was, or none was asked for). The running template is definition().
+  int revision = 0;
+  int reload_requests_done = 0;  // requests handled, applied or not
+  std::string reload_error;
+  std::int64_t ticks = 0;  // ticks run with this template
 };
 
 class TemplateCommandSource final : public CommandSource {
@@ -106,10 +112,20 @@ class TemplateCommandSource final : public CommandSource {
   [[nodiscard]] bool autonomy_toggle_pending() const {
     return pending_toggles_.load(std::memory_order_relaxed) != 0;
   }
-  [[nodiscard]] const sct::Template& definition() const { return template_def_; }
+  // Hot reload (template authoring): `t` replaces the running template at the start of the
+  // next tick, without touching the simulation (SctController::reload: the state goes on
+  // if `t` still has it, the automaton starts afresh). The caller has validated `t`; if it
+  // cannot run in this scene the running template stays and TaskStatus::reload_error says
+  // why. Returns the request's number (TaskStatus::reload_requests_done reaches it).
+  int request_reload(sct::Template t);
+  // The running template (a copy: a reload may replace it on the sim thread).
+  [[nodiscard]] sct::Template definition() const;
 
  private:
-  sct::Template template_def_;
+  // On the sim thread, at the tick's sync point.
+  void apply_pending_reload(const ControlLoop& loop);
+
+  sct::Template template_def_;  // written on the sim thread under mutex_, read under it
   std::shared_ptr<InputPipeline> pipeline_;
   // Sim thread only.
   std::unique_ptr<SctController> controller_;
@@ -119,7 +135,9 @@ class TemplateCommandSource final : public CommandSource {
   std::atomic<int> pending_toggles_{0};
 
   mutable std::mutex mutex_;
-  TaskStatus status_;  // guarded by mutex_
+  TaskStatus status_;                            // guarded by mutex_
+  std::optional<sct::Template> pending_reload_;  // guarded by mutex_
+  int reload_requests_ = 0;                      // guarded by mutex_
   // Ring buffer, guarded by mutex_: allocated once, so the sim thread never allocates for
   // it. The oldest is at (ring_head_ + ring_.size() - ring_size_) % ring_.size().
   std::vector<AutomatonSample> ring_;
