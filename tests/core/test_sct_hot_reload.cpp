@@ -76,7 +76,13 @@ TEST(SctHotReload, AReloadWhileTheAutomatonDrivesPourKeepsTheSimulationRunning) 
   rig.source =
       std::make_unique<TemplateCommandSource>(sct::resolve_template("pour").value(), rig.pipeline);
   rig.source->request_autonomy_toggle();
-  rig.step(3000);
+  // Into the tilt: a state the reload must keep (the initial one would hide a reset).
+  const auto state = [&rig] {
+    const TaskStatus s = rig.source->status();
+    return s.current < 0 ? std::string() : s.states[static_cast<std::size_t>(s.current)];
+  };
+  for (int i = 0; i < 60 && state() != "tilt"; ++i) rig.step(500);
+  ASSERT_EQ(state(), "tilt") << "the automaton did not reach the tilt in 30 s";
   TaskStatus before = rig.source->status();
   ASSERT_TRUE(before.autonomy_on);
   ASSERT_FALSE(before.goal_reached);

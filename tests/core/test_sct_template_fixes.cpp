@@ -36,7 +36,7 @@ TEST(SctTemplateFixes, EachDidYouMeanFixMakesTheShippedTemplateLoadAgain) {
   ASSERT_TRUE(sct::load_template_string(pour, "pour.yaml").ok());
   const Typo typos[] = {
       {"    transitions:\n      - to: tilt", "    tranistions:\n      - to: tilt"},  // key
-      {"controlled: tip\n", "controlled: tpi\n"},                                    // frame
+      {"controlled: tip\n", "controlled: tipp\n"},                                   // frame
       {"- to: rotate_tip", "- to: rotate_tpi"},                                      // state
       {"initial: translate", "initial: transalte"},                                  // state
       {"{distance: {a: tip, b: pour_point}, below: 0.08}",
