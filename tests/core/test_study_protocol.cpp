@@ -142,7 +142,7 @@ TEST(StudyProtocol, EachMistakeGetsItsExactMessageLineColumnAndKey) {
                 "    control: {scheme: template, template: poor}\n"
                 "    task: {kind: template_goal, time_limit_s: 60}\n"),
        "p.yaml:7:43: template 'poor' does not load: poor: no such template file, and no shipped "
-       "template of that name (shipped: drawer-open, grasp, pick-and-place, pour) "
+       "template of that name (shipped: drawer-open, grasp, pick-and-place, pour, push-cube) "
        "(conditions[0].control.template)"},
       {"unknown arbitration method",
        protocol("",

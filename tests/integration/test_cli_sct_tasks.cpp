@@ -141,6 +141,22 @@ TEST(CliSctTasks, JacoOpensTheDrawerWithItsOwnHandOrientation) {
   expect_drawer_open(j);
 }
 
+// The template docs/template-authoring.md writes: the closed hand comes down behind the red
+// cube and pushes it 12 cm forward along its line.
+TEST(CliSctTasks, PandaPushesTheRedCubeWithTheWalkThroughTemplate) {
+  const auto j = run_task("panda", "push-cube", "push-cube-panda.keys", 12000);
+  ASSERT_FALSE(j.is_null());
+  EXPECT_EQ(j["sct"]["goal_reached"], true) << j["sct"].dump();
+  EXPECT_EQ(j["sct"]["states_visited"], nlohmann::json::array({"approach", "push", "pushed"}));
+  const nlohmann::json* cube = object(j, "red_cube");
+  ASSERT_NE(cube, nullptr);
+  const auto& p = (*cube)["pose"]["xyz"];
+  EXPECT_GE(p[0].get<double>(), 0.35 + 0.12);     // pushed 12 cm or more
+  EXPECT_NEAR(p[1].get<double>(), -0.15, 0.02);   // along its line
+  EXPECT_NEAR(p[2].get<double>(), 0.025, 0.005);  // still on the table
+  EXPECT_LT(j["max_contact_force_N"].get<double>(), 40.0);
+}
+
 TEST(CliSctTasks, WithoutInputTheTemplateDoesNotMoveTheRobot) {
   const auto r = test::run_scstudio(
       {"run", "--robot", "panda", "--template", "grasp", "--steps", "2000", "--json"});
