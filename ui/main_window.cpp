@@ -34,6 +34,7 @@
 #include "ui/input_dock.h"
 #include "ui/keyboard_input.h"
 #include "ui/sim_frame.h"
+#include "ui/template_editor_dock.h"
 #include "ui/viewport.h"
 #include "ui/viewport_placeholder.h"
 #include "ui/viewport_widget.h"
@@ -255,8 +256,10 @@ void MainWindow::create_docks() {
   add_dock("dock.study", tr("Study"),
            make_pending_panel(tr("The study protocol, participant and trial status will "
                                  "appear here.")));
-  add_dock("dock.editor", tr("Template Editor"),
-           make_pending_panel(tr("The SCT YAML editor will appear here.")));
+  QDockWidget* editor = add_dock("dock.editor", tr("Template Editor"), create_template_editor());
+  connect(template_editor_, &TemplateEditorDock::title_changed, editor, [editor](const QString& t) {
+    editor->setWindowTitle(MainWindow::tr("Template Editor — %1").arg(t));
+  });
   add_dock("dock.log", tr("Log"), log_view_);
   InputDock::Hooks hooks;
   hooks.log = [this](LogLevel level, const QString& text) { log(level, text); };
@@ -272,6 +275,28 @@ void MainWindow::create_docks() {
   input_dock_ = new InputDock(input_, std::move(hooks));
   add_dock("dock.input", tr("Input"), input_dock_);
   reset_layout();
+}
+
+QWidget* MainWindow::create_template_editor() {
+  TemplateEditorDock::Hooks hooks;
+  hooks.running = [this] { return template_source_; };
+  hooks.scene_objects = [this] {
+    std::vector<std::string> names;
+    if (scene_) {
+      for (const SceneObject& o : scene_->objects) names.push_back(o.name);
+    }
+    return names;
+  };
+  hooks.robot_id = [this] { return robot_ ? robot_->spec.id : std::string(); };
+  hooks.open_file = [this](const QString& caption, const QString& dir, const QString& filter) {
+    return file_chooser_ ? file_chooser_(caption, dir, filter) : QString();
+  };
+  hooks.save_file = [this](const QString& caption, const QString& dir, const QString& filter) {
+    return save_file_chooser_ ? save_file_chooser_(caption, dir, filter) : QString();
+  };
+  hooks.log = [this](LogLevel level, const QString& text) { log(level, text); };
+  template_editor_ = new TemplateEditorDock(std::move(hooks));
+  return template_editor_;
 }
 
 QDockWidget* MainWindow::add_dock(const char* object_name, const QString& title, QWidget* content) {
@@ -533,6 +558,8 @@ void MainWindow::create_simulation_menu() {
     log(LogLevel::kInfo,
         on ? tr("Autonomy on: the automaton drives") : tr("Autonomy off: the user drives"));
   });
+  // Ctrl+Return: hot-reload the Template Editor's text into the running simulation.
+  sim_menu->addAction(template_editor_->apply_action());
 }
 
 void MainWindow::create_status_bar() {
@@ -1172,6 +1199,10 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!template_editor_->confirm_discard()) {
+    event->ignore();  // unsaved template edits: the user cancelled
+    return;
+  }
   save_settings();
   QMainWindow::closeEvent(event);
 }

@@ -61,6 +61,7 @@ class AutomatonPlotDock;
 class ControlModesDock;
 class InputDock;
 class KeyboardInput;
+class TemplateEditorDock;
 class Viewport;
 
 class MainWindow : public QMainWindow {
@@ -127,6 +128,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] InputDock& input_dock() const { return *input_dock_; }
   [[nodiscard]] TaskDock& task_dock() const { return *task_dock_; }
   [[nodiscard]] AutomatonPlotDock& automaton_plot_dock() const { return *automaton_plot_; }
+  [[nodiscard]] TemplateEditorDock& template_editor() const { return *template_editor_; }
   // Simulation > Autonomy: checked while the SCIA automaton drives (it reflects the
   // template's status, also when the autonomy button toggled it).
   [[nodiscard]] QAction* autonomy_action() const { return autonomy_action_; }
@@ -199,6 +201,7 @@ class MainWindow : public QMainWindow {
   // The Control Modes dock from the running DoF control's status, if it moved (input
   // timer: the smart glasses follow a mode key at once, not at the display's rate).
   void refresh_control_modes();
+  QWidget* create_template_editor();
   QDockWidget* add_dock(const char* object_name, const QString& title, QWidget* content);
   void open_robot_dialog();
   void open_scene_dialog();
@@ -241,6 +244,7 @@ class MainWindow : public QMainWindow {
   InputDock* input_dock_ = nullptr;
   TaskDock* task_dock_ = nullptr;
   AutomatonPlotDock* automaton_plot_ = nullptr;
+  TemplateEditorDock* template_editor_ = nullptr;
   std::shared_ptr<TemplateCommandSource> template_source_;  // null = none
   ControlModesDock* control_modes_ = nullptr;
   QActionGroup* control_group_ = nullptr;  // Simulation > Control: direct, classic, adaptive, arb.

@@ -73,6 +73,7 @@ void TaskDock::set_source(std::shared_ptr<const TemplateCommandSource> source) {
   source_ = std::move(source);
   if (source_) {
     graph_->set_template(source_->definition());
+    shown_revision_ = source_->status().revision;
   } else {
     graph_->clear();
   }
@@ -93,6 +94,11 @@ void TaskDock::refresh() {
     return;
   }
   const TaskStatus s = source_->status();
+  if (s.revision != shown_revision_) {
+    // A hot reload replaced the template (the Template Editor's Apply): its graph.
+    graph_->set_template(source_->definition());
+    shown_revision_ = s.revision;
+  }
   graph_->set_status(s);
   show_transitions(s);
   if (!s.error.empty()) {

@@ -53,6 +53,7 @@ class TaskDock : public QWidget {
   QLabel* status_ = nullptr;
   QTimer* timer_ = nullptr;
   std::shared_ptr<const TemplateCommandSource> source_;
+  int shown_revision_ = 0;  // TaskStatus::revision the graph shows
 };
 
 }  // namespace scs::ui
