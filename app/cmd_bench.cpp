@@ -26,6 +26,7 @@
 #include "render/gui_application.h"
 #include "render/renderer.h"
 #include "render/scene_view.h"
+#include "ui/editor_bench.h"
 #include "ui/gui_bench.h"
 #endif
 
@@ -408,6 +409,57 @@ int bench_gui(const std::vector<std::string>& argv) {
   return kExitOk;
 }
 
+constexpr const char* kEditorUsage =
+    "usage: scstudio bench editor [--file FILE.yaml] [--edits N] [--json]\n"
+    "\n"
+    "Opens the largest shipped template (or FILE) in the Template Editor and types N edits\n"
+    "(default 50: a stray letter in a key, then its Backspace), each timed from the key\n"
+    "event until its diagnostics are on screen (the debounce included). Reports the median\n"
+    "and p90, and the median of the validation alone. Runs offscreen:\n"
+    "  QT_QPA_PLATFORM=offscreen scstudio bench editor\n";
+
+int bench_editor(const std::vector<std::string>& argv) {
+  Args args(argv, {"--file", "--edits"}, {"--json", "--help"});
+  if (args.has("--help")) {
+    std::cout << kEditorUsage;
+    return kExitOk;
+  }
+  ui::EditorBenchOptions options;
+  options.file = args.value("--file").value_or("");
+  options.edits = static_cast<int>(args.integer("--edits", 50));
+  if (!args.ok() || !args.positionals().empty() || options.edits < 1) {
+    std::cerr << "scstudio bench editor: "
+              << (args.ok() ? std::string("bad arguments") : args.error()) << "\n"
+              << kEditorUsage;
+    return kExitBadInput;
+  }
+  const Expected<ui::EditorBenchResult> r = ui::run_editor_bench(options);
+  if (!r.ok()) {
+    std::cerr << "scstudio bench editor: " << r.error().str() << "\n";
+    return kExitBadInput;
+  }
+  if (args.has("--json")) {
+    nlohmann::json j;
+    j["benchmark"] = "editor";
+    j["file"] = r->file;
+    j["lines"] = r->lines;
+    j["edits"] = r->edits;
+    j["debounce_ms"] = r->debounce_ms;
+    j["median_keystroke_to_shown_ms"] = r->median_keystroke_to_shown_ms;
+    j["p90_keystroke_to_shown_ms"] = r->p90_keystroke_to_shown_ms;
+    j["median_validate_ms"] = r->median_validate_ms;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "editor benchmark: " << r->file << " (" << r->lines << " lines), " << r->edits
+              << " edits\n"
+              << "  keystroke to diagnostics shown: median " << r->median_keystroke_to_shown_ms
+              << " ms, p90 " << r->p90_keystroke_to_shown_ms << " ms (debounce " << r->debounce_ms
+              << " ms)\n"
+              << "  validation alone: median " << r->median_validate_ms << " ms\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 #endif
@@ -417,12 +469,14 @@ int cmd_bench(const std::vector<std::string>& args) {
     std::cout << kUsage << kGuiUsage;
     return args.empty() ? kExitBadInput : kExitOk;
   }
-  if (args[0] != "render" && args[0] != "gui") {
-    std::cerr << "scstudio bench: unknown benchmark '" << args[0] << "' (expected: render, gui)\n";
+  if (args[0] != "render" && args[0] != "gui" && args[0] != "editor") {
+    std::cerr << "scstudio bench: unknown benchmark '" << args[0]
+              << "' (expected: render, gui, editor)\n";
     return kExitBadInput;
   }
 #ifdef SCS_WITH_GUI
   const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "editor") return bench_editor(rest);
   return args[0] == "gui" ? bench_gui(rest) : bench_render(rest);
 #else
   std::cerr << "scstudio bench " << args[0]

@@ -18,8 +18,8 @@ YamlHighlighter::YamlHighlighter(QTextDocument* document) : QSyntaxHighlighter(d
   rules_ = {
       {QRegularExpression(QStringLiteral(R"((?:^|[{,\s])([A-Za-z_][\w.\-]*)\s*:(?=\s|$))")), &key_,
        1},
-      {QRegularExpression(QStringLiteral(R"((?:^|[\s\[{,:])(-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?)"
-                                         R"((?=[\s,\]}]|$))")),
+      {QRegularExpression(QStringLiteral(
+           R"re((?:^|[\s\[{,:])(-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?)(?=[\s,\]}]|$))re")),
        &number_, 1},
       {QRegularExpression(QStringLiteral(R"(\b(true|false|null|yes|no)\b)")), &keyword_, 1},
       {QRegularExpression(QStringLiteral(R"(^\s*(-)\s)")), &dash_, 1},

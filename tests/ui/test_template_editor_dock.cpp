@@ -12,6 +12,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextBlock>
+#include <QTreeWidget>
 #include <memory>
 #include <string>
 #include <vector>
@@ -232,12 +233,15 @@ TEST_F(TemplateEditor, ApplyWithAnInvalidFileLeavesThePreviousTemplateRunningAnd
   ASSERT_TRUE(dock.open_running());
   replace_in_editor(dock.editor(), QStringLiteral("max_deg: 40"), QStringLiteral("max_dge: 20"));
   dock.apply_action()->trigger();
-  ASSERT_EQ(dock.diagnostics().size(), 1u);
+  // The key max_tilt now lacks, and the misspelt one.
+  ASSERT_EQ(dock.diagnostics().size(), 2u);
   const QString first = QString::fromStdString(dock.diagnostics()[0].str());
-  EXPECT_TRUE(first.contains(QStringLiteral("unknown key 'max_dge'; did you mean 'max_deg'?")))
+  EXPECT_TRUE(first.endsWith(QStringLiteral(
+      "missing required key 'max_deg' (states.tilt.constraints[0].max_tilt.max_deg)")))
       << first.toStdString();
+  EXPECT_EQ(dock.diagnostics()[1].message, "unknown key 'max_dge'; did you mean 'max_deg'?");
   EXPECT_EQ(dock.status_label()->text(),
-            QStringLiteral("Not applied: 1 problem(s), first: %1. The running template stays.")
+            QStringLiteral("Not applied: 2 problem(s), first: %1. The running template stays.")
                 .arg(first));
   // An object the scene lacks: valid YAML, but it cannot run here.
   replace_in_editor(dock.editor(), QStringLiteral("max_dge: 20"), QStringLiteral("max_deg: 20"));
