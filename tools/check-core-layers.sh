@@ -1,7 +1,7 @@
 #!/bin/bash
 # The layers of core/: each folder includes only the folders below it, so dependencies run
-# study -> methods (sct, adaptive_dof, arbitration) -> control kernel -> sim, robot, input
-# and none back up. Prints every include that breaks the rule; exit 1 if there is one.
+# study -> session -> methods (sct, adaptive_dof, arbitration) -> control kernel -> sim,
+# robot, input, and none back up. Prints every include that breaks the rule; exit 1 if there is one.
 set -u
 root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
 declare -A allowed=(
@@ -15,7 +15,8 @@ declare -A allowed=(
   [sct]="common geometry robot sim input control"
   [adaptive_dof]="common geometry robot sim input perception control"
   [arbitration]="common geometry robot sim input control"
-  [study]="common geometry robot sim input perception control sct adaptive_dof arbitration"
+  [session]="common geometry robot sim input perception control sct adaptive_dof arbitration"
+  [study]="common geometry robot sim input perception control sct adaptive_dof arbitration session"
 )
 bad=0
 for dir in "$root"/core/*/; do

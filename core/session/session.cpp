@@ -1,0 +1,253 @@
+#include "core/session/session.h"
+
+#include <algorithm>
+#include <cctype>
+#include <utility>
+
+#include "core/arbitration/agent_factory.h"
+#include "core/arbitration/arbitration_settings.h"
+#include "core/control/teleop.h"
+#include "core/sct/sct_yaml.h"
+
+namespace scs {
+
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  return std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(), [](char a, char b) {
+    return std::tolower(static_cast<unsigned char>(a)) ==
+           std::tolower(static_cast<unsigned char>(b));
+  });
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// A robot without a scene stands on the floor of an empty world.
+const Scene& no_scene() {
+  static const Scene kNoScene;
+  return kNoScene;
+}
+
+}  // namespace
+
+const char* scheme_kind_name(SchemeKind kind) {
+  switch (kind) {
+    case SchemeKind::kDirect:
+      return "direct";
+    case SchemeKind::kClassicModes:
+      return "classic";
+    case SchemeKind::kAdaptiveDof:
+      return "adaptive_dof";
+    case SchemeKind::kTemplate:
+      return "template";
+    case SchemeKind::kArbitration:
+      return "arbitration";
+  }
+  return "direct";
+}
+
+Session::Session(std::shared_ptr<InputPipeline> input, SessionOptions options)
+    : input_(std::move(input)),
+      options_(std::move(options)),
+      source_(std::make_shared<InputTeleop>(input_)) {}
+
+Session::~Session() {
+  runner_.reset();  // joins the sim thread, which reads source_ and input_
+  loop_.reset();
+}
+
+Expected<void> Session::load_reach_agent() {
+  agent_.reset();
+  Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings();
+  if (!settings) return settings.error();
+  Expected<std::shared_ptr<const arb::ReachAgent>> agent =
+      arb::make_reach_agent("dqn", settings->task);
+  if (!agent) return agent.error();
+  agent_ = std::move(agent).value();
+  return {};
+}
+
+// --- loading ------------------------------------------------------------------------------
+
+Expected<void> Session::load_robot(const std::string& id_or_path) {
+  // Ids never contain a slash, so "robots/x.urdf" or "./x" is unambiguously a file.
+  if (ends_with(id_or_path, ".urdf") || id_or_path.find('/') != std::string::npos) {
+    return load_robot_file(id_or_path);
+  }
+  const RobotRegistry& registry = RobotRegistry::builtin();
+  if (const RobotSpec* spec = registry.find(id_or_path)) {
+    // Through robot.yaml: its home posture, flange, TCP and gripper, not guessed ones.
+    Expected<Robot> robot = scs::load_robot(*spec, options_.urdf);
+    if (!robot) return robot.error();
+    return set_robot(std::move(robot).value(), spec->urdf_path);
+  }
+  std::vector<std::string> known;
+  for (const RobotSpec& r : registry.robots()) known.push_back(r.id);
+  return Diagnostic{"", 0, 0,
+                    "Unknown robot '" + id_or_path + "'. Known robots: " +
+                        (known.empty() ? "none found in " + assets_dir() : joined(known)) +
+                        ". A path to a .urdf file works too.",
+                    ""};
+}
+
+Expected<void> Session::load_robot_file(const std::string& path) {
+  Expected<Robot> robot = load_robot_from_urdf(path, options_.urdf);
+  if (!robot) return robot.error();
+  return set_robot(std::move(robot).value(), path);
+}
+
+Expected<void> Session::set_robot(Robot robot, std::string source) {
+  if (Expected<void> built = rebuild(robot, scene_ ? *scene_ : no_scene()); !built) return built;
+  robot_ = std::move(robot);
+  robot_source_ = std::move(source);
+  if (listener_ != nullptr) listener_->robot_changed();
+  return {};
+}
+
+Expected<void> Session::load_scene(const std::string& name_or_path) {
+  if (ends_with(name_or_path, ".yaml") || ends_with(name_or_path, ".yml") ||
+      name_or_path.find('/') != std::string::npos) {
+    return load_scene_file(name_or_path);
+  }
+  const std::vector<std::string> known = available_scene_names();
+  if (std::find(known.begin(), known.end(), name_or_path) == known.end()) {
+    return Diagnostic{
+        "", 0, 0,
+        "Unknown scene '" + name_or_path + "'. Shipped scenes: " +
+            (known.empty() ? "none found in " + assets_dir() + "/scenes" : joined(known)) +
+            ". A path to a .yaml file works too.",
+        ""};
+  }
+  return load_scene_file(assets_dir() + "/scenes/" + name_or_path + ".yaml");
+}
+
+Expected<void> Session::load_scene_file(const std::string& path) {
+  Expected<Scene> scene = scs::load_scene_file(path);
+  if (!scene) return scene.error();
+  return set_scene(std::move(scene).value(), path);
+}
+
+Expected<void> Session::set_scene(Scene scene, std::string source) {
+  if (robot_) {
+    if (Expected<void> built = rebuild(*robot_, scene); !built) return built;
+  }
+  scene_ = std::move(scene);
+  scene_source_ = std::move(source);
+  if (listener_ != nullptr) listener_->scene_changed();
+  return {};
+}
+
+Expected<void> Session::rebuild(const Robot& robot, const Scene& scene) {
+  if (options_.driving == SessionOptions::Driving::kHeadless) {
+    Expected<std::unique_ptr<ControlLoop>> created =
+        ControlLoop::create(robot.model, robot.spec, scene, options_.loop);
+    if (!created) return created.error();
+    loop_ = std::move(created).value();
+    return {};
+  }
+  Expected<std::unique_ptr<RealtimeRunner>> created =
+      RealtimeRunner::create(robot, scene, options_.runner, clock_);
+  if (!created) return created.error();
+  std::unique_ptr<RealtimeRunner> runner = std::move(created).value();
+  // Queued before the thread starts, so not a single tick runs against the user's settings.
+  if (paused_) runner->set_paused(true);
+  runner->set_speed(speed_);
+  // Every tick steps the input pipeline on the sim thread: a key or button reaches the
+  // very tick that polls it.
+  runner->set_command_source(source_);
+  runner_.reset();  // joins the old thread first (a ManualClock serves one sleeper)
+  runner_ = std::move(runner);
+  runner_->start();
+  return {};
+}
+
+// --- the control scheme ---------------------------------------------------------------------
+
+Expected<std::shared_ptr<CommandSource>> Session::make_source(const SchemeSpec& spec) {
+  switch (spec.kind) {
+    case SchemeKind::kDirect:
+      return std::shared_ptr<CommandSource>(std::make_shared<InputTeleop>(input_));
+    case SchemeKind::kClassicModes:
+    case SchemeKind::kAdaptiveDof:
+      return std::shared_ptr<CommandSource>(std::make_shared<DofCommandSource>(
+          spec.kind == SchemeKind::kAdaptiveDof ? adof::DofScheme::kAdaptive
+                                                : adof::DofScheme::kClassic,
+          input_));
+    case SchemeKind::kTemplate: {
+      Expected<sct::Template> t = sct::resolve_template(spec.template_name);
+      if (!t) return t.error();
+      return std::shared_ptr<CommandSource>(
+          std::make_shared<TemplateCommandSource>(std::move(t).value(), input_));
+    }
+    case SchemeKind::kArbitration: {
+      Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings();
+      if (!settings) return settings.error();
+      return std::shared_ptr<CommandSource>(std::make_shared<ArbitrationCommandSource>(
+          input_, std::move(settings).value(), spec.method, agent_));
+    }
+  }
+  return std::shared_ptr<CommandSource>(std::make_shared<InputTeleop>(input_));
+}
+
+Expected<void> Session::choose_scheme(const SchemeSpec& spec) {
+  Expected<std::shared_ptr<CommandSource>> made = make_source(spec);
+  if (!made) return made.error();
+  scheme_ = spec;
+  if (spec.kind != SchemeKind::kTemplate) scheme_.template_name.clear();
+  template_source_ = std::dynamic_pointer_cast<TemplateCommandSource>(*made);
+  dof_source_ = std::dynamic_pointer_cast<DofCommandSource>(*made);
+  arbitration_source_ = std::dynamic_pointer_cast<ArbitrationCommandSource>(*made);
+  install_source(std::move(made).value());
+  if (listener_ != nullptr) listener_->scheme_changed();
+  return {};
+}
+
+void Session::install_source(std::shared_ptr<CommandSource> source) {
+  source_ = std::move(source);
+  if (runner_) runner_->set_command_source(source_);
+}
+
+void Session::set_arbitration_method(arb::ArbitrationMethod method) {
+  scheme_.method = method;
+  if (arbitration_source_) arbitration_source_->set_method(method);
+}
+
+void Session::reset() {
+  if (runner_) runner_->reset();
+  if (loop_ && robot_) {
+    // A loop that could be built once builds again from the same robot and scene.
+    Expected<std::unique_ptr<ControlLoop>> created = ControlLoop::create(
+        robot_->model, robot_->spec, scene_ ? *scene_ : no_scene(), options_.loop);
+    if (created) loop_ = std::move(created).value();
+  }
+  if (listener_ != nullptr) listener_->session_reset();
+}
+
+// --- pacing and ticks ------------------------------------------------------------------------
+
+void Session::set_paused(bool paused) {
+  paused_ = paused;
+  if (runner_) runner_->set_paused(paused);
+}
+
+void Session::step() {
+  if (runner_) runner_->step();
+}
+
+void Session::set_speed(double speed) {
+  speed_ = speed;
+  if (runner_) runner_->set_speed(speed);
+}
+
+SampleRecord Session::tick(Command* issued) {
+  const Command command = source_->next_command(ticks_++, loop_->sim().time_s(), *loop_);
+  if (issued != nullptr) *issued = command;
+  return loop_->tick(command);
+}
+
+}  // namespace scs

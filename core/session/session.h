@@ -1,0 +1,184 @@
+#pragma once
+// One live set-up of the studio: the robot, the scene, what simulates them and the active
+// control scheme. The GUI shows a Session, the subcommands run one; neither builds a runner
+// or a command source itself. Qt-free.
+//
+// Two ways to drive it (SessionOptions::driving):
+// - kRealtime (the GUI): a RealtimeRunner ticks on its own thread, paced to wall time;
+//   pause, step, speed and the command source carry over to every runner it builds.
+// - kHeadless (subcommands, tests): a ControlLoop that tick() advances on the caller's
+//   thread, as fast as the machine allows, the same commands in the same order.
+//
+// Every load or choice either succeeds or leaves the session as it was: a bad robot
+// file, scene or template returns its Diagnostic and the old one keeps running. One
+// command source drives at a time; without a user command (and the automaton off) it
+// commands nothing, and the robot holds still.
+//
+// Threads: call Session from one thread (the GUI's). The listener is called on that
+// thread, after the change.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/adaptive_dof/dof_command_source.h"
+#include "core/arbitration/adaptive_arbitration.h"
+#include "core/arbitration/arbitration_command_source.h"
+#include "core/common/diagnostic.h"
+#include "core/control/command_source.h"
+#include "core/control/control_loop.h"
+#include "core/control/realtime_runner.h"
+#include "core/input/input_pipeline.h"
+#include "core/robot/robot_registry.h"
+#include "core/robot/urdf_loader.h"
+#include "core/sct/template_command_source.h"
+#include "core/sim/scene.h"
+
+namespace scs::arb {
+class ReachAgent;
+}
+
+namespace scs {
+
+// The control schemes of the three papers, plus plain teleoperation.
+enum class SchemeKind {
+  kDirect,        // the device's twist moves the TCP
+  kClassicModes,  // cardinal DoF modes, the adaptive-DoF paper's baseline
+  kAdaptiveDof,   // adaptive DoF suggestions from the wrist camera
+  kTemplate,      // a Shared Control Template; the autonomy button switches its automaton
+  kArbitration,   // the reach-and-grasp task, blended with the agent a_R
+};
+[[nodiscard]] const char* scheme_kind_name(SchemeKind kind);  // "direct", "classic", ...
+
+struct SchemeSpec {
+  SchemeKind kind = SchemeKind::kDirect;
+  std::string template_name;  // kTemplate: a shipped template or a template file
+  arb::ArbitrationMethod method = arb::ArbitrationMethod::kAdaptive;  // kArbitration
+};
+
+// What changed; the session is already in its new state when a call comes.
+class SessionListener {
+ public:
+  virtual ~SessionListener() = default;
+  virtual void robot_changed() {}
+  virtual void scene_changed() {}
+  // A new command source (a new scheme, or the same one afresh).
+  virtual void scheme_changed() {}
+  // Back to t = 0 in the same robot, scene and scheme.
+  virtual void session_reset() {}
+};
+
+struct SessionOptions {
+  enum class Driving { kRealtime, kHeadless };
+  Driving driving = Driving::kRealtime;
+  RealtimeRunnerOptions runner;  // kRealtime
+  ControlLoopOptions loop;       // kHeadless
+  UrdfLoadOptions urdf;          // for load_robot / load_robot_file
+};
+
+class Session {
+ public:
+  // `input` is what every command source reads (devices, bindings); it outlives the
+  // runner, whose thread steps it.
+  explicit Session(std::shared_ptr<InputPipeline> input, SessionOptions options = {});
+  ~Session();  // stops the runner's thread before anything it reads goes away
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  void set_listener(SessionListener* listener) { listener_ = listener; }
+  // The wall clock of the runners built from now on (null: the steady clock).
+  void set_clock(std::shared_ptr<Clock> clock) { clock_ = std::move(clock); }
+  [[nodiscard]] UrdfLoadOptions& urdf_options() { return options_.urdf; }
+  // a_R of the arbitration scheme: the shipped DQN. On failure (returned) the greedy
+  // policy stands in.
+  Expected<void> load_reach_agent();
+  void set_reach_agent(std::shared_ptr<const arb::ReachAgent> agent) { agent_ = std::move(agent); }
+
+  // --- loading: on failure the diagnostic, and nothing changed -------------------------
+  // A robot id of RobotRegistry::builtin() ("panda": through its robot.yaml), else a
+  // path to a .urdf file.
+  Expected<void> load_robot(const std::string& id_or_path);
+  // A URDF file without robot.yaml: flange and gripper are inferred.
+  Expected<void> load_robot_file(const std::string& path);
+  // `source`: where it came from, for robot_source().
+  Expected<void> set_robot(Robot robot, std::string source);
+  // A shipped scene's name ("table"), else a path to a scene .yaml file.
+  Expected<void> load_scene(const std::string& name_or_path);
+  Expected<void> load_scene_file(const std::string& path);
+  Expected<void> set_scene(Scene scene, std::string source);
+
+  // Builds the scheme's command source afresh (a new trial: counters from zero, the
+  // template in its initial state) and hands it to the runner or loop; robot and scene
+  // stay. A template that does not load, or arbitration without its settings, returns
+  // the diagnostic and the scheme before keeps driving.
+  Expected<void> choose_scheme(const SchemeSpec& spec);
+  // The running arbitration's method, from its next step (remembered for the next start).
+  void set_arbitration_method(arb::ArbitrationMethod method);
+  // Robot and scene back to their initial state (t = 0, home posture); scheme kept.
+  void reset();
+
+  // --- pacing (kRealtime): applied to the runner and carried over to the next one ------
+  void set_paused(bool paused);
+  void step();  // one tick while paused
+  void set_speed(double speed);
+  [[nodiscard]] bool paused() const { return paused_; }
+  [[nodiscard]] double speed() const { return speed_; }
+
+  // --- kHeadless: one control tick with the active scheme's command --------------------
+  // Precondition: a robot is loaded (loop() != nullptr). `issued`: the command it sent.
+  SampleRecord tick(Command* issued = nullptr);
+  [[nodiscard]] ControlLoop* loop() const { return loop_.get(); }
+  [[nodiscard]] std::int64_t ticks() const { return ticks_; }
+
+  // --- what there is to show -----------------------------------------------------------
+  [[nodiscard]] const Robot* robot() const { return robot_ ? &*robot_ : nullptr; }
+  [[nodiscard]] const std::string& robot_source() const { return robot_source_; }
+  [[nodiscard]] const Scene* scene() const { return scene_ ? &*scene_ : nullptr; }
+  [[nodiscard]] const std::string& scene_source() const { return scene_source_; }
+  [[nodiscard]] RealtimeRunner* runner() const { return runner_.get(); }
+  [[nodiscard]] const SchemeSpec& scheme() const { return scheme_; }
+  [[nodiscard]] const std::shared_ptr<CommandSource>& command_source() const { return source_; }
+  // The active scheme's own source, null for the others.
+  [[nodiscard]] const std::shared_ptr<TemplateCommandSource>& template_source() const {
+    return template_source_;
+  }
+  [[nodiscard]] const std::shared_ptr<DofCommandSource>& dof_source() const { return dof_source_; }
+  [[nodiscard]] const std::shared_ptr<ArbitrationCommandSource>& arbitration_source() const {
+    return arbitration_source_;
+  }
+  [[nodiscard]] const std::shared_ptr<InputPipeline>& input() const { return input_; }
+  [[nodiscard]] const std::shared_ptr<const arb::ReachAgent>& reach_agent() const { return agent_; }
+
+ private:
+  // Builds what simulates `robot` in `scene` (a runner or a loop) before anything is
+  // replaced, so a failure changes nothing.
+  Expected<void> rebuild(const Robot& robot, const Scene& scene);
+  [[nodiscard]] Expected<std::shared_ptr<CommandSource>> make_source(const SchemeSpec& spec);
+  void install_source(std::shared_ptr<CommandSource> source);
+
+  std::shared_ptr<InputPipeline> input_;
+  SessionOptions options_;
+  std::shared_ptr<Clock> clock_;
+  SessionListener* listener_ = nullptr;
+  std::shared_ptr<const arb::ReachAgent> agent_;  // null: the greedy policy
+
+  std::optional<Robot> robot_;
+  std::string robot_source_;
+  std::optional<Scene> scene_;
+  std::string scene_source_;
+
+  SchemeSpec scheme_;
+  std::shared_ptr<CommandSource> source_;  // never null
+  std::shared_ptr<TemplateCommandSource> template_source_;
+  std::shared_ptr<DofCommandSource> dof_source_;
+  std::shared_ptr<ArbitrationCommandSource> arbitration_source_;
+
+  bool paused_ = false;
+  double speed_ = 1.0;
+  // Declared last, destroyed first: the runner's thread reads the sources above.
+  std::unique_ptr<ControlLoop> loop_;  // kHeadless
+  std::int64_t ticks_ = 0;
+  std::unique_ptr<RealtimeRunner> runner_;  // kRealtime
+};
+
+}  // namespace scs
