@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "core/input/input_pipeline.h"
+#include "core/session/session.h"
 #include "ui/main_window.h"
 #include "ui/viewport_widget.h"
 
@@ -78,7 +80,10 @@ int run_gui(int argc, char** argv, const GuiOptions& options) {
   QApplication::setDesktopFileName(QStringLiteral("scstudio"));
   QApplication::setWindowIcon(QIcon::fromTheme(QStringLiteral("scstudio")));
 
-  MainWindow window(options);
+  // The application's session: the window shows it (and could be replaced, the session
+  // would stay).
+  Session session(std::make_shared<InputPipeline>());
+  MainWindow window(session, options);
   window.show();
   // Load after the event loop starts: the window appears at once, and an error dialog
   // opens over a visible window.

@@ -22,17 +22,14 @@
 #include <cmath>
 #include <utility>
 
-#include "core/arbitration/agent_factory.h"
-#include "core/arbitration/arbitration_settings.h"
-#include "core/control/teleop.h"
 #include "core/input/sdl_gamepad.h"
-#include "core/sct/sct_yaml.h"
 #include "ui/arbitration_dock.h"
 #include "ui/automaton_plot_dock.h"
 #include "ui/camera_input.h"
 #include "ui/control_modes_dock.h"
 #include "ui/input_dock.h"
 #include "ui/keyboard_input.h"
+#include "ui/main_window_common.h"
 #include "ui/sim_frame.h"
 #include "ui/viewport.h"
 #include "ui/viewport_placeholder.h"
@@ -43,20 +40,6 @@ namespace scs::ui {
 namespace {
 
 const QString kAppTitle = QStringLiteral("Shared Control Studio");
-const QString kPlaceholder = QStringLiteral("—");
-
-// QSettings keys. Organisation and application are both "scstudio".
-const QString kGeometryKey = QStringLiteral("main_window/geometry");
-const QString kStateKey = QStringLiteral("main_window/state");
-const QString kLastRobotDirKey = QStringLiteral("paths/last_robot_dir");
-const QString kLastSceneDirKey = QStringLiteral("paths/last_scene_dir");
-const QString kStrictUrdfKey = QStringLiteral("robots/strict_urdf_loading");
-
-QSettings app_settings() {
-  return QSettings(QStringLiteral("scstudio"), QStringLiteral("scstudio"));
-}
-
-QString qstr(const std::string& s) { return QString::fromStdString(s); }
 
 // Text for docks whose panels arrive in later issues: says what will be there, fakes nothing.
 QWidget* make_pending_panel(const QString& text) {
@@ -74,33 +57,21 @@ bool platform_lacks_opengl() {
   return platform == QLatin1String("offscreen") || platform == QLatin1String("minimal");
 }
 
-QString speed_text(double speed) { return QStringLiteral("×") + QString::number(speed, 'g', 3); }
-
-// "action.speed.x0_25" for 0.25.
-QString speed_action_name(double speed) {
-  return QStringLiteral("action.speed.x") +
-         QString::number(speed, 'g', 3).replace(QLatin1Char('.'), QLatin1Char('_'));
-}
-
-struct PresetEntry {
-  render::CameraPreset preset;
-  const char* name;  // object name suffix
-  const char* text;
-  Qt::Key key;  // with Ctrl
-};
-const PresetEntry kPresets[] = {
-    {render::CameraPreset::kFront, "front", QT_TRANSLATE_NOOP("MainWindow", "&Front"), Qt::Key_1},
-    {render::CameraPreset::kSide, "side", QT_TRANSLATE_NOOP("MainWindow", "&Side"), Qt::Key_2},
-    {render::CameraPreset::kTop, "top", QT_TRANSLATE_NOOP("MainWindow", "&Top"), Qt::Key_3},
-    {render::CameraPreset::kOverShoulder, "over_shoulder",
-     QT_TRANSLATE_NOOP("MainWindow", "&Over the Shoulder (Wheelchair User)"), Qt::Key_4},
-    {render::CameraPreset::kIso, "iso", QT_TRANSLATE_NOOP("MainWindow", "&Isometric"), Qt::Key_5},
-};
-
 }  // namespace
 
+MainWindow::MainWindow(Session& session, const GuiOptions& options, QWidget* parent)
+    : MainWindow(nullptr, &session, options, parent) {}
+
 MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
-    : QMainWindow(parent), options_(options) {
+    : MainWindow(std::make_unique<Session>(std::make_shared<InputPipeline>()), nullptr, options,
+                 parent) {}
+
+MainWindow::MainWindow(std::unique_ptr<Session> own_session, Session* session,
+                       const GuiOptions& options, QWidget* parent)
+    : QMainWindow(parent),
+      options_(options),
+      own_session_(std::move(own_session)),
+      session_(session != nullptr ? session : own_session_.get()) {
   setObjectName(QStringLiteral("main_window"));
   setWindowTitle(kAppTitle);
   setAcceptDrops(true);
@@ -121,7 +92,7 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
 
   // The pipeline before the docks (the Input dock shows it); its devices after them (they
   // log).
-  input_ = std::make_shared<InputPipeline>();
+  input_ = session_->input();
   keyboard_ = std::make_shared<KeyboardState>();
   input_->add_source(keyboard_);
   create_viewport(options);
@@ -131,14 +102,11 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   update_simulation_actions();
   restore_settings();
   create_input();
+  session_->set_listener(this);
   // The arbitration task's agent a_R: the shipped DQN (§IV-B), loaded once at start; if its
   // weights cannot be used, the greedy policy, and the log says why.
-  if (Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings()) {
-    Expected<std::shared_ptr<const arb::ReachAgent>> agent =
-        arb::make_reach_agent("dqn", settings->task);
-    if (agent) {
-      reach_agent_ = std::move(agent).value();
-    } else {
+  if (!session_->reach_agent()) {
+    if (const Expected<void> agent = session_->load_reach_agent(); !agent) {
       log(LogLevel::kWarning, tr("The arbitration agent (DQN) could not be loaded, the greedy "
                                  "policy stands in: %1")
                                   .arg(qstr(agent.error().str())));
@@ -146,10 +114,11 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   }
 
   // Explicit --package-path entries win over ROS_PACKAGE_PATH (PackageMap's rule).
-  load_options_.packages = PackageMap::from_environment();
+  UrdfLoadOptions& load_options = session_->urdf_options();
+  load_options.packages = PackageMap::from_environment();
   for (const std::string& spec : options.package_paths) {
     std::string error;
-    if (!load_options_.packages.add_spec(spec, &error)) {
+    if (!load_options.packages.add_spec(spec, &error)) {
       log(LogLevel::kWarning, tr("Ignoring package path '%1': %2").arg(qstr(spec), qstr(error)));
     }
   }
@@ -164,10 +133,18 @@ MainWindow::MainWindow(const GuiOptions& options, QWidget* parent)
   status_timer_->setInterval(kStatusIntervalMs);
   connect(status_timer_, &QTimer::timeout, this, &MainWindow::refresh_status);
   status_timer_->start();
+  // A session that already runs something: show it.
+  if (session_->scene() != nullptr) scene_changed();
+  if (session_->robot() != nullptr) robot_changed();
+  show_scheme();
 }
 
-// The runner's thread stops (and joins) before anything it could touch goes away.
-MainWindow::~MainWindow() { runner_.reset(); }
+// An own session's runner stops (and joins) before anything it could touch goes away; an
+// application's session just stops reporting to this window.
+MainWindow::~MainWindow() {
+  session_->set_listener(nullptr);
+  own_session_.reset();
+}
 
 void MainWindow::create_viewport(const GuiOptions& options) {
   const bool use_gl =
@@ -242,9 +219,10 @@ void MainWindow::create_docks() {
     choose_control(on ? kArbitrationControl : ControlModesDock::kDirect);
   });
   connect(arbitration_dock_, &ArbitrationDock::method_chosen, this, [this](int m) {
-    if (!arbitration_source_) return;  // remembered by the selector for the next start
     const auto method = static_cast<arb::ArbitrationMethod>(m);
-    arbitration_source_->set_method(method);
+    // Without a running task: remembered by the selector for the next start.
+    if (!arbitration_source()) return;
+    session_->set_arbitration_method(method);
     log(LogLevel::kInfo, tr("Arbitration method: %1 (from the next step)")
                              .arg(QString::fromUtf8(arb::arbitration_method_label(method))));
   });
@@ -310,279 +288,20 @@ void MainWindow::reset_layout() {
   resizeDocks({dock("dock.log")}, {160}, Qt::Vertical);
 }
 
-void MainWindow::create_actions_and_menus() {
-  // Teleoperation owns WASD/QE, arrows, space, shift and 1-9 unmodified, so every shortcut
-  // here is Ctrl+something or an F-key.
-  QMenu* file_menu = menuBar()->addMenu(tr("&File"));
-  file_menu->setObjectName(QStringLiteral("menu.file"));
-  QAction* open_robot = file_menu->addAction(tr("Open Robot &URDF…"));
-  open_robot->setObjectName(QStringLiteral("action.open_robot"));
-  open_robot->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_O));
-  open_robot->setStatusTip(tr("Load a robot description (URDF file)"));
-  connect(open_robot, &QAction::triggered, this, &MainWindow::open_robot_dialog);
-
-  // The loader's fallbacks (docs/architecture.md, URDF loading) unless the user wants refusals.
-  QAction* strict_urdf = file_menu->addAction(tr("S&trict URDF Loading"));
-  strict_urdf->setObjectName(QStringLiteral("action.strict_urdf"));
-  strict_urdf->setCheckable(true);
-  strict_urdf->setChecked(app_settings().value(kStrictUrdfKey, false).toBool());
-  strict_urdf->setStatusTip(
-      tr("Refuse a robot with a missing mesh file or a moving link without mass instead of "
-         "loading it with a fallback and a warning"));
-  load_options_.strict = strict_urdf->isChecked();
-  connect(strict_urdf, &QAction::toggled, this, [this](bool on) {
-    load_options_.strict = on;
-    app_settings().setValue(kStrictUrdfKey, on);
-  });
-
-  QAction* open_scene = file_menu->addAction(tr("Open &Scene…"));
-  open_scene->setObjectName(QStringLiteral("action.open_scene"));
-  open_scene->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
-  open_scene->setStatusTip(tr("Load a scene file (YAML)"));
-  connect(open_scene, &QAction::triggered, this, &MainWindow::open_scene_dialog);
-
-  QMenu* shipped = file_menu->addMenu(tr("Shipped Scenes"));
-  shipped->setObjectName(QStringLiteral("menu.file.scenes"));
-  for (const std::string& name : available_scene_names()) {
-    QAction* a = shipped->addAction(qstr(name));
-    a->setObjectName(QStringLiteral("action.scene.") + qstr(name));
-    a->setStatusTip(tr("Load the shipped scene '%1'").arg(qstr(name)));
-    connect(a, &QAction::triggered, this, [this, name] { load_scene(qstr(name)); });
-  }
-  shipped->setEnabled(!shipped->actions().isEmpty());
-
-  file_menu->addSeparator();
-  QAction* quit = file_menu->addAction(tr("&Quit"));
-  quit->setObjectName(QStringLiteral("action.quit"));
-  quit->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Q));
-  quit->setMenuRole(QAction::QuitRole);
-  connect(quit, &QAction::triggered, this, &QWidget::close);
-
-  QMenu* view_menu = menuBar()->addMenu(tr("&View"));
-  view_menu->setObjectName(QStringLiteral("menu.view"));
-  create_view_menu_items(view_menu);
-  view_menu->addSeparator();
-  for (QDockWidget* d : std::as_const(docks_)) {
-    QAction* toggle = d->toggleViewAction();
-    toggle->setObjectName(QStringLiteral("action.toggle.") + d->objectName());
-    view_menu->addAction(toggle);
-  }
-  view_menu->addSeparator();
-  QAction* reset_layout_action = view_menu->addAction(tr("&Reset Layout"));
-  reset_layout_action->setObjectName(QStringLiteral("action.reset_layout"));
-  connect(reset_layout_action, &QAction::triggered, this, &MainWindow::reset_layout);
-
-  create_simulation_menu();
-
-  QMenu* help_menu = menuBar()->addMenu(tr("&Help"));
-  help_menu->setObjectName(QStringLiteral("menu.help"));
-  QAction* about = help_menu->addAction(tr("&About Shared Control Studio"));
-  about->setObjectName(QStringLiteral("action.about"));
-  about->setMenuRole(QAction::AboutRole);
-  connect(about, &QAction::triggered, this, &MainWindow::show_about);
-}
-
-void MainWindow::create_view_menu_items(QMenu* view_menu) {
-  QMenu* camera_menu = view_menu->addMenu(tr("&Camera"));
-  camera_menu->setObjectName(QStringLiteral("menu.view.camera"));
-  for (const PresetEntry& p : kPresets) {
-    QAction* a = camera_menu->addAction(tr(p.text));
-    a->setObjectName(QStringLiteral("action.camera.") + QString::fromLatin1(p.name));
-    a->setShortcut(QKeySequence(Qt::CTRL | p.key));
-    const render::CameraPreset preset = p.preset;
-    connect(a, &QAction::triggered, this, [this, preset] { camera_.apply_preset(preset); });
-  }
-  camera_menu->addSeparator();
-  follow_action_ = camera_menu->addAction(tr("&Follow End-Effector"));
-  follow_action_->setObjectName(QStringLiteral("action.camera.follow"));
-  follow_action_->setCheckable(true);
-  follow_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_F));
-  follow_action_->setStatusTip(tr("Keep the camera centred on the end-effector"));
-  connect(follow_action_, &QAction::toggled, this, [this](bool on) { camera_.set_follow(on); });
-
-  QMenu* aids_menu = view_menu->addMenu(tr("Visual &Aids"));
-  aids_menu->setObjectName(QStringLiteral("menu.view.aids"));
-  struct Aid {
-    const char* name;
-    QString text;
-    bool render::VisualAids::*flag;
-  };
-  const Aid aids[] = {
-      {"link_frames", tr("&Link Frames"), &render::VisualAids::link_frames},
-      {"target_ghost", tr("End-Effector &Target Ghost"), &render::VisualAids::target_ghost},
-      {"collision_geometry", tr("&Collision Geometry"), &render::VisualAids::collision_geometry},
-      {"contact_points", tr("Contact &Points"), &render::VisualAids::contact_points},
-      {"workspace_bounds", tr("&Workspace Bounds"), &render::VisualAids::workspace_bounds},
-      {"manifold_cues", tr("&Manifold Cues"), &render::VisualAids::manifold_cues},
-      {"automaton_ghost", tr("Automaton &Ghost"), &render::VisualAids::automaton_ghost},
-      {"dof_arrows", tr("Adaptive &DoF Arrows"), &render::VisualAids::dof_arrows},
-  };
-  for (const Aid& aid : aids) {
-    QAction* a = aids_menu->addAction(aid.text);
-    a->setObjectName(QStringLiteral("action.aid.") + QString::fromLatin1(aid.name));
-    a->setCheckable(true);
-    a->setChecked(aids_.*aid.flag);
-    bool render::VisualAids::*flag = aid.flag;
-    connect(a, &QAction::toggled, this, [this, flag](bool on) {
-      aids_.*flag = on;
-      ++aids_revision_;
-    });
-  }
-}
-
-void MainWindow::create_simulation_menu() {
-  QMenu* sim_menu = menuBar()->addMenu(tr("&Simulation"));
-  sim_menu->setObjectName(QStringLiteral("menu.simulation"));
-  pause_action_ = sim_menu->addAction(tr("&Pause"));
-  pause_action_->setObjectName(QStringLiteral("action.pause"));
-  pause_action_->setCheckable(true);  // checked = paused
-  pause_action_->setShortcut(QKeySequence(Qt::Key_F5));
-  pause_action_->setStatusTip(tr("Pause or resume the simulation"));
-  connect(pause_action_, &QAction::toggled, this, [this](bool paused) {
-    if (runner_) runner_->set_paused(paused);
-    if (!paused) abort_banner_.clear();  // resuming acknowledges an abort
-    update_simulation_actions();
-    Q_EMIT pause_toggled(paused);
-  });
-
-  step_action_ = sim_menu->addAction(tr("S&tep"));
-  step_action_->setObjectName(QStringLiteral("action.step"));
-  step_action_->setShortcut(QKeySequence(Qt::Key_F6));
-  step_action_->setStatusTip(tr("Advance the paused simulation by one control tick"));
-  connect(step_action_, &QAction::triggered, this, [this] {
-    if (runner_) runner_->step();
-    Q_EMIT step_requested();
-  });
-
-  reset_action_ = sim_menu->addAction(tr("&Reset"));
-  reset_action_->setObjectName(QStringLiteral("action.reset"));
-  reset_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
-  reset_action_->setStatusTip(tr("Put the robot and the scene back in their initial state"));
-  connect(reset_action_, &QAction::triggered, this, [this] {
-    if (runner_) runner_->reset();
-    log(LogLevel::kInfo, tr("Simulation reset"));
-    Q_EMIT reset_requested();
-  });
-
-  sim_menu->addSeparator();
-  speed_menu_ = sim_menu->addMenu(tr("Spee&d"));
-  speed_menu_->setObjectName(QStringLiteral("menu.simulation.speed"));
-  speed_group_ = new QActionGroup(this);
-  speed_group_->setExclusive(true);
-  for (const double s : kSpeeds) {
-    QAction* a = speed_menu_->addAction(speed_text(s));
-    a->setObjectName(speed_action_name(s));
-    a->setCheckable(true);
-    a->setChecked(s == speed_);
-    a->setStatusTip(tr("Simulated seconds per wall-clock second: %1").arg(s));
-    speed_group_->addAction(a);
-    connect(a, &QAction::triggered, this, [this, s] { set_speed(s); });
-  }
-  speed_menu_->addSeparator();
-  faster_action_ = speed_menu_->addAction(tr("&Faster"));
-  faster_action_->setObjectName(QStringLiteral("action.speed.faster"));
-  // Ctrl+= is Ctrl++ without Shift on most layouts; the keypad plus works too.
-  faster_action_->setShortcuts(
-      {QKeySequence(Qt::CTRL | Qt::Key_Equal), QKeySequence(Qt::CTRL | Qt::Key_Plus)});
-  connect(faster_action_, &QAction::triggered, this, [this] { change_speed(+1); });
-  slower_action_ = speed_menu_->addAction(tr("&Slower"));
-  slower_action_->setObjectName(QStringLiteral("action.speed.slower"));
-  slower_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Minus));
-  connect(slower_action_, &QAction::triggered, this, [this] { change_speed(-1); });
-
-  sim_menu->addSeparator();
-  // The control scheme (the Control Modes dock's combo, or the Arbitration dock's run
-  // button), on function keys: letters and Ctrl+digits are taken by teleoperation and the
-  // camera presets.
-  QMenu* control_menu = sim_menu->addMenu(tr("&Control"));
-  control_menu->setObjectName(QStringLiteral("menu.simulation.control"));
-  control_group_ = new QActionGroup(this);
-  const struct {
-    const char* name;
-    const char* text;
-    int key;
-  } schemes[] = {{"direct", "&Direct Teleoperation", Qt::Key_F7},
-                 {"classic", "&Classic Cardinal Modes", Qt::Key_F8},
-                 {"adaptive", "&Adaptive DoF", Qt::Key_F9},
-                 {"arbitration", "A&rbitration (Reach and Grasp)", Qt::Key_F10}};
-  static_assert(static_cast<int>(std::size(schemes)) == kArbitrationControl + 1);
-  for (int i = 0; i < static_cast<int>(std::size(schemes)); ++i) {
-    QAction* a = control_menu->addAction(tr(schemes[i].text));
-    a->setObjectName(QStringLiteral("action.control.") + QString::fromLatin1(schemes[i].name));
-    a->setCheckable(true);
-    a->setChecked(i == 0);
-    a->setShortcut(QKeySequence(schemes[i].key));
-    control_group_->addAction(a);
-    connect(a, &QAction::triggered, this, [this, i] { choose_control(i); });
-  }
-  sim_menu->addSeparator();
-  // Ctrl+T: T unmodified is the autonomy button of the shipped keyboard bindings, read by
-  // the input pipeline when the viewport has the focus; this works from any panel.
-  autonomy_action_ = sim_menu->addAction(tr("&Autonomy"));
-  autonomy_action_->setObjectName(QStringLiteral("action.autonomy"));
-  autonomy_action_->setCheckable(true);  // checked = the automaton drives
-  autonomy_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_T));
-  autonomy_action_->setStatusTip(
-      tr("Let the template's automaton drive the robot, or take control back"));
-  autonomy_action_->setEnabled(false);
-  // triggered, not toggled: update_autonomy() sets the check mark from the status without
-  // sending a request.
-  connect(autonomy_action_, &QAction::triggered, this, [this](bool on) {
-    if (!template_source_) return;
-    template_source_->request_autonomy_toggle();
-    log(LogLevel::kInfo,
-        on ? tr("Autonomy on: the automaton drives") : tr("Autonomy off: the user drives"));
-  });
-}
-
-void MainWindow::create_status_bar() {
-  const auto add = [this](const char* name, const QString& tip) {
-    auto* label = new QLabel(kPlaceholder, this);
-    label->setObjectName(QString::fromLatin1(name));
-    label->setToolTip(tip);
-    label->setMinimumWidth(80);
-    label->setAlignment(Qt::AlignCenter);
-    statusBar()->addPermanentWidget(label);
-  };
-  add("status.simtime", tr("Simulation time"));
-  add("status.rtf", tr("Real-time factor (simulated time / wall time)"));
-  add("status.fps", tr("Rendered frames per second"));
-  add("status.input", tr("Active input device"));
-  // Device lost, experimenter abort: red, left of the permanent labels, hidden otherwise.
-  input_banner_ = new QLabel(this);
-  input_banner_->setObjectName(QStringLiteral("status.input_warning"));
-  input_banner_->setStyleSheet(
-      QStringLiteral("QLabel { color: white; background: #c62828; font-weight: bold; "
-                     "padding: 1px 6px; border-radius: 3px; }"));
-  input_banner_->hide();
-  statusBar()->insertPermanentWidget(0, input_banner_);
-  automaton_banner_ = new QLabel(tr("Automaton driving"), this);
-  automaton_banner_->setObjectName(QStringLiteral("status.automaton"));
-  automaton_banner_->setToolTip(
-      tr("The template's automaton drives the robot: press the "
-         "autonomy button or Ctrl+T to take control back"));
-  automaton_banner_->setStyleSheet(
-      QStringLiteral("QLabel { color: white; background: #1976d2; font-weight: bold; "
-                     "padding: 1px 6px; border-radius: 3px; }"));
-  automaton_banner_->hide();
-  statusBar()->insertPermanentWidget(1, automaton_banner_);
-}
-
 void MainWindow::update_simulation_actions() {
   // Nothing to simulate without a robot; stepping only makes sense while paused.
-  const bool have_robot = robot_.has_value();
+  const bool have_robot = session_->robot() != nullptr;
   pause_action_->setEnabled(have_robot);
   reset_action_->setEnabled(have_robot);
   step_action_->setEnabled(have_robot && pause_action_->isChecked());
   const auto index =
-      std::find(std::begin(kSpeeds), std::end(kSpeeds), speed_) - std::begin(kSpeeds);
+      std::find(std::begin(kSpeeds), std::end(kSpeeds), session_->speed()) - std::begin(kSpeeds);
   faster_action_->setEnabled(index + 1 < static_cast<long>(std::size(kSpeeds)));
   slower_action_->setEnabled(index > 0);
 }
 
 void MainWindow::set_speed(double speed) {
-  speed_ = speed;
-  if (runner_) runner_->set_speed(speed);
+  session_->set_speed(speed);
   if (QAction* a = findChild<QAction*>(speed_action_name(speed))) a->setChecked(true);
   update_simulation_actions();
   statusBar()->showMessage(tr("Simulation speed %1").arg(speed_text(speed)), 2000);
@@ -590,18 +309,25 @@ void MainWindow::set_speed(double speed) {
 }
 
 void MainWindow::change_speed(int direction) {
-  const auto* it = std::find(std::begin(kSpeeds), std::end(kSpeeds), speed_);
+  const auto* it = std::find(std::begin(kSpeeds), std::end(kSpeeds), session_->speed());
   const auto index = std::clamp<long>((it - std::begin(kSpeeds)) + direction, 0,
                                       static_cast<long>(std::size(kSpeeds)) - 1);
   set_speed(kSpeeds[index]);
 }
 
 void MainWindow::update_title() {
-  setWindowTitle(robot_ ? qstr(robot_->model.name) + QStringLiteral(" — ") + kAppTitle : kAppTitle);
+  const RobotModel* r = robot();
+  setWindowTitle(r != nullptr ? qstr(r->name) + QStringLiteral(" — ") + kAppTitle : kAppTitle);
 }
 
-const RobotModel* MainWindow::robot() const { return robot_ ? &robot_->model : nullptr; }
-const Scene* MainWindow::scene_model() const { return scene_ ? &*scene_ : nullptr; }
+const RobotModel* MainWindow::robot() const {
+  return session_->robot() != nullptr ? &session_->robot()->model : nullptr;
+}
+const Scene* MainWindow::scene_model() const { return session_->scene(); }
+QString MainWindow::robot_file() const { return qstr(session_->robot_source()); }
+QString MainWindow::scene() const {
+  return session_->scene() != nullptr ? qstr(session_->scene()->name) : QString();
+}
 
 void MainWindow::set_error_reporter(ErrorReporter reporter) {
   error_reporter_ = std::move(reporter);
@@ -614,7 +340,7 @@ void MainWindow::set_save_file_chooser(FileChooser chooser) {
 }
 
 void MainWindow::set_runner_clock(std::shared_ptr<Clock> clock) {
-  runner_clock_ = std::move(clock);
+  session_->set_clock(std::move(clock));
 }
 
 void MainWindow::report_error(const QString& title, const QString& text) {
@@ -629,257 +355,202 @@ QString MainWindow::log_text() const { return log_view_->toPlainText(); }
 
 // --- loading -------------------------------------------------------------------------------
 
-std::unique_ptr<RealtimeRunner> MainWindow::make_runner(const Robot& robot, const Scene& scene,
-                                                        QString* error) {
-  Expected<std::unique_ptr<RealtimeRunner>> created =
-      RealtimeRunner::create(robot, scene, {}, runner_clock_);
-  if (!created.ok()) {
-    *error = qstr(created.error().str());
-    return nullptr;
+bool MainWindow::report_load_failure(const Diagnostic& error, const QString& what,
+                                     const QString& file) {
+  const QString title =
+      what == QLatin1String("robot") ? tr("Could not load robot") : tr("Could not load scene");
+  // A name nobody knows is no file's problem: its message says what there is instead.
+  const QString diagnostic = qstr(error.file.empty() ? error.message : error.str());
+  log(LogLevel::kError, tr("%1: %2").arg(title, diagnostic));
+  statusBar()->showMessage(tr("%1 from %2").arg(title, file), 5000);
+  QString text = diagnostic;
+  if (what == QLatin1String("robot") && robot() != nullptr) {
+    text += QStringLiteral("\n\n") +
+            tr("The robot loaded before (%1) is still loaded.").arg(qstr(robot()->name));
+  } else if (what == QLatin1String("scene") && scene_model() != nullptr) {
+    text +=
+        QStringLiteral("\n\n") + tr("The scene loaded before (%1) is still loaded.").arg(scene());
   }
-  std::unique_ptr<RealtimeRunner> runner = std::move(created.value());
-  // Queued before the thread starts, so not a single tick runs against the user's settings.
-  if (pause_action_->isChecked()) runner->set_paused(true);
-  runner->set_speed(speed_);
-  // Every tick steps the input pipeline on the sim thread: a key or button reaches the
-  // very tick that polls it. One runner at a time (install_runner joins the old one first).
-  runner->set_command_source(command_source());
-  return runner;
+  report_error(title, text);
+  return false;
 }
 
-std::shared_ptr<CommandSource> MainWindow::command_source() const {
-  if (template_source_) return template_source_;
-  if (dof_source_) return dof_source_;
-  if (arbitration_source_) return arbitration_source_;
-  return std::make_shared<InputTeleop>(input_);
-}
-
-void MainWindow::choose_control(int choice) {
-  if (choice == kArbitrationControl) {
-    Expected<arb::ArbitrationSettings> settings = arb::load_shipped_arbitration_settings();
-    if (settings.ok()) {
-      // A fresh source each time: a new run from the first goal. The agent a_R is the DQN
-      // loaded at start (null: the greedy policy, the log said why).
-      arbitration_source_ = std::make_shared<ArbitrationCommandSource>(
-          input_, std::move(settings).value(), arbitration_dock_->method(), reach_agent_);
-      dof_source_.reset();
-      if (template_source_) choose_template(0, QString());  // one command source drives
-      log(LogLevel::kInfo,
-          tr("Control: arbitration, reach and grasp (%1, seed %2; W/S, A/D, R/F one step, C "
-             "grasps, O lets go)")
-              .arg(QString::fromUtf8(arb::arbitration_method_label(arbitration_dock_->method())))
-              .arg(arbitration_source_->settings().seed));
-    } else {
-      const QString diagnostic = qstr(settings.error().str());
-      log(LogLevel::kError, tr("Could not start arbitration: %1").arg(diagnostic));
-      report_error(tr("Could not start arbitration"), diagnostic);  // the scheme before stays
-    }
-  } else if (choice == ControlModesDock::kClassic || choice == ControlModesDock::kAdaptive) {
-    const bool adaptive = choice == ControlModesDock::kAdaptive;
-    // A fresh source each time: a new trial, counters from zero.
-    shown_dof_ticks_ = -1;
-    dof_source_ = std::make_shared<DofCommandSource>(
-        adaptive ? adof::DofScheme::kAdaptive : adof::DofScheme::kClassic, input_);
-    arbitration_source_.reset();
-    if (template_source_) choose_template(0, QString());  // one command source drives
-    log(LogLevel::kInfo, adaptive ? tr("Control: adaptive DoF (accept: Space / pad A, "
-                                       "cardinal fallback: X / pad B)")
-                                  : tr("Control: classic cardinal modes (next mode: Tab / "
-                                       "pad right shoulder)"));
-  } else {
-    dof_source_.reset();
-    arbitration_source_.reset();
-    log(LogLevel::kInfo, tr("Control: direct teleoperation"));
-  }
-  int shown = ControlModesDock::kDirect;
-  if (arbitration_source_) {
-    shown = kArbitrationControl;
-  } else if (dof_source_) {
-    shown = dof_source_->scheme() == adof::DofScheme::kAdaptive ? ControlModesDock::kAdaptive
-                                                                : ControlModesDock::kClassic;
-  }
-  control_modes_->select(shown == kArbitrationControl ? -1 : shown);  // none of its three
-  if (control_group_ != nullptr) control_group_->actions().at(shown)->setChecked(true);
-  control_modes_->show_status(nullptr);
-  arbitration_dock_->set_source(arbitration_source_);
-  if (runner_) runner_->set_command_source(command_source());
-  shown_snapshot_.reset();
-  frame_dirty_ = true;
-}
-
-void MainWindow::choose_template(int index, const QString& name) {
-  if (index > 0 && !name.isEmpty() && (dof_source_ || arbitration_source_)) {
-    dof_source_.reset();  // a template replaces the DoF control or the arbitration
-    arbitration_source_.reset();
-    control_modes_->select(ControlModesDock::kDirect);
-    if (control_group_ != nullptr) control_group_->actions().at(0)->setChecked(true);
-    control_modes_->show_status(nullptr);
-    arbitration_dock_->set_source(nullptr);
-  }
-  if (index <= 0 || name.isEmpty()) {
-    template_source_.reset();
-    template_index_ = 0;
-    log(LogLevel::kInfo, tr("Template: none (direct teleoperation)"));
-  } else {
-    Expected<sct::Template> t = sct::resolve_template(name.toStdString());
-    if (!t.ok()) {
-      const QString diagnostic = qstr(t.error().str());
-      log(LogLevel::kError, tr("Could not load template %1: %2").arg(name, diagnostic));
-      report_error(tr("Could not load template"), diagnostic);
-      task_dock_->select_template(template_index_);  // the previous choice stays
-      return;
-    }
-    // A fresh source each time: the template starts again in its initial state.
-    template_source_ = std::make_shared<TemplateCommandSource>(std::move(t).value(), input_);
-    template_index_ = index;
-    log(LogLevel::kInfo, tr("Template: %1").arg(name));
-  }
-  task_dock_->set_source(template_source_);
-  automaton_plot_->set_source(template_source_);  // a new template, a new plot
-  if (runner_) runner_->set_command_source(command_source());
-  update_autonomy();
-  // The next frame carries the new template's cues (none yet), even while paused.
-  shown_snapshot_.reset();
-  frame_dirty_ = true;
-}
-
-void MainWindow::install_runner(std::unique_ptr<RealtimeRunner> runner) {
-  runner_.reset();  // joins the old thread first (a ManualClock serves one sleeper)
-  runner_ = std::move(runner);
-  runner_->start();
-  shown_snapshot_.reset();
-  frame_dirty_ = true;
-  update_autonomy();  // a runner to apply the requests: the action is enabled
-}
-
-bool MainWindow::adopt_robot(Expected<Robot> result, const QString& file) {
-  const auto fail = [&](const QString& diagnostic) {
-    log(LogLevel::kError, tr("Could not load robot: %1").arg(diagnostic));
-    statusBar()->showMessage(tr("Could not load robot from %1").arg(file), 5000);
-    QString text = diagnostic;
-    if (robot_) {
-      text += QStringLiteral("\n\n") +
-              tr("The robot loaded before (%1) is still loaded.").arg(qstr(robot_->model.name));
-    }
-    report_error(tr("Could not load robot"), text);
-    return false;
-  };
-  if (!result.ok()) return fail(qstr(result.error().str()));
-  // A robot without a scene stands on the floor of an empty world.
-  static const Scene kNoScene;
-  QString error;
-  std::unique_ptr<RealtimeRunner> runner =
-      make_runner(result.value(), scene_ ? *scene_ : kNoScene, &error);
-  if (!runner) return fail(error);
-
-  robot_ = std::move(result).value();
-  robot_file_ = file;
-  install_runner(std::move(runner));
-  viewport_->set_content(&robot_->model, robot_->tcp_link, scene_model());
-  frame_home();
-  const QString name = qstr(robot_->model.name);
-  update_title();
-  update_simulation_actions();
-  log(LogLevel::kInfo,
-      tr("Loaded robot %1 (%2 DoF) from %3").arg(name).arg(robot_->model.dof).arg(file));
-  for (const std::string& warning : robot_->model.warnings) {
+bool MainWindow::robot_loaded_from(const Expected<void>& result, const QString& file) {
+  if (!result) return report_load_failure(result.error(), QStringLiteral("robot"), file);
+  const RobotModel& model = *robot();
+  const QString name = qstr(model.name);
+  const QString source = robot_file();
+  log(LogLevel::kInfo, tr("Loaded robot %1 (%2 DoF) from %3").arg(name).arg(model.dof).arg(source));
+  for (const std::string& warning : model.warnings) {
     // The loader's own warnings start with file:line already; urdfdom's do not.
     const QString w = qstr(warning);
-    log(LogLevel::kWarning, w.startsWith(file) ? w : tr("%1: %2").arg(file, w));
+    log(LogLevel::kWarning, w.startsWith(source) ? w : tr("%1: %2").arg(source, w));
   }
   statusBar()->showMessage(tr("Loaded robot %1").arg(name), 5000);
   Q_EMIT robot_loaded(name);
-  display_tick();
-  refresh_status();
+  return true;
+}
+
+bool MainWindow::scene_loaded_from(const Expected<void>& result, const QString& file) {
+  if (!result) return report_load_failure(result.error(), QStringLiteral("scene"), file);
+  log(LogLevel::kInfo, tr("Loaded scene %1 (%2 objects) from %3")
+                           .arg(scene())
+                           .arg(scene_model()->objects.size())
+                           .arg(qstr(session_->scene_source())));
+  statusBar()->showMessage(tr("Loaded scene %1").arg(scene()), 5000);
+  Q_EMIT scene_loaded(scene());
   return true;
 }
 
 bool MainWindow::load_robot_file(const QString& path) {
-  return adopt_robot(load_robot_from_urdf(path.toStdString(), load_options_), path);
+  return robot_loaded_from(session_->load_robot_file(path.toStdString()), path);
 }
 
 bool MainWindow::load_robot(const QString& id_or_path) {
-  // Ids never contain a slash, so "robots/x.urdf" or "./x" is unambiguously a file.
-  if (id_or_path.endsWith(QStringLiteral(".urdf"), Qt::CaseInsensitive) ||
-      id_or_path.contains(QLatin1Char('/'))) {
-    return load_robot_file(id_or_path);
-  }
-  const RobotRegistry& registry = RobotRegistry::builtin();
-  for (const Diagnostic& d : registry.errors()) {
+  for (const Diagnostic& d : RobotRegistry::builtin().errors()) {
     log(LogLevel::kWarning, tr("Skipped robot: %1").arg(qstr(d.str())));
   }
-  if (const RobotSpec* spec = registry.find(id_or_path.toStdString())) {
-    // Through robot.yaml: its home posture, flange, TCP and gripper, not guessed ones.
-    return adopt_robot(scs::load_robot(*spec, load_options_), qstr(spec->urdf_path));
-  }
-  QStringList known;
-  for (const RobotSpec& r : registry.robots()) known << qstr(r.id);
-  const QString text =
-      tr("Unknown robot '%1'. Known robots: %2. A path to a .urdf file works too.")
-          .arg(id_or_path, known.isEmpty() ? tr("none found in %1").arg(qstr(assets_dir()))
-                                           : known.join(QStringLiteral(", ")));
-  log(LogLevel::kError, text);
-  report_error(tr("Could not load robot"), text);
-  return false;
+  return robot_loaded_from(session_->load_robot(id_or_path.toStdString()), id_or_path);
 }
 
 bool MainWindow::load_scene_file(const QString& path) {
-  Expected<Scene> result = scs::load_scene_file(path.toStdString());
-  const auto fail = [&](const QString& diagnostic) {
-    log(LogLevel::kError, tr("Could not load scene: %1").arg(diagnostic));
-    statusBar()->showMessage(tr("Could not load scene from %1").arg(path), 5000);
-    QString text = diagnostic;
-    if (scene_) {
-      text += QStringLiteral("\n\n") +
-              tr("The scene loaded before (%1) is still loaded.").arg(scene_name_);
-    }
-    report_error(tr("Could not load scene"), text);
-    return false;
-  };
-  if (!result.ok()) return fail(qstr(result.error().str()));
-  std::unique_ptr<RealtimeRunner> runner;
-  if (robot_) {
-    QString error;
-    runner = make_runner(*robot_, result.value(), &error);
-    if (!runner) return fail(error);
-  }
-
-  scene_ = std::move(result).value();
-  scene_name_ = qstr(scene_->name);
-  if (runner) install_runner(std::move(runner));
-  frame_dirty_ = true;
-  viewport_->set_content(robot(), robot_ ? robot_->tcp_link : -1, scene_model());
-  if (!robot_) frame_home();
-  log(LogLevel::kInfo, tr("Loaded scene %1 (%2 objects) from %3")
-                           .arg(scene_name_)
-                           .arg(scene_->objects.size())
-                           .arg(path));
-  statusBar()->showMessage(tr("Loaded scene %1").arg(scene_name_), 5000);
-  Q_EMIT scene_loaded(scene_name_);
-  display_tick();
-  refresh_status();
-  return true;
+  return scene_loaded_from(session_->load_scene_file(path.toStdString()), path);
 }
 
 bool MainWindow::load_scene(const QString& name_or_path) {
-  if (name_or_path.endsWith(QStringLiteral(".yaml"), Qt::CaseInsensitive) ||
-      name_or_path.endsWith(QStringLiteral(".yml"), Qt::CaseInsensitive) ||
-      name_or_path.contains(QLatin1Char('/'))) {
-    return load_scene_file(name_or_path);
+  return scene_loaded_from(session_->load_scene(name_or_path.toStdString()), name_or_path);
+}
+
+void MainWindow::robot_changed() {
+  const Robot& r = *session_->robot();
+  shown_snapshot_.reset();  // a new runner
+  frame_dirty_ = true;
+  update_autonomy();  // a runner to apply the requests: the action is enabled
+  viewport_->set_content(&r.model, r.tcp_link, scene_model());
+  frame_home();
+  update_title();
+  update_simulation_actions();
+  display_tick();
+  refresh_status();
+}
+
+void MainWindow::scene_changed() {
+  shown_snapshot_.reset();
+  frame_dirty_ = true;
+  const Robot* r = session_->robot();
+  viewport_->set_content(robot(), r != nullptr ? r->tcp_link : -1, scene_model());
+  if (r == nullptr) frame_home();
+  display_tick();
+  refresh_status();
+}
+
+// --- the control scheme ----------------------------------------------------------------------
+
+void MainWindow::choose_control(int choice) {
+  const bool had_template = session_->scheme().kind == SchemeKind::kTemplate;
+  SchemeSpec spec;
+  if (choice == kArbitrationControl) {
+    spec.kind = SchemeKind::kArbitration;
+    spec.method = arbitration_dock_->method();
+  } else if (choice == ControlModesDock::kClassic || choice == ControlModesDock::kAdaptive) {
+    spec.kind = choice == ControlModesDock::kAdaptive ? SchemeKind::kAdaptiveDof
+                                                      : SchemeKind::kClassicModes;
+  } else if (had_template) {
+    // "Direct" of the Control Modes dock: no DoF scheme; the template keeps driving.
+    log(LogLevel::kInfo, tr("Control: direct teleoperation"));
+    show_scheme();
+    return;
   }
-  QStringList known;
-  for (const std::string& name : available_scene_names()) known << qstr(name);
-  if (known.contains(name_or_path)) {
-    return load_scene_file(qstr(assets_dir()) + QStringLiteral("/scenes/") + name_or_path +
-                           QStringLiteral(".yaml"));
+  // A fresh source each time: a new run, counters from zero. One command source drives.
+  if (const Expected<void> chosen = session_->choose_scheme(spec); !chosen) {
+    const QString diagnostic = qstr(chosen.error().str());
+    log(LogLevel::kError, tr("Could not start arbitration: %1").arg(diagnostic));
+    report_error(tr("Could not start arbitration"), diagnostic);  // the scheme before stays
+    show_scheme();
+    return;
   }
-  const QString text =
-      tr("Unknown scene '%1'. Shipped scenes: %2. A path to a .yaml file works too.")
-          .arg(name_or_path, known.isEmpty() ? tr("none found in %1/scenes").arg(qstr(assets_dir()))
-                                             : known.join(QStringLiteral(", ")));
-  log(LogLevel::kError, text);
-  report_error(tr("Could not load scene"), text);
-  return false;
+  if (had_template) log(LogLevel::kInfo, tr("Template: none (direct teleoperation)"));
+  switch (spec.kind) {
+    case SchemeKind::kArbitration:
+      log(LogLevel::kInfo,
+          tr("Control: arbitration, reach and grasp (%1, seed %2; W/S, A/D, R/F one step, C "
+             "grasps, O lets go)")
+              .arg(QString::fromUtf8(arb::arbitration_method_label(spec.method)))
+              .arg(arbitration_source()->settings().seed));
+      break;
+    case SchemeKind::kAdaptiveDof:
+      log(LogLevel::kInfo, tr("Control: adaptive DoF (accept: Space / pad A, cardinal fallback: "
+                              "X / pad B)"));
+      break;
+    case SchemeKind::kClassicModes:
+      log(LogLevel::kInfo,
+          tr("Control: classic cardinal modes (next mode: Tab / pad right shoulder)"));
+      break;
+    default:
+      log(LogLevel::kInfo, tr("Control: direct teleoperation"));
+      break;
+  }
+}
+
+void MainWindow::choose_template(int index, const QString& name) {
+  if (index <= 0 || name.isEmpty()) {
+    // "None" ends a running template; a DoF scheme or the arbitration keeps driving.
+    if (session_->scheme().kind == SchemeKind::kTemplate) (void)session_->choose_scheme({});
+    template_index_ = 0;
+    log(LogLevel::kInfo, tr("Template: none (direct teleoperation)"));
+    return;
+  }
+  // A fresh source each time: the template starts again in its initial state.
+  const Expected<void> chosen =
+      session_->choose_scheme({SchemeKind::kTemplate, name.toStdString(), {}});
+  if (!chosen) {
+    const QString diagnostic = qstr(chosen.error().str());
+    log(LogLevel::kError, tr("Could not load template %1: %2").arg(name, diagnostic));
+    report_error(tr("Could not load template"), diagnostic);
+    task_dock_->select_template(template_index_);  // the previous choice stays
+    return;
+  }
+  template_index_ = index;
+  log(LogLevel::kInfo, tr("Template: %1").arg(name));
+}
+
+void MainWindow::scheme_changed() {
+  if (session_->scheme().kind != SchemeKind::kTemplate && template_index_ != 0) {
+    template_index_ = 0;
+    task_dock_->select_template(0);
+  }
+  show_scheme();
+}
+
+void MainWindow::show_scheme() {
+  int shown = ControlModesDock::kDirect;
+  switch (session_->scheme().kind) {
+    case SchemeKind::kArbitration:
+      shown = kArbitrationControl;
+      break;
+    case SchemeKind::kAdaptiveDof:
+      shown = ControlModesDock::kAdaptive;
+      break;
+    case SchemeKind::kClassicModes:
+      shown = ControlModesDock::kClassic;
+      break;
+    default:
+      break;
+  }
+  control_modes_->select(shown == kArbitrationControl ? -1 : shown);  // none of its three
+  if (control_group_ != nullptr) control_group_->actions().at(shown)->setChecked(true);
+  control_modes_->show_status(nullptr);
+  shown_dof_ticks_ = -1;
+  arbitration_dock_->set_source(arbitration_source());
+  if (template_source().get() != shown_template_) {
+    shown_template_ = template_source().get();
+    task_dock_->set_source(template_source());
+    automaton_plot_->set_source(template_source());  // a new template, a new plot
+  }
+  update_autonomy();
+  // The next frame carries the new scheme's cues (none yet), even while paused.
+  shown_snapshot_.reset();
+  frame_dirty_ = true;
 }
 
 void MainWindow::load_startup_content() {
@@ -895,8 +566,8 @@ void MainWindow::frame_home() {
   // bodies around them and some of the workspace in front.
   Eigen::Vector3d focus(0.3, 0.0, 0.3);
   double size_m = 1.2;
-  if (runner_) {
-    const std::shared_ptr<const SimSnapshot> s = runner_->snapshot();
+  if (runner() != nullptr) {
+    const std::shared_ptr<const SimSnapshot> s = runner()->snapshot();
     if (!s->X_WL.empty()) {
       Eigen::AlignedBox3d box(s->sample.X_WT.translation());
       for (const Eigen::Isometry3d& X : s->X_WL) box.extend(X.translation());
@@ -905,8 +576,8 @@ void MainWindow::frame_home() {
       focus = box.center();
       size_m = std::max(1.0, 1.25 * box.sizes().norm());
     }
-  } else if (scene_) {
-    focus = scene_->X_WB ? Eigen::Vector3d(scene_->X_WB->translation()) : Eigen::Vector3d::Zero();
+  } else if (const Scene* scene = scene_model()) {
+    focus = scene->X_WB ? Eigen::Vector3d(scene->X_WB->translation()) : Eigen::Vector3d::Zero();
   }
   camera_.set_home(focus, size_m);
   camera_.apply_preset(render::CameraPreset::kIso);
@@ -916,13 +587,13 @@ void MainWindow::frame_home() {
 
 void MainWindow::display_tick() {
   bool changed = frame_dirty_;
-  if (runner_) {
-    std::shared_ptr<const SimSnapshot> snapshot = runner_->snapshot();
+  if (runner() != nullptr) {
+    std::shared_ptr<const SimSnapshot> snapshot = runner()->snapshot();
     if (snapshot != shown_snapshot_) {
       render::FrameState next = frame_from_snapshot(*snapshot);
-      if (template_source_) add_task_overlay(template_source_->status(), &next);
+      if (template_source()) add_task_overlay(template_source()->status(), &next);
       // The arrows only: the Control Modes dock reads the whole status at its own rate.
-      if (dof_source_) next.dof_arrows = dof_source_->arrows();
+      if (dof_source()) next.dof_arrows = dof_source()->arrows();
       shown_snapshot_ = std::move(snapshot);
       // A still robot in a still scene draws the same picture: no frame for it.
       if (!frame_ || frame_dirty_ || !same_picture(next, *frame_)) {
@@ -931,11 +602,11 @@ void MainWindow::display_tick() {
       }
     }
   } else if (frame_dirty_) {
-    frame_ = scene_ ? frame_from_scene(*scene_) : render::FrameState{};
+    frame_ = scene_model() != nullptr ? frame_from_scene(*scene_model()) : render::FrameState{};
   }
   frame_dirty_ = false;
   if (!frame_) return;
-  if (runner_) camera_.update_follow(frame_->X_WT);
+  if (runner() != nullptr) camera_.update_follow(frame_->X_WT);
   // Unchanged picture, no frame: a paused sim costs no rendering.
   if (!changed && camera_.revision() == shown_camera_revision_ &&
       aids_revision_ == shown_aids_revision_) {
@@ -948,7 +619,7 @@ void MainWindow::display_tick() {
 }
 
 void MainWindow::on_frame_drawn() {
-  if (first_frame_logged_ || !robot_) return;
+  if (first_frame_logged_ || robot() == nullptr) return;
   first_frame_logged_ = true;
   const double t = seconds_since_process_start();
   QString text = tr("First frame after %1 s (since the process started").arg(t, 0, 'f', 2);
@@ -970,12 +641,12 @@ void MainWindow::refresh_status() {
   QLabel* rtf = label("status.rtf");
   QLabel* fps = label("status.fps");
   QLabel* input = label("status.input");
-  if (!runner_) {
+  if (runner() == nullptr) {
     time->setText(kPlaceholder);
     rtf->setText(kPlaceholder);
     input->setText(kPlaceholder);
   } else {
-    const RunnerStatus s = runner_->status();
+    const RunnerStatus s = runner()->status();
     time->setText(tr("t = %1 s").arg(s.sim_time_s, 0, 'f', 2));
     QString text;
     if (s.paused) {
@@ -996,12 +667,12 @@ void MainWindow::refresh_status() {
     input->setText(input_dock_->device_summary(input_status));
     input->setToolTip(
         tr("Active input devices and bindings:\n%1").arg(input_dock_->bindings_summary()));
-    for (const SimEvent& e : runner_->take_events()) {
+    for (const SimEvent& e : runner()->take_events()) {
       log(e.kind == SimEvent::Kind::kStateRestored || e.kind == SimEvent::Kind::kInputRejected
               ? LogLevel::kWarning
               : LogLevel::kInfo,
           tr("t = %1 s: %2")
-              .arg(static_cast<double>(e.step) * runner_->dt_s(), 0, 'f', 3)
+              .arg(static_cast<double>(e.step) * runner()->dt_s(), 0, 'f', 3)
               .arg(qstr(e.message)));
     }
     if (s.last_error != logged_runner_error_) {
@@ -1009,7 +680,7 @@ void MainWindow::refresh_status() {
       if (!s.last_error.empty()) log(LogLevel::kError, qstr(s.last_error));
     }
   }
-  if (!robot_ && !scene_) {
+  if (robot() == nullptr && scene_model() == nullptr) {
     fps->setText(kPlaceholder);
   } else if (seconds_since_process_start() - last_show_s_ > 1.0) {
     // Nothing changed for a second (paused, camera still): no frames is right, not slow.
@@ -1037,29 +708,29 @@ void MainWindow::input_tick() {
   update_input_banner(status.frame);
   input_dock_->update_status(status);
   update_autonomy();
-  if (dof_source_) refresh_control_modes();
+  if (dof_source()) refresh_control_modes();
   // The reach task's trials each start from a fresh scene: the user opened the gripper on
   // a grasped goal.
-  if (arbitration_source_ && runner_ && arbitration_source_->take_next_trial_request()) {
-    runner_->reset();
+  if (arbitration_source() && runner() && arbitration_source()->take_next_trial_request()) {
+    session_->reset();
     log(LogLevel::kInfo, tr("Arbitration: the scene is reset for the next trial"));
   }
 }
 
 void MainWindow::refresh_control_modes() {
   // The status moves every 20 ticks; its copy (the mode logic) only when it did.
-  const std::int64_t ticks = dof_source_->status_ticks();
+  const std::int64_t ticks = dof_source()->status_ticks();
   if (ticks == shown_dof_ticks_) return;
   shown_dof_ticks_ = ticks;
-  const DofControlStatus status = dof_source_->status();
+  const DofControlStatus status = dof_source()->status();
   control_modes_->show_status(&status);
 }
 
 void MainWindow::update_autonomy() {
-  autonomy_action_->setEnabled(template_source_ != nullptr && runner_ != nullptr);
-  const bool on = template_source_ && template_source_->status().autonomy_on;
+  autonomy_action_->setEnabled(template_source() != nullptr && runner() != nullptr);
+  const bool on = template_source() && template_source()->status().autonomy_on;
   // A request the sim has not applied yet (paused): the check mark says what was asked.
-  if (!template_source_ || !template_source_->autonomy_toggle_pending()) {
+  if (!template_source() || !template_source()->autonomy_toggle_pending()) {
     autonomy_action_->setChecked(on);
   }
   automaton_banner_->setVisible(on);
@@ -1074,9 +745,9 @@ void MainWindow::handle_input_action(Action action) {
                                                       : tr("Resumed from the input device"));
       break;
     case Action::kAbort: {
-      if (!runner_) return;
+      if (runner() == nullptr) return;
       if (!pause_action_->isChecked()) pause_action_->setChecked(true);
-      const double t = runner_->snapshot()->sample.t_s;
+      const double t = runner()->snapshot()->sample.t_s;
       log(LogLevel::kError,
           tr("Experimenter abort at t = %1 s: the simulation is paused").arg(t, 0, 'f', 3));
       abort_banner_ = tr("Experimenter abort — simulation paused");

@@ -1,15 +1,17 @@
 #pragma once
-// The studio's main window: the 3-D viewport in the centre, docks, menus, status bar,
-// and the live simulation (a RealtimeRunner on its own thread) behind them.
+// The studio's main window: the 3-D viewport in the centre, docks, menus, status bar.
+// It shows a Session (core/session/session.h), which owns the robot, the scene, the
+// RealtimeRunner that simulates them and the active control scheme; the window turns
+// menus and docks into Session calls and draws what the session reports.
 //
-// Threads: the runner ticks on its thread; this window only queues actions on it
-// (pause, step, speed, reset) and reads its latest snapshot from a display timer, so
-// neither side ever waits for the other.
+// Threads: the runner ticks on its thread; the session only queues actions on it
+// (pause, step, speed, reset) and this window reads its latest snapshot from a display
+// timer, so neither side ever waits for the other.
 //
-// Input: the window owns the InputPipeline (the keyboard, and gamepads through SDL when
-// SDL starts). Every runner it creates steps the pipeline on the sim thread, once per
-// tick (InputTeleop); the window only feeds key events in and reads the pipeline's status,
-// pressed actions (pause, abort) and warnings from its input timer.
+// Input: the window adds the keyboard (and gamepads through SDL when SDL starts) to the
+// session's InputPipeline. The runner steps the pipeline on the sim thread, once per tick;
+// the window only feeds key events in and reads the pipeline's status, pressed actions
+// (pause, abort) and warnings from its input timer.
 #include <QMainWindow>
 #include <QString>
 #include <QStringList>
@@ -32,6 +34,7 @@
 #include "core/robot/robot_registry.h"
 #include "core/robot/urdf_loader.h"
 #include "core/sct/template_command_source.h"
+#include "core/session/session.h"
 #include "core/sim/scene.h"
 #include "render/frame_state.h"
 #include "ui/camera_controller.h"
@@ -63,7 +66,7 @@ class InputDock;
 class KeyboardInput;
 class Viewport;
 
-class MainWindow : public QMainWindow {
+class MainWindow : public QMainWindow, private SessionListener {
   Q_OBJECT
 
  public:
@@ -84,6 +87,9 @@ class MainWindow : public QMainWindow {
   // Pressed actions, warnings and the Input dock: ~30 Hz, so pause and abort feel at once.
   static constexpr int kInputIntervalMs = 33;
 
+  // Shows `session`, which must outlive the window (the application's).
+  MainWindow(Session& session, const GuiOptions& options, QWidget* parent = nullptr);
+  // A window with a session of its own (tests, embedders).
   explicit MainWindow(const GuiOptions& options = {}, QWidget* parent = nullptr);
   ~MainWindow() override;
 
@@ -109,19 +115,23 @@ class MainWindow : public QMainWindow {
   // nullptr until a robot is loaded. Out of line: inlined, g++'s -Wnull-dereference flags
   // every caller that checks the result first.
   [[nodiscard]] const RobotModel* robot() const;
-  [[nodiscard]] const QString& robot_file() const { return robot_file_; }
+  [[nodiscard]] QString robot_file() const;
   // Name of the loaded scene; empty if none.
-  [[nodiscard]] const QString& scene() const { return scene_name_; }
-  [[nodiscard]] const Scene* scene_model() const;
+  [[nodiscard]] QString scene() const;
+  [[nodiscard]] const Scene* scene_model() const;  // out of line, as robot()
   [[nodiscard]] QString log_text() const;
+  // The session this window shows.
+  [[nodiscard]] Session& session() const { return *session_; }
   // nullptr until a robot is loaded.
-  [[nodiscard]] RealtimeRunner* runner() const { return runner_.get(); }
+  [[nodiscard]] RealtimeRunner* runner() const { return session_->runner(); }
   [[nodiscard]] Viewport& viewport() const { return *viewport_; }
   [[nodiscard]] CameraController& camera_controller() { return camera_; }
   [[nodiscard]] const render::VisualAids& visual_aids() const { return aids_; }
-  [[nodiscard]] double speed() const { return speed_; }
+  [[nodiscard]] double speed() const { return session_->speed(); }
   // The input devices and bindings every runner of this window reads.
-  [[nodiscard]] const std::shared_ptr<InputPipeline>& input_pipeline() const { return input_; }
+  [[nodiscard]] const std::shared_ptr<InputPipeline>& input_pipeline() const {
+    return session_->input();
+  }
   // The keyboard as a device (fed by key events on the viewport and the window).
   [[nodiscard]] KeyboardState& keyboard() const { return *keyboard_; }
   [[nodiscard]] InputDock& input_dock() const { return *input_dock_; }
@@ -132,11 +142,13 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QAction* autonomy_action() const { return autonomy_action_; }
   // The running template (null: direct teleoperation).
   [[nodiscard]] const std::shared_ptr<TemplateCommandSource>& template_source() const {
-    return template_source_;
+    return session_->template_source();
   }
   [[nodiscard]] ControlModesDock& control_modes_dock() const { return *control_modes_; }
   // The running DoF control (null: direct teleoperation or a template).
-  [[nodiscard]] const std::shared_ptr<DofCommandSource>& dof_source() const { return dof_source_; }
+  [[nodiscard]] const std::shared_ptr<DofCommandSource>& dof_source() const {
+    return session_->dof_source();
+  }
   // Simulation > Control's fourth scheme, after ControlModesDock::Choice's three.
   static constexpr int kArbitrationControl = 3;
   // What the Control Modes dock's combo does (ControlModesDock::Choice): direct, classic or
@@ -147,7 +159,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] ArbitrationDock& arbitration_dock() const { return *arbitration_dock_; }
   // The running reach-and-grasp task (null: another control scheme).
   [[nodiscard]] const std::shared_ptr<ArbitrationCommandSource>& arbitration_source() const {
-    return arbitration_source_;
+    return session_->arbitration_source();
   }
   // What the Task dock's combo does: 0 = none, else a template name or file. A template
   // that does not load is reported and the previous choice stays.
@@ -184,6 +196,8 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* event) override;
 
  private:
+  MainWindow(std::unique_ptr<Session> own_session, Session* session, const GuiOptions& options,
+             QWidget* parent);
   void create_viewport(const GuiOptions& options);
   void create_docks();
   void create_actions_and_menus();
@@ -204,14 +218,17 @@ class MainWindow : public QMainWindow {
   void open_scene_dialog();
   void show_about();
   void report_error(const QString& title, const QString& text);
-  bool adopt_robot(Expected<Robot> result, const QString& file);
-  // A runner for this robot and scene, carrying over pause and speed; null + reported
-  // error text on failure.
-  std::unique_ptr<RealtimeRunner> make_runner(const Robot& robot, const Scene& scene,
-                                              QString* error);
-  void install_runner(std::unique_ptr<RealtimeRunner> runner);
-  // The command source for a runner: the chosen template, else direct teleoperation.
-  [[nodiscard]] std::shared_ptr<CommandSource> command_source() const;
+  // Logs and reports a failed load (`what`: "robot" or "scene"), naming what stays loaded.
+  bool report_load_failure(const Diagnostic& error, const QString& what, const QString& file);
+  bool robot_loaded_from(const Expected<void>& result, const QString& file);
+  bool scene_loaded_from(const Expected<void>& result, const QString& file);
+  // SessionListener: the window follows the session, whoever changed it.
+  void robot_changed() override;
+  void scene_changed() override;
+  void scheme_changed() override;
+  // The Control menu, the Control Modes, Arbitration, Task and Plots docks for the
+  // session's scheme.
+  void show_scheme();
   void frame_home();
   void set_speed(double speed);
   void change_speed(int direction);
@@ -222,18 +239,13 @@ class MainWindow : public QMainWindow {
   void restore_settings();
 
   GuiOptions options_;
-  UrdfLoadOptions load_options_;
-  std::optional<Robot> robot_;
-  QString robot_file_;
-  std::optional<Scene> scene_;
-  QString scene_name_;
-  std::unique_ptr<RealtimeRunner> runner_;
-  std::shared_ptr<Clock> runner_clock_;  // null = steady clock
+  std::unique_ptr<Session> own_session_;  // null: the window shows the application's
+  Session* session_;                      // never null
   ErrorReporter error_reporter_;
   FileChooser file_chooser_;
   FileChooser save_file_chooser_;
 
-  // Input. The pipeline outlives every runner (runner_ is reset first in the destructor).
+  // Input: the session's pipeline (it outlives the session's runner).
   std::shared_ptr<InputPipeline> input_;
   std::shared_ptr<KeyboardState> keyboard_;
   std::shared_ptr<SdlGamepadSource> gamepads_;  // null: SDL did not start
@@ -241,15 +253,12 @@ class MainWindow : public QMainWindow {
   InputDock* input_dock_ = nullptr;
   TaskDock* task_dock_ = nullptr;
   AutomatonPlotDock* automaton_plot_ = nullptr;
-  std::shared_ptr<TemplateCommandSource> template_source_;  // null = none
   ControlModesDock* control_modes_ = nullptr;
   QActionGroup* control_group_ = nullptr;  // Simulation > Control: direct, classic, adaptive, arb.
-  std::shared_ptr<DofCommandSource> dof_source_;  // null = none
   ArbitrationDock* arbitration_dock_ = nullptr;
-  std::shared_ptr<ArbitrationCommandSource> arbitration_source_;  // null = none
-  // a_R for the arbitration task, loaded at start (the shipped DQN); null = greedy.
-  std::shared_ptr<const arb::ReachAgent> reach_agent_;
   int template_index_ = 0;  // its Task dock entry
+  // The template the Task and Plots docks show, so a new one (a new plot) is told apart.
+  const TemplateCommandSource* shown_template_ = nullptr;
   // Banner texts: per device kind lost, and an experimenter abort.
   std::vector<std::pair<DeviceKind, QString>> lost_devices_;
   QString abort_banner_;
@@ -270,7 +279,6 @@ class MainWindow : public QMainWindow {
   double startup_load_begin_s_ = 0.0;  // seconds_since_process_start() around
   double startup_load_end_s_ = 0.0;    // load_startup_content()
   std::string logged_runner_error_;    // each failed reset is logged once
-  double speed_ = 1.0;
 
   LogView* log_view_ = nullptr;
   QList<QDockWidget*> docks_;
