@@ -8,7 +8,6 @@
 #include "app/pose_format.h"
 #include "app/robot_options.h"
 #include "core/control/control_loop.h"
-#include "core/control/teleop.h"
 #include "core/input/bindings.h"
 #include "core/input/input_pipeline.h"
 #include "core/input/input_recording.h"
@@ -16,6 +15,7 @@
 #include "core/robot/robot_registry.h"
 #include "core/sct/sct_controller.h"
 #include "core/sct/sct_yaml.h"
+#include "core/session/session.h"
 #include "core/sim/scene.h"
 
 namespace scs::app {
@@ -101,18 +101,27 @@ int cmd_run(const std::vector<std::string>& argv) {
     std::cerr << "error: " << scene.error().str() << "\n";
     return kExitBadInput;
   }
-  ControlLoopOptions options;
-  options.ik.seed = static_cast<std::uint64_t>(seed);
-  auto created = ControlLoop::create(robot->model, robot->spec, scene.value(), options);
-  if (!created) {
-    std::cerr << "error: " << created.error().str() << "\n";
+  // The session holds robot, scene and loop, and drives direct teleoperation; the scene
+  // first, so the loop is built once.
+  SessionOptions session_options;
+  session_options.driving = SessionOptions::Driving::kHeadless;
+  session_options.loop.ik.seed = static_cast<std::uint64_t>(seed);
+  auto pipeline = std::make_shared<InputPipeline>();
+  Session session(pipeline, session_options);
+  const std::string robot_id = robot->spec.id;
+  const std::string tcp_link = robot->spec.tcp_link;
+  if (Expected<void> ok = session.set_scene(std::move(scene).value(), scene_arg); !ok) {
+    std::cerr << "error: " << ok.error().str() << "\n";
     return kExitBadInput;
   }
-  ControlLoop& loop = *created.value();
+  if (Expected<void> ok = session.set_robot(std::move(robot).value(), robot_arg); !ok) {
+    std::cerr << "error: " << ok.error().str() << "\n";
+    return kExitBadInput;
+  }
+  ControlLoop& loop = *session.loop();  // never rebuilt: the run does not reset
   const Eigen::Isometry3d X_WT_start = loop.tcp_pose();
 
   // Input: a key script or a recording through bindings, else none at all.
-  auto pipeline = std::make_shared<InputPipeline>();
   std::vector<Bindings> bindings;
   std::vector<std::string> binding_args = args.values("--bindings");
   if (recording && binding_args.empty()) {
@@ -193,7 +202,6 @@ int cmd_run(const std::vector<std::string>& argv) {
     recorder = std::move(opened.value());
     pipeline->set_recorder(recorder);
   }
-  InputTeleop teleop(pipeline);
   std::unique_ptr<SctController> sct;
   std::size_t next_template = 0;
   SctControllerOptions sct_options;
@@ -233,8 +241,14 @@ int cmd_run(const std::vector<std::string>& argv) {
   std::vector<std::string> input_warnings;  // device notices
   const auto t0 = std::chrono::steady_clock::now();
   for (long long i = 0; i < steps; ++i) {
-    CommandSource& source = sct ? static_cast<CommandSource&>(*sct) : teleop;
-    const Command command = source.next_command(i, loop.sim().time_s(), loop);
+    // Templates drive the loop through their controller; else the session's scheme.
+    Command command;
+    if (sct) {
+      command = sct->next_command(i, loop.sim().time_s(), loop);
+      last = loop.tick(command);
+    } else {
+      last = session.tick(&command);
+    }
     // A tick with motion: a twist, or a TCP target that differs from the last one.
     motion_ticks += command.X_WT ? !(last_target && command.X_WT->matrix() == last_target->matrix())
                                  : !command.is_zero();
@@ -243,7 +257,6 @@ int cmd_run(const std::vector<std::string>& argv) {
       states_visited.push_back(sct->engine().templ().states[sct->last().state].name);
     }
     for (InputNotice& n : pipeline->take_notices()) input_warnings.push_back(std::move(n.text));
-    last = loop.tick(command);
     if (sct && sct->engine().state() == sct->engine().goal() && next_template < templates.size()) {
       // The next template takes over from here, at the pose the last one reached.
       templates_completed.push_back(sct->engine().templ().name);
@@ -279,8 +292,8 @@ int cmd_run(const std::vector<std::string>& argv) {
 
   if (args.has("--json")) {
     nlohmann::json j;
-    j["robot"] = robot->spec.id;
-    j["scene"] = scene->name;
+    j["robot"] = robot_id;
+    j["scene"] = session.scene()->name;
     j["seed"] = seed;
     j["steps"] = steps;
     j["sim_time_s"] = sim_s;
@@ -293,7 +306,7 @@ int cmd_run(const std::vector<std::string>& argv) {
           {{"name", jt.name}, {"q", q[jt.q_index]}, {"qd", loop.sim().qd()[jt.q_index]}});
     }
     j["joints"] = joints;
-    j["end_effector"] = {{"link", robot->spec.tcp_link}, {"pose", pose_json(X_WT)}};
+    j["end_effector"] = {{"link", tcp_link}, {"pose", pose_json(X_WT)}};
     j["max_tcp_drift_m"] = max_drift_m;
     j["max_hand_force_N"] = max_force_N;       // the wrist sensor: grip and load included
     j["max_contact_force_N"] = max_contact_N;  // the surroundings on hand and held object
@@ -328,7 +341,7 @@ int cmd_run(const std::vector<std::string>& argv) {
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::cout << "robot: " << robot->spec.id << "  scene: " << scene->name << "  seed: " << seed
+  std::cout << "robot: " << robot_id << "  scene: " << session.scene()->name << "  seed: " << seed
             << "\n"
             << "steps: " << steps << "  sim time: " << sim_s << " s  wall time: " << wall_s
             << " s\n"
@@ -338,7 +351,7 @@ int cmd_run(const std::vector<std::string>& argv) {
     const Joint& jt = m.joints[static_cast<std::size_t>(ji)];
     std::cout << "  " << jt.name << " = " << q[jt.q_index] << "\n";
   }
-  std::cout << "end-effector (" << robot->spec.tcp_link << "): " << pose_text(X_WT) << "\n"
+  std::cout << "end-effector (" << tcp_link << "): " << pose_text(X_WT) << "\n"
             << "max TCP distance from the start: " << max_drift_m << " m\n"
             << "input: " << input_kind << ", " << motion_ticks << " ticks with motion\n";
   for (const std::string& w : input_warnings) std::cout << "input warning: " << w << "\n";
