@@ -68,9 +68,10 @@ TEST_F(SessionTest, ABadRobotFileKeepsTheRobotBeforeAndReturnsTheDiagnostic) {
   const std::string path = write_file("broken.urdf", "<robot name=\"broken\">\n  <link name=");
   const Expected<void> loaded = session_.load_robot_file(path);
   ASSERT_FALSE(loaded.ok());
-  EXPECT_EQ(loaded.error().str(), path +
-                                      ":2:13: XML parse error: Error=XML_ERROR_PARSING_ATTRIBUTE "
-                                      "ErrorID=7 (0x7) Line number=2 (robot)");
+  EXPECT_EQ(loaded.error().str(),
+            path +
+                ":2: malformed XML: Error=XML_ERROR_PARSING_ATTRIBUTE ErrorID=7 (0x7) Line "
+                "number=2: XMLElement name=link");
   ASSERT_NE(session_.robot(), nullptr);
   EXPECT_EQ(session_.robot()->spec.id, "panda");
   EXPECT_EQ(session_.loop(), loop) << "the panda keeps running in the same loop";
@@ -78,15 +79,21 @@ TEST_F(SessionTest, ABadRobotFileKeepsTheRobotBeforeAndReturnsTheDiagnostic) {
 }
 
 TEST_F(SessionTest, AnUnknownRobotOrSceneNameSaysWhatThereIs) {
+  std::string robots, scenes;
+  for (const RobotSpec& r : RobotRegistry::builtin().robots())
+    robots += (robots.empty() ? "" : ", ") + r.id;
+  for (const std::string& n : available_scene_names()) scenes += (scenes.empty() ? "" : ", ") + n;
+  ASSERT_NE(robots.find("panda"), std::string::npos);
+  ASSERT_NE(scenes.find("table"), std::string::npos);
+
   const Expected<void> robot = session_.load_robot("no_such_robot");
   ASSERT_FALSE(robot.ok());
-  EXPECT_EQ(robot.error().message.rfind("Unknown robot 'no_such_robot'. Known robots: ", 0), 0u)
-      << robot.error().message;
-  EXPECT_NE(robot.error().message.find("panda"), std::string::npos);
+  EXPECT_EQ(robot.error().message, "Unknown robot 'no_such_robot'. Known robots: " + robots +
+                                       ". A path to a .urdf file works too.");
   const Expected<void> scene = session_.load_scene("kitchen");
   ASSERT_FALSE(scene.ok());
-  EXPECT_EQ(scene.error().message.rfind("Unknown scene 'kitchen'. Shipped scenes: ", 0), 0u)
-      << scene.error().message;
+  EXPECT_EQ(scene.error().message, "Unknown scene 'kitchen'. Shipped scenes: " + scenes +
+                                       ". A path to a .yaml file works too.");
   EXPECT_EQ(session_.scene()->name, "table");
   EXPECT_EQ(session_.robot()->spec.id, "panda");
 }
@@ -95,7 +102,7 @@ TEST_F(SessionTest, ABadSceneFileKeepsTheSceneBefore) {
   const std::string path = write_file("broken.yaml", "name: broken\nobjects: [\n");
   const Expected<void> loaded = session_.load_scene(path);
   ASSERT_FALSE(loaded.ok());
-  EXPECT_EQ(loaded.error().file, path);
+  EXPECT_EQ(loaded.error().str(), path + ":3:1: YAML syntax error: end of sequence flow not found");
   EXPECT_EQ(session_.scene()->name, "table");
   EXPECT_EQ(counts_.scene, 1);
 }
@@ -137,7 +144,9 @@ TEST_F(SessionTest, ATemplateThatDoesNotLoadKeepsTheSchemeBefore) {
   const std::shared_ptr<CommandSource> before = session_.command_source();
   const Expected<void> chosen = session_.choose_scheme({SchemeKind::kTemplate, "no_such", {}});
   ASSERT_FALSE(chosen.ok());
-  EXPECT_NE(chosen.error().message.find("no_such"), std::string::npos) << chosen.error().str();
+  EXPECT_EQ(chosen.error().str(),
+            "no_such: no such template file, and no shipped template of that name (shipped: "
+            "drawer-open, grasp, pick-and-place, pour)");
   EXPECT_EQ(session_.scheme().kind, SchemeKind::kClassicModes);
   EXPECT_EQ(session_.command_source(), before);
   EXPECT_NE(session_.dof_source(), nullptr);
@@ -203,8 +212,13 @@ TEST(SessionRealtime, PauseAndSpeedCarryOverToTheRunnerOfANewScene) {
   EXPECT_EQ(s.speed, 2.0);
   EXPECT_EQ(s.step, 0) << "paused from its first tick";
   session.set_paused(false);
+  ASSERT_TRUE(clock->wait_idle());
   ASSERT_TRUE(clock->advance_and_wait(1'000'000, 50));
-  EXPECT_EQ(runner->status().step, 100) << "50 ms of wall time at x2";
+  // 50 ms of wall time at x2 is 100 ticks; the resume lands at a wake (every 2 ms, 4 ticks
+  // at x2), so up to one wake's ticks may be missing.
+  const std::int64_t steps = runner->status().step;
+  EXPECT_GE(steps, 96);
+  EXPECT_LE(steps, 100);
 }
 
 }  // namespace
