@@ -103,6 +103,7 @@ TEST_F(SessionTest, ABadSceneFileKeepsTheSceneBefore) {
   const Expected<void> loaded = session_.load_scene(path);
   ASSERT_FALSE(loaded.ok());
   EXPECT_EQ(loaded.error().str(), path + ":3:1: YAML syntax error: end of sequence flow not found");
+  ASSERT_NE(session_.scene(), nullptr);
   EXPECT_EQ(session_.scene()->name, "table");
   EXPECT_EQ(counts_.scene, 1);
 }
