@@ -142,6 +142,21 @@ void draw_gripper(QPainter& p, const QRect& r, double opening, bool holding) {
   }
 }
 
+// Adaptive arbitration: the goal as a swatch of its colour with its name beside it, across
+// the centre and the side (the goal is all there is to read).
+void paint_goal(QPainter& p, const HudLayout& l, const HudState& state) {
+  const QRect area = l.centre.united(l.side);
+  const int side = std::min(area.height(), area.width() / 3);
+  const QRect swatch(area.left(), area.top() + (area.height() - side) / 2, side, side);
+  p.setPen(QPen(kHudText, std::max(1.5, 0.02 * l.panel.height())));
+  p.setBrush(state.goal_colour);
+  p.drawRoundedRect(QRectF(swatch).adjusted(2, 2, -2, -2), 4, 4);
+  p.setFont(hud_font(p, 0.3 * side, true));
+  p.setPen(kHudText);
+  p.drawText(area.adjusted(side + 8, 0, 0, 0), Qt::AlignLeft | Qt::AlignVCenter | Qt::TextWordWrap,
+             state.goal);
+}
+
 }  // namespace
 
 HudState hud_state(const adof::DofModeController& controller, double gripper_opening,
@@ -162,6 +177,22 @@ HudState hud_state(const adof::DofModeController& controller, double gripper_ope
   s.holding = holding;
   s.mode_switches = controller.counters().mode_switches;
   s.selection_gestures = controller.counters().selection_gestures;
+  return s;
+}
+
+HudState hud_state(const DofControlStatus& status) {
+  if (!status.modes) return {};
+  return hud_state(*status.modes, status.gripper_opening, status.holding);
+}
+
+HudState reach_hud_state(const std::string& goal, const Eigen::Vector4d& rgba,
+                         double gripper_opening, bool holding) {
+  HudState s;
+  s.goal = QString::fromStdString(goal);
+  s.goal_colour = QColor::fromRgbF(static_cast<float>(rgba[0]), static_cast<float>(rgba[1]),
+                                   static_cast<float>(rgba[2]));
+  s.gripper_opening = gripper_opening;
+  s.holding = holding;
   return s;
 }
 
@@ -193,6 +224,7 @@ QStringList hud_mode_labels(const HudState& state) {
 }
 
 QString hud_status_text(const HudState& state) {
+  if (!state.goal.isEmpty()) return QStringLiteral("GOAL");
   if (!state.adaptive) return QStringLiteral("CLASSIC");
   return state.active_mode < 0 ? QStringLiteral("ADAPTIVE") : QStringLiteral("FALLBACK");
 }
@@ -212,6 +244,12 @@ void paint_hud(QPainter& p, const QRect& panel, const HudState& state) {
   p.setFont(hud_font(p, text_px, true));
   p.setPen(kHudCurrent);
   p.drawText(l.status, Qt::AlignLeft | Qt::AlignVCenter, hud_status_text(state));
+  if (!state.goal.isEmpty()) {
+    paint_goal(p, l, state);
+    draw_gripper(p, l.gripper, state.gripper_opening, state.holding);
+    p.restore();
+    return;
+  }
   p.setFont(hud_font(p, 0.7 * l.counters.height(), false));
   p.setPen(kHudText);
   p.drawText(

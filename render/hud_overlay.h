@@ -21,6 +21,7 @@
 #include <QStringList>
 #include <vector>
 
+#include "core/adaptive_dof/dof_command_source.h"
 #include "core/adaptive_dof/dof_modes.h"
 #include "core/adaptive_dof/motion.h"
 
@@ -36,12 +37,23 @@ struct HudState {
   bool holding = false;                   // an object between the fingers
   int mode_switches = 0;                  // this trial's counters (Figs. 6-7)
   int selection_gestures = 0;
+  // Adaptive arbitration: the reach goal the system pursues now, in its scene colour, in
+  // the centre (no DoFs, modes or counters then). Empty: a DoF scheme's HUD.
+  QString goal;
+  QColor goal_colour;
 };
 
 // What the lead's tick hands over: the controller's DoFs (the suggestion only when
 // suggestion_shown()), mode list and counters, plus the gripper from the simulation.
 [[nodiscard]] HudState hud_state(const adof::DofModeController& controller, double gripper_opening,
                                  bool holding);
+
+// The HUD of a DoF-control status (what the Control Modes dock and the participant's
+// glasses show alike); an empty HudState while it has no mode logic.
+[[nodiscard]] HudState hud_state(const DofControlStatus& status);
+// The HUD of adaptive arbitration: the goal (scene rgba) and the gripper.
+[[nodiscard]] HudState reach_hud_state(const std::string& goal, const Eigen::Vector4d& rgba,
+                                       double gripper_opening, bool holding);
 
 // Where paint_hud draws, for a panel rect (tests read pixels in these).
 struct HudLayout {
@@ -64,7 +76,7 @@ inline const QColor kHudDim(70, 90, 75);  // the frame, axes: present, not loud
 
 // The mode list's labels as drawn (empty while the adaptive DoF is driven).
 [[nodiscard]] QStringList hud_mode_labels(const HudState& state);
-// The status word as drawn.
+// The status word as drawn: "ADAPTIVE", "FALLBACK", "CLASSIC" or "GOAL".
 [[nodiscard]] QString hud_status_text(const HudState& state);
 
 void paint_hud(QPainter& painter, const QRect& panel, const HudState& state);

@@ -47,7 +47,7 @@ void ControlModesDock::show_status(const DofControlStatus* status) {
                                 "Control)."));
     return;
   }
-  panel_->set_state(render::hud_state(*status->modes, status->gripper_opening, status->holding));
+  panel_->set_state(render::hud_state(*status));
   const adof::DofModeCounters& c = status->modes->counters();
   counters_->setText(tr("Mode switches %1 · selection gestures %2 · accepted %3 · objects "
                         "remembered %4")

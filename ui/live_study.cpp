@@ -184,8 +184,8 @@ Expected<std::shared_ptr<study::LiveTrial>> LiveStudy::stage(const study::Condit
   progress_.practice = key.practice;
   progress_.time_limit_s = c.task.time_limit_s;
   if (participant_ != nullptr) {
-    participant_->set_template((*trial)->stage());
-    participant_->show_trial(qstr(c.instructions), false);
+    participant_->set_trial(*trial);
+    participant_->show_trial(qstr(c.instructions), c.control.hud);
   }
   Q_EMIT trial_started();
   return trial;
@@ -215,7 +215,10 @@ Expected<study::TrialOutcome> LiveStudy::run_trial(const study::Condition& c,
   if (out) {
     const QString text = summary(*out, sink.stop_requested());
     (void)on_gui<bool>([this, text] {
-      if (participant_ != nullptr) participant_->show_wait();
+      if (participant_ != nullptr) {
+        participant_->set_trial(nullptr);
+        participant_->show_wait();
+      }
       Q_EMIT trial_ended(text);
       return true;
     });

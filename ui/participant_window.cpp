@@ -9,6 +9,7 @@
 #include <algorithm>
 
 #include "core/sct/template_command_source.h"
+#include "render/hud_overlay.h"
 #include "ui/keyboard_input.h"
 #include "ui/questionnaire_form.h"
 #include "ui/sim_frame.h"
@@ -98,6 +99,8 @@ ParticipantWindow::~ParticipantWindow() = default;
 
 void ParticipantWindow::show_message(const QString& page, const QString& text) {
   page_ = page;
+  hud_shown_ = false;
+  hud_->set_state(render::HudState{});  // nothing of the trial stays on the glasses
   message_->setText(text);
   pages_->setCurrentWidget(message_);
 }
@@ -110,6 +113,8 @@ void ParticipantWindow::show_trial(const QString& instructions, bool hud) {
   page_ = QStringLiteral("trial");
   trial_instructions_->setText(instructions);
   trial_instructions_->setVisible(!instructions.isEmpty());
+  hud_shown_ = hud;
+  hud_->set_state(render::HudState{});  // nothing of the last trial's
   hud_->setVisible(hud);
   pages_->setCurrentWidget(trial_page_);
   viewport_->widget()->setFocus(Qt::OtherFocusReason);
@@ -145,6 +150,25 @@ QString ParticipantWindow::message_text() const { return message_->text(); }
 QWidget* ParticipantWindow::view_widget() const { return viewport_->widget(); }
 double ParticipantWindow::view_fps() const { return viewport_->fps(); }
 
+std::vector<OverlayShape> ParticipantWindow::refresh_hud() {
+  if (!hud_shown_) return {};
+  render::HudState state;
+  std::vector<OverlayShape> arrows;
+  if (trial_) {
+    const study::LiveTrialHud h = trial_->status().hud;
+    // The Control Modes dock's HUD and 3-D arrows, from the same status.
+    if (h.dof) {
+      state = render::hud_state(*h.dof);
+      arrows = h.dof->arrows;
+    } else if (h.reach_goal) {
+      state = render::reach_hud_state(h.reach_goal->goal, h.reach_goal->rgba, h.gripper_opening,
+                                      h.holding);
+    }
+  }
+  hud_->set_state(state);
+  return arrows;
+}
+
 void ParticipantWindow::display_tick() {
   if (page_ != QLatin1String("trial") || !isVisible()) return;
   RealtimeRunner* runner = session_.runner();
@@ -164,9 +188,15 @@ void ParticipantWindow::display_tick() {
     frame_.reset();
   }
   std::shared_ptr<const SimSnapshot> snapshot = runner->snapshot();
+  std::vector<OverlayShape> arrows = refresh_hud();
   if (snapshot == shown_snapshot_ && camera_.revision() == shown_camera_revision_) return;
   render::FrameState frame = frame_from_snapshot(*snapshot);
-  if (template_) add_task_overlay(template_->status(), &frame);
+  frame.dof_arrows = std::move(arrows);
+  if (trial_) {
+    if (const std::shared_ptr<TemplateCommandSource> t = trial_->stage()) {
+      add_task_overlay(t->status(), &frame);
+    }
+  }
   shown_snapshot_ = std::move(snapshot);
   // A still robot in a still scene draws the same picture: no frame for it (as in the
   // main window), so a participant who waits costs the machine nothing.

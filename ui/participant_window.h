@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/session/session.h"
+#include "core/study/live_trial.h"
 #include "core/study/protocol.h"
 #include "render/frame_state.h"
 #include "ui/camera_controller.h"
@@ -28,7 +29,6 @@ class QVBoxLayout;
 
 namespace scs {
 class KeyboardState;
-class TemplateCommandSource;
 }  // namespace scs
 
 namespace scs::ui {
@@ -58,10 +58,12 @@ class ParticipantWindow : public QWidget {
   void show_thanks();
   // A questionnaire on its own page; the form is the window's until the next page.
   QuestionnaireForm* show_questionnaire(const study::Questionnaire& q);
-  // The template whose cues the view draws (null: none).
-  void set_template(std::shared_ptr<TemplateCommandSource> source) {
-    template_ = std::move(source);
-  }
+  // The running trial (null: none): the view draws its template's cues, and the HUD (where
+  // show_trial() turned it on) what the trial's controller shows the participant — the
+  // DoF modes and the suggestion, or the reach goal — each display tick.
+  void set_trial(std::shared_ptr<const study::LiveTrial> trial) { trial_ = std::move(trial); }
+  [[nodiscard]] const SmartGlassesPanel& hud() const { return *hud_; }
+  [[nodiscard]] bool hud_shown() const { return hud_shown_; }
   void set_full_screen(bool on);
 
   [[nodiscard]] QString page() const;  // "instructions", "trial", "wait", "questionnaire", "thanks"
@@ -76,10 +78,13 @@ class ParticipantWindow : public QWidget {
 
  private:
   void show_message(const QString& page, const QString& text);
+  // The HUD from the trial's status; the DoF arrows for the view (none without a HUD).
+  std::vector<OverlayShape> refresh_hud();
 
   Session& session_;
   std::shared_ptr<KeyboardState> keyboard_;
-  std::shared_ptr<TemplateCommandSource> template_;
+  std::shared_ptr<const study::LiveTrial> trial_;
+  bool hud_shown_ = false;
   QStackedLayout* pages_ = nullptr;
   QWidget* questionnaire_scroll_ = nullptr;
   QLabel* message_ = nullptr;

@@ -34,7 +34,8 @@ bool same_hud(const render::HudState& a, const render::HudState& b) {
   return a.adaptive == b.adaptive && a.current_E == b.current_E && a.suggested_E == b.suggested_E &&
          a.modes == b.modes && a.active_mode == b.active_mode &&
          a.gripper_opening == b.gripper_opening && a.holding == b.holding &&
-         a.mode_switches == b.mode_switches && a.selection_gestures == b.selection_gestures;
+         a.mode_switches == b.mode_switches && a.selection_gestures == b.selection_gestures &&
+         a.goal == b.goal && a.goal_colour == b.goal_colour;
 }
 
 }  // namespace

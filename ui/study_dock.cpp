@@ -564,6 +564,12 @@ void StudyDock::update_buttons() {
 
 void StudyDock::refresh() {
   if (!live_) return;
+  const std::shared_ptr<study::LiveTrial> trial = live_->trial();
+  std::shared_ptr<const TemplateCommandSource> stage = trial ? trial->stage() : nullptr;
+  if (stage != shown_stage_) {
+    shown_stage_ = stage;
+    Q_EMIT trial_template_changed(stage);
+  }
   const LiveProgress& p = live_->progress();
   if (p.condition > 0) {
     condition_label_->setText(tr("%1 of %2: %3")
@@ -575,11 +581,10 @@ void StudyDock::refresh() {
     trial_label_->setText(p.practice ? tr("%1 of %2 (practice)").arg(p.trial).arg(p.trials)
                                      : tr("%1 of %2").arg(p.trial).arg(p.trials));
   }
-  if (const std::shared_ptr<study::LiveTrial> t = live_->trial()) {
+  if (const std::shared_ptr<study::LiveTrial>& t = trial) {
     const study::LiveTrialStatus s = t->status();
     timer_label_->setText(tr("%1 s of %2 s").arg(s.t_s, 0, 'f', 1).arg(p.time_limit_s, 0, 'f', 0));
     state_label_->setText(s.state.empty() ? QStringLiteral("—") : qstr(s.state));
-    if (participant_ != nullptr) participant_->set_template(t->stage());
   }
   view_fps_label_->setText(participant_view_active()
                                ? tr("%1 FPS").arg(qRound(participant_->view_fps()))

@@ -91,6 +91,9 @@ class StudyDock : public QWidget {
  Q_SIGNALS:
   // A session started (true) or ended, was interrupted (false).
   void running_changed(bool running);
+  // The template the running trial drives with changed (null: no template trial runs):
+  // the window's Task dock shows it while the trial runs.
+  void trial_template_changed(std::shared_ptr<const scs::TemplateCommandSource> source);
 
  public Q_SLOTS:
   // The progress labels and the trial's timer (a 4 Hz timer calls it).
@@ -156,8 +159,9 @@ class StudyDock : public QWidget {
   QAction* note_action_ = nullptr;
   QLabel* view_fps_label_ = nullptr;
   QTimer* timer_ = nullptr;
-  QObject* session_keys_ = nullptr;  // the key filter while a session runs
-  bool shown_running_ = false;       // what running_changed last said
+  QObject* session_keys_ = nullptr;                           // the key filter while a session runs
+  bool shown_running_ = false;                                // what running_changed last said
+  std::shared_ptr<const TemplateCommandSource> shown_stage_;  // trial_template_changed's
   bool paused_ = false;
 };
 

@@ -7,6 +7,25 @@
 
 namespace scs {
 
+DofControlStatus dof_control_status(const AdaptiveDofController& controller,
+                                    const ControlLoop& loop, std::int64_t ticks) {
+  DofControlStatus status;
+  const adof::DofModeController& modes = controller.modes();
+  status.scheme = modes.scheme();
+  status.arrows = adof::dof_arrows(
+      modes.controlled().columns(),
+      modes.suggestion_shown() ? modes.suggestion().columns() : std::span<const adof::Motion>{},
+      loop.tcp_pose());
+  const GripperState gripper = loop.sim().gripper_state();
+  status.modes = modes;
+  status.gripper_opening = gripper.opening;
+  status.holding = gripper.grasped_object >= 0;
+  status.targets = static_cast<int>(controller.situation().targets.size());
+  status.close_pixels = controller.situation().close_pixels;
+  status.ticks = ticks;
+  return status;
+}
+
 DofCommandSource::DofCommandSource(adof::DofScheme scheme, std::shared_ptr<InputPipeline> pipeline)
     : scheme_(scheme), pipeline_(std::move(pipeline)) {
   status_.scheme = scheme;
@@ -37,21 +56,10 @@ Command DofCommandSource::next_command(std::int64_t tick, double t_s, const Cont
   }
   const Command cmd = controller_->next_command(tick, t_s, loop);
   if (ticks_++ % kRefreshEveryTicks == 0) {
-    const adof::DofModeController& modes = controller_->modes();
-    std::vector<OverlayShape> arrows = adof::dof_arrows(
-        modes.controlled().columns(),
-        modes.suggestion_shown() ? modes.suggestion().columns() : std::span<const adof::Motion>{},
-        loop.tcp_pose());
-    const GripperState gripper = loop.sim().gripper_state();
+    DofControlStatus status = dof_control_status(*controller_, loop, ticks_);
+    status.scheme = scheme_;
     const std::lock_guard<std::mutex> lock(mutex_);
-    status_.modes = modes;
-    status_.gripper_opening = gripper.opening;
-    status_.holding = gripper.grasped_object >= 0;
-    status_.targets = static_cast<int>(controller_->situation().targets.size());
-    status_.close_pixels = controller_->situation().close_pixels;
-    status_.arrows = std::move(arrows);
-    status_.error.clear();
-    status_.ticks = ticks_;
+    status_ = std::move(status);
   }
   return cmd;
 }

@@ -32,6 +32,12 @@ struct DofControlStatus {
   std::int64_t ticks = 0;
 };
 
+// The status of `controller` on `loop` after its tick (`ticks`: DofControlStatus::ticks):
+// what the Control Modes dock and the participant's smart glasses show, for the GUI's DoF
+// scheme and a live study trial alike.
+[[nodiscard]] DofControlStatus dof_control_status(const AdaptiveDofController& controller,
+                                                  const ControlLoop& loop, std::int64_t ticks);
+
 class DofCommandSource final : public CommandSource {
  public:
   // The status is refreshed every this many ticks (50 Hz at 1 kHz): the copy allocates.

@@ -120,6 +120,13 @@ Command ArbitrationCommandSource::next_command(std::int64_t tick, double t_s,
   return cmd;
 }
 
+ReachGoalView reach_goal_view(const ArbitrationController& controller, const ControlLoop& loop) {
+  ReachGoalView view;
+  view.goal = controller.current_goal();
+  if (const SceneObject* o = loop.sim().scene().find(view.goal)) view.rgba = o->rgba;
+  return view;
+}
+
 void ArbitrationCommandSource::publish(const ControlLoop& loop) {
   const ArbitrationController& c = *controller_;
   const std::vector<ArbitrationStepRecord>& steps = c.steps();
@@ -128,8 +135,9 @@ void ArbitrationCommandSource::publish(const ControlLoop& loop) {
   ArbitrationStatus s;
   s.running = true;
   s.phase = c.phase();
-  s.goal = c.current_goal();
-  if (const SceneObject* o = loop.sim().scene().find(s.goal)) s.goal_rgba = o->rgba;
+  const ReachGoalView goal = reach_goal_view(c, loop);
+  s.goal = goal.goal;
+  s.goal_rgba = goal.rgba;
   s.trial_done = c.trial().done();
   s.goal_reached = !s.trial_done && c.trial().reached_s >= 0.0;
   s.trial = c.current_trial();

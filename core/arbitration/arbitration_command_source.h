@@ -92,6 +92,15 @@ struct ArbitrationStatus {
   std::uint64_t revision = 0;                  // +1 per refresh
 };
 
+// The goal `controller` pursues now and its colour in the scene: what the Arbitration
+// dock and the participant's smart glasses show, for the GUI's scheme and a live trial.
+struct ReachGoalView {
+  std::string goal;
+  Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1.0};
+};
+[[nodiscard]] ReachGoalView reach_goal_view(const ArbitrationController& controller,
+                                            const ControlLoop& loop);
+
 class ArbitrationCommandSource final : public CommandSource {
  public:
   // The status is refreshed every this many ticks (50 Hz at 1 kHz), and at once when a

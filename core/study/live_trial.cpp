@@ -48,8 +48,11 @@ void LiveTrial::ticked(const SampleRecord& sample, ControlLoop& loop) {
   if (ended_.load() || loop_ != &loop || awaiting_scene_) return;
   task_->ticked(sample, loop, sink_, command_, t_before_s_);
   last_t_s_ = loop.sim().time_s();
+  std::optional<LiveTrialHud> hud;
+  if (ticks_++ % kHudEveryTicks == 0) hud = task_->hud(loop, ticks_);
   {
     const std::lock_guard lock(mutex_);
+    if (hud) status_.hud = std::move(*hud);
     status_.t_s = sink_.t_offset_s + sample.t_s;
     status_.state = task_->state();
     stage_ = task_->template_stage();

@@ -40,6 +40,8 @@
 #include <string>
 #include <vector>
 
+#include "core/adaptive_dof/dof_command_source.h"
+#include "core/arbitration/arbitration_command_source.h"
 #include "core/common/diagnostic.h"
 #include "core/control/command_source.h"
 #include "core/control/tick_observer.h"
@@ -51,12 +53,24 @@
 
 namespace scs::study {
 
+// What the participant's smart glasses show of the running trial, from the sources the
+// GUI's own schemes show theirs with: shelf, the DoF controller's status as the Control
+// Modes dock reads it (dof_control_status()); reach, the goal the controller pursues
+// (reach_goal_view()) and the gripper. Template trials have none.
+struct LiveTrialHud {
+  std::optional<DofControlStatus> dof;
+  std::optional<ReachGoalView> reach_goal;
+  double gripper_opening = 1.0;
+  bool holding = false;
+};
+
 // What the experimenter's console shows of the running trial (any thread).
 struct LiveTrialStatus {
   bool started = false;  // the first tick of the trial's loop ran
   bool ended = false;
   double t_s = 0.0;   // trial time
   std::string state;  // "grasp/approach", "shelf_can", "goal red_cube": the task's state
+  LiveTrialHud hud;   // refreshed every LiveTrial::kHudEveryTicks ticks
 };
 
 // What a live trial asks of whoever runs it.
@@ -103,6 +117,11 @@ class LiveTask {
   [[nodiscard]] virtual std::string state() const = 0;
   [[nodiscard]] virtual double duration_s(const ControlLoop& loop) const = 0;
   [[nodiscard]] virtual std::string recording() = 0;
+  // After a tick: what the participant's glasses show now (`ticks`: the trial's so far).
+  [[nodiscard]] virtual LiveTrialHud hud(const ControlLoop& /*loop*/,
+                                         std::int64_t /*ticks*/) const {
+    return {};
+  }
   // The template source that drives now (null for the other tasks).
   [[nodiscard]] virtual std::shared_ptr<TemplateCommandSource> template_stage() const {
     return nullptr;
@@ -111,6 +130,8 @@ class LiveTask {
 
 class LiveTrial final : public CommandSource, public TickObserver {
  public:
+  // The HUD's refresh (50 Hz at 1 kHz), as DofCommandSource refreshes the dock's status.
+  static constexpr int kHudEveryTicks = DofCommandSource::kRefreshEveryTicks;
   LiveTrial(TrialSink& sink, std::unique_ptr<LiveTask> task, LiveTrialHooks hooks = {});
 
   // --- the runner's thread -------------------------------------------------------------
@@ -143,6 +164,7 @@ class LiveTrial final : public CommandSource, public TickObserver {
   double last_t_s_ = 0.0;              // a clock that goes back: the runner was reset
   bool awaiting_scene_ = false;        // reach: a fresh scene was asked for
   Command command_;                    // of the tick under way
+  std::int64_t ticks_ = 0;             // of the trial
   double t_before_s_ = 0.0;
 
   mutable std::mutex mutex_;

@@ -211,6 +211,13 @@ class LiveShelfTask final : public LiveTask {
     return judge_ && judge_->verdict() ? judge_->result().time_s : loop.sim().time_s();
   }
   [[nodiscard]] std::string recording() override { return recorder_.finish(); }
+  [[nodiscard]] LiveTrialHud hud(const ControlLoop& loop, std::int64_t ticks) const override {
+    LiveTrialHud hud;
+    hud.dof = dof_control_status(*controller_, loop, ticks);
+    hud.gripper_opening = hud.dof->gripper_opening;
+    hud.holding = hud.dof->holding;
+    return hud;
+  }
 
  private:
   const Condition condition_;
@@ -293,6 +300,14 @@ class LiveReachTask final : public LiveTask {
     return judge_.verdict() ? judge_.result().time_s : judge_.t_offset_s() + loop.sim().time_s();
   }
   [[nodiscard]] std::string recording() override { return recorder_.finish(); }
+  [[nodiscard]] LiveTrialHud hud(const ControlLoop& loop, std::int64_t /*ticks*/) const override {
+    LiveTrialHud hud;
+    hud.reach_goal = reach_goal_view(*controller_, loop);
+    const GripperState gripper = loop.sim().gripper_state();
+    hud.gripper_opening = gripper.opening;
+    hud.holding = gripper.grasped_object >= 0;
+    return hud;
+  }
 
  private:
   const Condition condition_;

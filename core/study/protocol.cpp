@@ -186,7 +186,7 @@ class Parser {
 
   ControlSpec read_control(const Node& n, const std::string& path) const {
     r_.expect_map(n, path);
-    r_.check_keys(n, path, {"scheme", "template", "automaton", "method"});
+    r_.check_keys(n, path, {"scheme", "template", "automaton", "method", "hud"});
     ControlSpec c;
     c.scheme = choose(r_.require(n, "scheme", path), path + ".scheme", kSchemeNames);
     const bool is_template = c.scheme == ControlScheme::kTemplate;
@@ -213,6 +213,19 @@ class Parser {
                 path + ".template");
       }
       if (const Node a = n["automaton"]) c.automaton = r_.boolean(a, path + ".automaton");
+    }
+    const bool dof =
+        c.scheme == ControlScheme::kClassicModes || c.scheme == ControlScheme::kAdaptiveDof;
+    c.hud = dof;
+    if (const Node h = n["hud"]) {
+      if (!dof && !is_arbitration) {
+        r_.fail(h,
+                std::string("hud belongs to the classic_modes, adaptive_dof and arbitration "
+                            "schemes, not '") +
+                    scheme_name(c.scheme) + "'",
+                path + ".hud");
+      }
+      c.hud = r_.boolean(h, path + ".hud");
     }
     if (is_arbitration) {
       const Node m = r_.require(n, "method", path);

@@ -39,6 +39,10 @@ struct ControlSpec {
   std::string template_name;       // kTemplate: shipped name or file
   bool automaton = false;          // kTemplate: the automaton may be switched on
   std::string arbitration_method;  // kArbitration: adaptive, sa, discretized, direct
+  // The participant sees the smart-glasses HUD (the participant window's HUD panel): by
+  // default for the DoF schemes (the adaptive-DoF paper's glasses), on request
+  // (`hud: true`) for arbitration (its paper shows none), never for the others.
+  bool hud = false;
 };
 
 struct TaskSpec {

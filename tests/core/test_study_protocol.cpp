@@ -73,6 +73,25 @@ TEST(StudyProtocol, TheShippedProtocolsReproduceThePapersDesigns) {
   EXPECT_EQ(sct->conditions[1].control.template_name, "pour");
 }
 
+TEST(StudyProtocol, TheGlassesHudIsTheDofSchemesUnlessTheConditionSaysOtherwise) {
+  const Expected<Protocol> p = load_protocol_string(
+      protocol("", kClassic,
+               "  - id: reach\n    robot: panda\n    scene: table\n"
+               "    control: {scheme: arbitration, method: adaptive}\n"
+               "    task: {kind: reach_grasp, time_limit_s: 60}\n"
+               "  - id: reach_hud\n    robot: panda\n    scene: table\n"
+               "    control: {scheme: arbitration, method: adaptive, hud: true}\n"
+               "    task: {kind: reach_grasp, time_limit_s: 60}\n"
+               "  - id: no_glasses\n    robot: jaco\n    scene: shelf\n"
+               "    control: {scheme: adaptive_dof, hud: false}\n"
+               "    task: {kind: shelf, objects: [shelf_can], time_limit_s: 240}\n"),
+      "p.yaml");
+  ASSERT_TRUE(p.ok()) << p.error().str();
+  std::vector<bool> hud;
+  for (const Condition& c : p->conditions) hud.push_back(c.control.hud);
+  EXPECT_THAT(hud, ElementsAre(true, true, false, true, false));
+}
+
 TEST(StudyProtocol, TheFileIsKeptVerbatimForTheStudyLog) {
   const std::string yaml = protocol("", kClassic);
   const Expected<Protocol> p = load_protocol_string(yaml, "p.yaml");
@@ -137,6 +156,12 @@ TEST(StudyProtocol, EachMistakeGetsItsExactMessageLineColumnAndKey) {
                 "    task: {kind: shelf, objects: [shelf_can], time_limit_s: 240}\n"),
        "p.yaml:7:49: automaton belongs to the template scheme, not 'classic_modes' "
        "(conditions[0].control.automaton)"},
+      {"a HUD on the template scheme",
+       protocol("",
+                "    control: {scheme: template, template: grasp, hud: true}\n"
+                "    task: {kind: template_goal, time_limit_s: 60}\n"),
+       "p.yaml:7:55: hud belongs to the classic_modes, adaptive_dof and arbitration schemes, "
+       "not 'template' (conditions[0].control.hud)"},
       {"template that does not exist",
        protocol("",
                 "    control: {scheme: template, template: poor}\n"
