@@ -260,31 +260,7 @@ void MainWindow::create_docks() {
   // The live plots of the running trial: user and automaton commands, kappa, the loss.
   automaton_plot_ = new AutomatonPlotDock;
   add_dock("dock.plots", tr("Plots"), automaton_plot_);
-  study_dock_ = new StudyDock(*session_, keyboard_, options_.viewport);
-  study_dock_->set_open_file_chooser(
-      [this](const QString& caption, const QString& dir, const QString& filter) {
-        return file_chooser_(caption, dir, filter);
-      });
-  study_dock_->set_save_file_chooser(
-      [this](const QString& caption, const QString& dir, const QString& filter) {
-        return save_file_chooser_(caption, dir, filter);
-      });
-  study_dock_->set_error_reporter(
-      [this](const QString& title, const QString& text) { report_error(title, text); });
-  // Scrolled: the console's rows must not set the window's minimum size (a window 900 px
-  // wide keeps its docks). They fit the dock's default width without scrolling sideways.
-  auto* study_scroll = new QScrollArea;
-  study_scroll->setWidgetResizable(true);
-  study_scroll->setFrameShape(QFrame::NoFrame);
-  study_scroll->setWidget(study_dock_);
-  // While a session runs, the template editor applies nothing (the task stays the trial's).
-  connect(study_dock_, &StudyDock::running_changed, this, [this](bool running) {
-    template_editor_->apply_action()->setEnabled(!running);
-    template_editor_->apply_action()->setStatusTip(
-        running ? tr("A study session is running: templates are applied after it ends")
-                : QString());
-  });
-  add_dock("dock.study", tr("Study"), study_scroll);
+  add_dock("dock.study", tr("Study"), create_study_dock());
   QDockWidget* editor = add_dock("dock.editor", tr("Template Editor"), create_template_editor());
   connect(template_editor_, &TemplateEditorDock::title_changed, editor, [editor](const QString& t) {
     editor->setWindowTitle(MainWindow::tr("Template Editor — %1").arg(t));
@@ -683,22 +659,7 @@ void MainWindow::load_startup_content() {
     }
   }
   startup_load_end_s_ = seconds_since_process_start();
-  // After a crash: the interrupted session of the last study, to resume.
-  if (!study_dock_->check_interrupted() && !options_.study.empty()) {
-    // A database opens; a protocol starts a new study next to it (or opens the one there).
-    QString db = qstr(options_.study);
-    const bool protocol = db.endsWith(QLatin1String(".yaml")) || db.endsWith(QLatin1String(".yml"));
-    if (protocol) db = db.left(db.lastIndexOf(QLatin1Char('.'))) + QStringLiteral(".db");
-    const bool opened = protocol && !QFileInfo::exists(db)
-                            ? study_dock_->new_study(qstr(options_.study), db)
-                            : study_dock_->open_study(db);
-    if (opened) {
-      study_dock_->set_participant(qstr(options_.participant));
-      for (QDockWidget* d : std::as_const(docks_)) {
-        if (d->isAncestorOf(study_dock_)) d->raise();
-      }
-    }
-  }
+  open_startup_study();
 }
 
 void MainWindow::frame_home() {

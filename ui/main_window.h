@@ -226,6 +226,11 @@ class MainWindow : public QMainWindow, private SessionListener {
   // timer: the smart glasses follow a mode key at once, not at the display's rate).
   void refresh_control_modes();
   QWidget* create_template_editor();
+  // ui/main_window_study.cpp: the Study dock and what the window does for a session.
+  QWidget* create_study_dock();
+  // The Task dock shows `source` (a study trial's template; null: the studio's own).
+  void show_trial_template(std::shared_ptr<const TemplateCommandSource> source);
+  void open_startup_study();  // the --study of the command line, or the crashed session
   QDockWidget* add_dock(const char* object_name, const QString& title, QWidget* content);
   void open_robot_dialog();
   void open_scene_dialog();

@@ -127,9 +127,20 @@ void TaskDock::set_source(std::shared_ptr<const TemplateCommandSource> source) {
   refresh();
 }
 
+void TaskDock::set_read_only(bool on) {
+  read_only_ = on;
+  combo_->setEnabled(!on);
+  if (on) {
+    jump_->setEnabled(false);
+    run_from_here_->setEnabled(false);
+  }
+  details_state_ = -2;  // the buttons' state again at the next refresh
+  refresh();
+}
+
 void TaskDock::request_jump(bool run_automaton) {
   const int s = graph_->selected_state();
-  if (!source_ || !definition_ || s < 0) return;
+  if (read_only_ || !source_ || !definition_ || s < 0) return;
   Q_EMIT jump_requested(
       QString::fromStdString(definition_->states[static_cast<std::size_t>(s)].name), run_automaton);
 }
@@ -137,7 +148,7 @@ void TaskDock::request_jump(bool run_automaton) {
 void TaskDock::show_state_details(const TaskStatus& s) {
   const int selected = graph_->selected_state();
   const int state = selected >= 0 ? selected : s.current;
-  const bool can_jump = source_ && definition_ && selected >= 0 && s.error.empty();
+  const bool can_jump = !read_only_ && source_ && definition_ && selected >= 0 && s.error.empty();
   jump_->setEnabled(can_jump);
   run_from_here_->setEnabled(can_jump);
   // The text only changes with the state (and the title with the selection).

@@ -35,6 +35,10 @@ class TaskDock : public QWidget {
 
   // What the dock shows (null: no template). Does not change the combo.
   void set_source(std::shared_ptr<const TemplateCommandSource> source);
+  // Read-only (a study trial's template): no other template can be chosen, no state jumped
+  // to; the graph, the transitions and the status still follow the template.
+  void set_read_only(bool on);
+  [[nodiscard]] bool read_only() const { return read_only_; }
   // Selects a combo entry without emitting template_chosen (0 = none).
   void select_template(int index);
   // Re-reads the status now (the timer does it ~10 times a second).
@@ -78,7 +82,8 @@ class TaskDock : public QWidget {
   int shown_revision_ = 0;                   // TaskStatus::revision the graph shows
   std::optional<sct::Template> definition_;  // what the graph shows (details are read here)
   int details_state_ = -2;                   // the state details_ shows (-2: none yet)
-  bool details_selected_ = false;            // ... as the selected one (else the current)
+  bool read_only_ = false;
+  bool details_selected_ = false;  // ... as the selected one (else the current)
 };
 
 }  // namespace scs::ui
