@@ -170,7 +170,7 @@ Expected<std::shared_ptr<study::LiveTrial>> LiveStudy::stage(const study::Condit
   if (!trial) return trial.error();
   session_.set_paused(false);
   runner->set_command_source(*trial);
-  runner->reset();
+  runner->reset(study::trial_loop_options(c, seed));  // the IK seeded as the headless trial's
   {
     const std::lock_guard lock(trial_mutex_);
     trial_ = *trial;

@@ -127,6 +127,7 @@ Expected<std::unique_ptr<RealtimeRunner>> RealtimeRunner::create(
       ControlLoop::create(robot.model, robot.spec, scene, options.loop);
   if (!loop.ok()) return loop.error();
   runner->loop_ = std::move(loop.value());
+  runner->loop_options_ = options.loop;
   runner->dt_s_ = runner->loop_->sim().dt_s();
   runner->publish(initial_sample(*runner->loop_));
   runner->update_status(runner->clock_->now_ns(), false);
@@ -176,6 +177,9 @@ void RealtimeRunner::set_speed(double speed) {
   enqueue({Action::Kind::kSpeed, speed});
 }
 void RealtimeRunner::reset() { enqueue({Action::Kind::kReset}); }
+void RealtimeRunner::reset(const ControlLoopOptions& loop) {
+  enqueue({Action::Kind::kReset, 1.0, loop});
+}
 
 void RealtimeRunner::set_command_source(std::shared_ptr<CommandSource> source) {
   const std::lock_guard lock(command_mutex_);
@@ -272,8 +276,9 @@ void RealtimeRunner::apply_actions(std::int64_t now_ns) {
         speed_ = a.speed;
         break;
       case Action::Kind::kReset: {
+        if (a.loop) loop_options_ = *a.loop;
         Expected<std::unique_ptr<ControlLoop>> loop =
-            ControlLoop::create(robot_.model, robot_.spec, scene_, options_.loop);
+            ControlLoop::create(robot_.model, robot_.spec, scene_, loop_options_);
         if (!loop.ok()) {
           last_error_ = "reset failed: " + loop.error().str();
           break;

@@ -15,6 +15,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -144,6 +145,9 @@ class RealtimeRunner {
   void set_speed(double speed);
   // Rebuilds the ControlLoop from the robot and scene: back to t = 0, home posture.
   void reset();
+  // The same, with `loop` as the options of this loop and of every later reset's (a study
+  // trial's seeded IK).
+  void reset(const ControlLoopOptions& loop);
 
   // The latest command from the UI/input thread. Read once per wake, at the sync point,
   // and used by every tick of that wake and after, until replaced. Without one the
@@ -172,6 +176,7 @@ class RealtimeRunner {
     enum class Kind { kPause, kResume, kStep, kSpeed, kReset };
     Kind kind;
     double speed = 1.0;
+    std::optional<ControlLoopOptions> loop;  // kReset: new loop options
   };
   struct RtfSample {
     std::int64_t wall_ns;
@@ -198,6 +203,7 @@ class RealtimeRunner {
 
   // --- sim thread only -----------------------------------------------------------------
   std::unique_ptr<ControlLoop> loop_;
+  ControlLoopOptions loop_options_;  // of the next reset (options_.loop until told)
   std::uint64_t generation_ = 0;
   bool paused_ = false;
   double speed_ = 1.0;

@@ -128,8 +128,10 @@ Command SctController::next_command(std::int64_t tick, double t_s, const Control
   if (last_.gripper == sct::GripperAction::kClose) cmd.gripper = GripperCommand::kClose;
   if (last_.gripper == sct::GripperAction::kOpen) cmd.gripper = GripperCommand::kOpen;
   // The user's buttons win over the template's on-enter action.
-  if (last_input_.is_held(Action::kGripperClose)) cmd.gripper = GripperCommand::kClose;
-  if (last_input_.is_held(Action::kGripperOpen)) cmd.gripper = GripperCommand::kOpen;
+  if (last_input_.is_held(Action::kGripperClose) || close_held_) {
+    cmd.gripper = GripperCommand::kClose;
+  }
+  if (last_input_.is_held(Action::kGripperOpen) || open_held_) cmd.gripper = GripperCommand::kOpen;
   return cmd;
 }
 

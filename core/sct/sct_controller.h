@@ -80,6 +80,13 @@ class SctController final : public CommandSource {
   // A command that replaces the user's x for the next tick (the automaton, a test); the
   // user's buttons still count.
   void set_x_override(std::optional<Eigen::Vector3d> x) { x_override_ = x; }
+  // The user's gripper buttons held (close, open) when no device gives them: a study
+  // trial's recorded input, and its replay. Held until changed; they win over the
+  // template's on-enter action, as a device's buttons do.
+  void set_gripper_buttons(bool close, bool open) {
+    close_held_ = close;
+    open_held_ = open;
+  }
 
   // Integrated autonomy. Switching on stores the plan from the current state to the goal
   // and resets (mu, kappa) (Alg. 1 step zero); the automaton's command drives from the
@@ -126,6 +133,7 @@ class SctController final : public CommandSource {
   std::unique_ptr<sct::SctEngine> engine_;
   std::shared_ptr<InputPipeline> pipeline_;
   std::optional<Eigen::Vector3d> x_override_;
+  bool close_held_ = false, open_held_ = false;  // set_gripper_buttons()
   sct::StepResult last_;
   InputCommand last_input_;
   sct::SciaAutomaton automaton_;

@@ -60,7 +60,7 @@ Command TemplateCommandSource::next_command(std::int64_t tick, double t_s,
     controller_ticks_ = 0;
     error_.clear();
     Expected<std::unique_ptr<SctController>> created =
-        SctController::create(template_def_, loop, pipeline_);
+        SctController::create(template_def_, loop, pipeline_, controller_options_);
     if (created) {
       controller_ = std::move(created.value());
     } else {
@@ -91,6 +91,7 @@ Command TemplateCommandSource::next_command(std::int64_t tick, double t_s,
     ++status_.ticks;
     return Command{};  // the robot holds still
   }
+  if (before_step_) before_step_(*controller_);
   Command cmd = controller_->next_command(tick, t_s, loop);
   const sct::StepResult& r = controller_->last();
   const sct::SctEngine& engine = controller_->engine();
@@ -215,7 +216,8 @@ void TemplateCommandSource::apply_pending_reload(const ControlLoop& loop) {
     if (!done) error = done.error().str();
   } else {
     // Not running (the previous template could not run here): the new one starts afresh.
-    Expected<std::unique_ptr<SctController>> created = SctController::create(*t, loop, pipeline_);
+    Expected<std::unique_ptr<SctController>> created =
+        SctController::create(*t, loop, pipeline_, controller_options_);
     if (created) {
       controller_ = std::move(created.value());
       controller_ticks_ = 0;

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -129,6 +130,14 @@ class TemplateCommandSource final : public CommandSource {
   int request_jump(std::string state, bool run_automaton = false);
   // The running template (a copy: a reload may replace it on the sim thread).
   [[nodiscard]] sct::Template definition() const;
+  // A study trial's set-up, before the first tick: the controller's options (its
+  // automaton's seed, as the headless trial seeds it) and a call on the sim thread before
+  // every step of the controller (the trial's recorded input goes in there).
+  void set_trial_hooks(SctControllerOptions options,
+                       std::function<void(SctController&)> before_step) {
+    controller_options_ = std::move(options);
+    before_step_ = std::move(before_step);
+  }
 
  private:
   // On the sim thread, at the tick's sync point.
@@ -137,6 +146,8 @@ class TemplateCommandSource final : public CommandSource {
 
   sct::Template template_def_;  // written on the sim thread under mutex_, read under it
   std::shared_ptr<InputPipeline> pipeline_;
+  SctControllerOptions controller_options_;          // set_trial_hooks()
+  std::function<void(SctController&)> before_step_;  // set_trial_hooks()
   // Sim thread only.
   std::unique_ptr<SctController> controller_;
   LoopWatch loop_watch_;  // the loop controller_ (or error) was made for, reset-aware

@@ -307,6 +307,12 @@ std::vector<std::string> trial_channels(const Condition& c) {
   return {};
 }
 
+ControlLoopOptions trial_loop_options(const Condition& c, std::uint64_t seed) {
+  ControlLoopOptions loop;
+  if (c.control.scheme == ControlScheme::kTemplate) loop.ik.seed = seed;
+  return loop;
+}
+
 Expected<std::shared_ptr<const Robot>> TrialResources::robot(const std::string& id) {
   auto it = robots_.find(id);
   if (it == robots_.end()) {
@@ -369,12 +375,10 @@ Expected<std::unique_ptr<Session>> TrialResources::trial_session(const Condition
       // The automaton samples its candidates from its own RNG: each trial its own stream,
       // so repeated trials are repetitions, not copies.
       settings.automaton_seed = seed;
-      ControlLoopOptions loop;
-      loop.ik.seed = seed;
-      session->set_loop_options(loop);
       break;
     }
   }
+  session->set_loop_options(trial_loop_options(c, seed));
   if (Expected<void> ok = session->set_scene(*scene, c.scene); !ok) return ok.error();
   if (Expected<void> ok = session->set_robot(*robot, c.robot); !ok) return ok.error();
   if (Expected<void> ok = session->start_trial(spec, settings); !ok) return ok.error();

@@ -78,6 +78,11 @@ struct TrialOutcome {
 // The templates a template condition runs in turn (a new SctController each, on one loop).
 [[nodiscard]] std::vector<std::string> template_sequence(const std::string& name);
 
+// The control loop a trial of `c` runs on: the defaults, with the IK seeded from the trial
+// (`seed`) in a template condition. A headless trial, its replay and the GUI's live trial
+// (the runner reset for it) all build their loop from this.
+[[nodiscard]] ControlLoopOptions trial_loop_options(const Condition& c, std::uint64_t seed);
+
 // What trials share: robots and scenes loaded once (shared, never copied, by every
 // trial's session), the arbitration agent.
 class TrialResources {

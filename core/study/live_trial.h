@@ -26,10 +26,15 @@
 // runner reset for the trial, which `ready` tells); ticks of the loop before get a zero
 // command.
 //
-// The input recording (TrialOutcome::input_recording): for shelf and reach trials the
-// person's input in the headless trials' format (core/study/trial_recording.h), so
-// `scstudio replay` replays it; for template trials the command that reached the robot
-// (command "twist"), for reading only.
+// - template_goal, the input: the person's stick x and gripper buttons and (where the
+//   condition has the automaton) the autonomy button, read from the pipeline by the task
+//   and applied to the template's controller as its replay applies them
+//   (TemplateInputApplier); the controllers' automata seeded as a headless trial's are.
+//
+// The input recording (TrialOutcome::input_recording): the person's input in the headless
+// trials' format (core/study/trial_recording.h), so `scstudio replay` replays every live
+// trial bit for bit. The runner's loop for the trial is built with the trial's loop
+// options (trial_loop_options(): a template trial's IK seeded from the trial's seed).
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -85,7 +90,6 @@ struct LiveTrialHooks {
 
 // Where a live task reads the person's input each tick: the pipeline (their devices
 // through the bindings), or `read` instead (a test's person, a recording played back).
-// Template tasks read the pipeline only.
 struct LiveInput {
   std::shared_ptr<InputPipeline> pipeline;
   std::function<InputCommand(std::int64_t tick, double t_s)> read;

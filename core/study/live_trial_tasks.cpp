@@ -15,47 +15,40 @@ namespace {
 
 // --- template_goal ---------------------------------------------------------------------
 
-CommandRecordingHeader twist_header(const Condition& c, std::uint64_t seed) {
-  CommandRecordingHeader h;
-  h.robot = c.robot;
-  h.scene = c.scene;
-  h.seed = static_cast<std::int64_t>(seed);
-  h.command = "twist";
-  h.axes = {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"};
-  h.buttons = {"gripper_open", "gripper_close"};
-  return h;
-}
-
+// The person's device input drives each template as a headless trial's scripted user does
+// (core/study/condition_trial.cpp): the stick's x and the gripper buttons through the
+// recording's TemplateInputApplier, the autonomy button as its events (only where the
+// condition has the automaton), on a controller seeded as the headless trial seeds its own.
 class LiveTemplateTask final : public LiveTask {
  public:
-  LiveTemplateTask(const Condition& c, std::uint64_t seed,
+  LiveTemplateTask(const Condition& c, std::uint64_t seed, LiveInput input,
                    std::vector<std::shared_ptr<TemplateCommandSource>> stages)
-      : condition_(c), stages_(std::move(stages)), recorder_(twist_header(c, seed)) {}
+      : condition_(c), input_(std::move(input)), stages_(std::move(stages)), recorder_(c, seed) {
+    for (std::size_t k = 0; k < stages_.size(); ++k) {
+      SctControllerOptions options;  // as Session::next_template builds template k's
+      options.automaton.seed = seed + k;
+      stages_[k]->set_trial_hooks(options, [this](SctController& sct) { apply_input(sct); });
+    }
+  }
 
   Expected<void> start(const ControlLoop& loop) override {
     judge_.emplace(condition_.task.time_limit_s, loop, static_cast<int>(stages_.size()));
-    recorder_.event(0, "template");
+    recorder_.template_start();
     return {};
   }
 
   Command command(std::int64_t tick, double t_s, const ControlLoop& loop) override {
-    const Command command = stages_[stage_]->next_command(tick, t_s, loop);
-    CommandSample s;
-    s.axes.assign(command.twist_W.data(), command.twist_W.data() + 6);
-    s.buttons = {static_cast<std::uint8_t>(command.gripper == GripperCommand::kOpen),
-                 static_cast<std::uint8_t>(command.gripper == GripperCommand::kClose)};
-    recorder_.command(ticks_, s);
+    input_now_ = input_.step(tick, t_s);
+    recorded_ = false;
+    const Command command = stages_[stage_]->next_command(tick, t_s, loop);  // apply_input()
+    if (!recorded_) recorder_.template_x(std::nullopt);  // no controller: a tick all the same
     return command;
   }
 
   void ticked(const SampleRecord& sample, ControlLoop& loop, TrialSink& sink,
               const Command& command, double t_before_s) override {
-    ++ticks_;
-    TemplateCommandSource& source = *stages_[stage_];
-    const TaskStatus task = source.status();
-    // The autonomy button belongs to the conditions with the automaton.
-    if (task.autonomy_on && !condition_.control.automaton) source.request_autonomy_toggle();
-    const bool on = task.autonomy_on && condition_.control.automaton;
+    const TaskStatus task = stages_[stage_]->status();
+    const bool on = task.autonomy_on;
     if (on != last_autonomy_) {
       sink.event(sample.t_s, on ? "autonomy_on" : "autonomy_off", task.template_name);
       last_autonomy_ = on;
@@ -76,29 +69,54 @@ class LiveTemplateTask final : public LiveTask {
     judge_->observe({sample, loop, command, t_before_s, sink.stop_requested()}, view);
     if (!judge_->verdict() && static_cast<std::size_t>(judge_->stage()) != stage_) {
       stage_ = static_cast<std::size_t>(judge_->stage());  // the next template takes over
-      recorder_.event(ticks_, "template");
+      recorder_.template_start();
+      applier_.reset();
       last_state_ = -1;
     }
   }
 
-  void idle(double t_s) override { stages_[stage_]->idle(t_s); }
+  void idle(double t_s) override { input_.idle(t_s); }
   [[nodiscard]] const TaskJudge* judge() const override { return judge_ ? &*judge_ : nullptr; }
   [[nodiscard]] std::string state() const override { return state_; }
   [[nodiscard]] double duration_s(const ControlLoop& loop) const override {
     return loop.sim().time_s();
   }
-  [[nodiscard]] std::string recording() override { return recorder_.finish(ticks_); }
+  [[nodiscard]] std::string recording() override { return recorder_.finish(); }
   [[nodiscard]] std::shared_ptr<TemplateCommandSource> template_stage() const override {
     return stages_[stage_];
   }
 
  private:
+  // On the sim thread, before the controller's step: the tick's input recorded, then
+  // applied as its replay applies it.
+  void apply_input(SctController& sct) {
+    if (condition_.control.automaton && input_now_.is_pressed(Action::kAutonomyToggle)) {
+      const char* event = sct.autonomy_on() ? "autonomy_off" : "autonomy_on";
+      if (sct.autonomy_on()) {
+        recorder_.autonomy_release();
+      } else {
+        recorder_.autonomy_press();
+      }
+      (void)applier_.apply_event(sct, event);
+    }
+    const Eigen::Vector3d& x = input_now_.x;
+    const bool close = input_now_.is_held(Action::kGripperClose);
+    const bool open = input_now_.is_held(Action::kGripperOpen);
+    const CommandSample sample{{x.x(), x.y(), x.z()}, {close, open}};
+    recorder_.template_x(x, close, open);
+    recorded_ = true;
+    applier_.apply(sct, &sample);
+  }
+
   const Condition condition_;
+  LiveInput input_;
   std::vector<std::shared_ptr<TemplateCommandSource>> stages_;
-  CommandRecorder recorder_;
+  TrialRecorder recorder_;
+  TemplateInputApplier applier_;
+  InputCommand input_now_;  // of the tick under way
+  bool recorded_ = false;   // the tick under way is in the recording
   std::optional<TemplateJudge> judge_;
   std::size_t stage_ = 0;
-  std::int64_t ticks_ = 0;
   int last_state_ = -1;
   bool last_autonomy_ = false;
   std::string state_;
@@ -343,11 +361,11 @@ Expected<std::unique_ptr<LiveTask>> make_live_task(const Condition& c, std::uint
     for (const std::string& name : template_sequence(c.control.template_name)) {
       Expected<sct::Template> t = sct::resolve_template(name);
       if (!t) return t.error();
-      stages.push_back(
-          std::make_shared<TemplateCommandSource>(std::move(t.value()), input.pipeline));
+      // No pipeline of its own: the task reads the person's input and records it.
+      stages.push_back(std::make_shared<TemplateCommandSource>(std::move(t.value()), nullptr));
     }
     return std::unique_ptr<LiveTask>(
-        std::make_unique<LiveTemplateTask>(c, seed, std::move(stages)));
+        std::make_unique<LiveTemplateTask>(c, seed, std::move(input), std::move(stages)));
   }
   if (c.task.kind == TaskKind::kShelf &&
       (scheme == ControlScheme::kClassicModes || scheme == ControlScheme::kAdaptiveDof)) {

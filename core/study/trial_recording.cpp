@@ -39,6 +39,7 @@ CommandRecordingHeader recording_header(const Condition& c, std::uint64_t seed) 
     case ControlScheme::kTemplate:
       h.command = "template";
       h.axes = {"x_1", "x_2", "x_3"};
+      h.buttons = {action_name(Action::kGripperClose), action_name(Action::kGripperOpen)};
       break;
     case ControlScheme::kDirect:
       h.command = "direct";
@@ -74,9 +75,34 @@ void TrialRecorder::arbitration(const InputCommand& input) {
   ++tick_;
 }
 
-void TrialRecorder::template_x(const std::optional<Eigen::Vector3d>& x) {
-  if (x) recorder_.command(tick_, {{x->x(), x->y(), x->z()}, {}});
+void TrialRecorder::template_x(const std::optional<Eigen::Vector3d>& x, bool gripper_close,
+                               bool gripper_open) {
+  if (x) recorder_.command(tick_, {{x->x(), x->y(), x->z()}, {gripper_close, gripper_open}});
   ++tick_;
+}
+
+bool TemplateInputApplier::apply_event(SctController& sct, const std::string& event) {
+  if (event == "autonomy_on") {
+    sct.hand_over();  // the participant's press
+  } else if (event == "autonomy_off") {
+    sct.set_autonomy(false);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void TemplateInputApplier::apply(SctController& sct, const CommandSample* s) {
+  if (sct.autonomy_on()) {
+    applied_x_.reset();  // the held x goes in again when the participant drives again
+  } else if (s != nullptr && applied_x_ != s->axes) {
+    sct.set_x_override(template_x(*s));
+    applied_x_ = s->axes;
+  }
+  if (s != nullptr) {
+    sct.set_gripper_buttons(s->buttons.size() > 0 && s->buttons[0] != 0,
+                            s->buttons.size() > 1 && s->buttons[1] != 0);
+  }
 }
 
 void TrialRecorder::direct(const InputCommand& input) {

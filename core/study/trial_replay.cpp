@@ -117,29 +117,22 @@ Expected<std::string> replay_direct(const CommandRecording& rec, Session& sessio
 Expected<std::string> replay_template(const CommandRecording& rec, Session& session) {
   CommandPlayback play(rec);
   std::vector<std::string> events;
-  // The stick's value stays with the controller until the next command line; a new
-  // template's controller gets the held one again, a press lets go of it.
-  const CommandSample* applied = nullptr;
+  TemplateInputApplier input;  // as the live trial applied its person's input
   for (std::int64_t tick = 0; tick < rec.end_tick; ++tick) {
     const CommandSample* s = play.at(tick, events);
-    bool pressed = false;
     for (const std::string& e : events) {
       if (e == "template") {
         Expected<bool> started = session.next_template();
         if (!started) return started.error();
         if (!*started) return unknown_event("template (after the last one)", tick);
-        applied = nullptr;
-      } else if (e == "autonomy_on" && session.trial().sct) {
-        session.trial().sct->hand_over();  // the participant's press
-        pressed = true;
-      } else {
+        input.reset();
+      } else if (session.trial().sct == nullptr || !input.apply_event(*session.trial().sct, e)) {
         return unknown_event(e, tick);
       }
     }
     SctController* sct = session.trial().sct.get();
     if (sct == nullptr) return unknown_event("(no template started)", tick);
-    if (s != nullptr && s != applied && !pressed) sct->set_x_override(template_x(*s));
-    if (!pressed) applied = s;
+    input.apply(*sct, s);
     const ControlLoop& loop = *session.loop();
     (void)session.tick_with(sct->next_command(tick, loop.sim().time_s(), loop));
   }
@@ -152,7 +145,10 @@ Expected<std::string> replay_recording(const Condition& c, const CommandRecordin
                                        TrialResources& resources) {
   const CommandRecordingHeader want = recording_header(c, 0);
   const CommandRecordingHeader& got = recording.header;
-  if (got.command != want.command || got.axes != want.axes || got.buttons != want.buttons ||
+  // A template recording from before the gripper buttons has none: never held.
+  const bool buttons_fit = got.buttons == want.buttons ||
+                           (c.control.scheme == ControlScheme::kTemplate && got.buttons.empty());
+  if (got.command != want.command || got.axes != want.axes || !buttons_fit ||
       got.dt_s != want.dt_s) {
     return Diagnostic{"", 0, 0,
                       "input recording: a '" + got.command +

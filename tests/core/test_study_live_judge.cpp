@@ -39,6 +39,25 @@ class RecordedPerson {
     input.pressed.set(static_cast<std::size_t>(Action::kAcceptDof), d.accept);
     return input;
   }
+  // A template's: the held stick x and gripper buttons, the autonomy button pressed on the
+  // tick of an autonomy event.
+  [[nodiscard]] InputCommand template_input(std::int64_t) {
+    const CommandSample* s = next();
+    InputCommand input;
+    if (s != nullptr) {
+      input.x = template_x(*s);
+      if (s->buttons.size() == 2) {
+        input.held.set(static_cast<std::size_t>(Action::kGripperClose), s->buttons[0] != 0);
+        input.held.set(static_cast<std::size_t>(Action::kGripperOpen), s->buttons[1] != 0);
+      }
+    }
+    for (const std::string& e : events_) {
+      if (e == "autonomy_on" || e == "autonomy_off") {
+        input.pressed.set(static_cast<std::size_t>(Action::kAutonomyToggle));
+      }
+    }
+    return input;
+  }
   [[nodiscard]] InputCommand arbitration(std::int64_t) {
     const CommandSample* s = next();
     return s == nullptr ? InputCommand{} : arbitration_input(*s, 0);
@@ -57,13 +76,19 @@ class RecordedPerson {
 struct LiveBench {
   Robot robot;
   Scene scene;
+  ControlLoopOptions options;  // the GUI's runner is reset with the trial's
   std::unique_ptr<ControlLoop> loop;
   bool reset_asked = false;
-  LiveBench(const std::string& robot_id, const std::string& scene_name)
-      : robot(resolve_robot(robot_id).value()), scene(load_scene_by_name(scene_name).value()) {
+  LiveBench(const std::string& robot_id, const std::string& scene_name,
+            ControlLoopOptions loop_options = {})
+      : robot(resolve_robot(robot_id).value()),
+        scene(load_scene_by_name(scene_name).value()),
+        options(loop_options) {
     fresh();
   }
-  void fresh() { loop = std::move(ControlLoop::create(robot.model, robot.spec, scene).value()); }
+  void fresh() {
+    loop = std::move(ControlLoop::create(robot.model, robot.spec, scene, options).value());
+  }
   void run(LiveTrial& trial, std::int64_t max_ticks) {
     for (std::int64_t tick = 0; tick < max_ticks && !trial.status().ended; ++tick) {
       if (reset_asked) {
@@ -150,6 +175,48 @@ TEST(LiveJudge, AReachTrialDrivenLiveIsJudgedAsItsHeadlessTrial) {
   ASSERT_TRUE(live) << live.error().str();
   expect_same_trial(*headless, *live);
   EXPECT_THAT(live->metrics_json, ::testing::HasSubstr("\"goals_grasped\":4"));
+}
+
+TEST(LiveJudge, ATemplateTrialDrivenLiveEndsAndRecordsAsItsHeadlessTrial) {
+  // With the automaton (the stick at rest, then the press) and by hand (the stick every
+  // tick): the live trial, its controllers seeded as the headless trial's and its loop
+  // built with the trial's options, ends where the headless trial ended, with the same
+  // recording.
+  for (const bool automaton : {true, false}) {
+    SCOPED_TRACE(automaton ? "automaton" : "by hand");
+    Condition c;
+    c.id = "grasp";
+    c.robot = "panda";
+    c.scene = "table";
+    c.control.scheme = ControlScheme::kTemplate;
+    c.control.template_name = "grasp";
+    c.control.automaton = automaton;
+    c.task.kind = TaskKind::kTemplateGoal;
+    c.task.time_limit_s = 20.0;
+    TrialResources resources;
+    NullSink sink;
+    const Expected<TrialOutcome> headless =
+        run_condition_trial(c, SyntheticUser::kExpert, 3, resources, sink);
+    ASSERT_TRUE(headless) << headless.error().str();
+
+    Expected<CommandRecording> recording = parse_command_recording(headless->input_recording, "");
+    ASSERT_TRUE(recording) << recording.error().str();
+    RecordedPerson person(std::move(recording.value()));
+    LiveInput input{nullptr, [&](std::int64_t t, double) { return person.template_input(t); }};
+    Expected<std::unique_ptr<LiveTask>> task = make_live_task(c, 3, input, nullptr);
+    ASSERT_TRUE(task) << task.error().str();
+    NullSink live_sink;
+    LiveTrial trial(live_sink, std::move(task.value()));
+    LiveBench bench("panda", "table", trial_loop_options(c, 3));
+    bench.run(trial, 100'000);
+    const Expected<TrialOutcome> live = trial.wait();
+    ASSERT_TRUE(live) << live.error().str();
+    EXPECT_EQ(live->success, headless->success);
+    EXPECT_EQ(live->failure, headless->failure);
+    EXPECT_EQ(live->duration_s, headless->duration_s);
+    EXPECT_EQ(live->final_state_json, headless->final_state_json);
+    EXPECT_EQ(live->input_recording, headless->input_recording);
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <sqlite3.h>
 
+#include <QComboBox>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
@@ -17,10 +18,13 @@
 #include <thread>
 
 #include "core/study/trial_replay.h"
+#include "render/hud_overlay.h"
 #include "support/test_paths.h"
 #include "ui/live_study.h"
+#include "ui/main_window.h"
 #include "ui/participant_window.h"
 #include "ui/study_dock.h"
+#include "ui/task_dock.h"
 #include "ui_test_support.h"
 
 namespace scs::test {
@@ -189,6 +193,173 @@ TEST_F(LiveStudyTasks, ReachAndShelfTrialsRunLiveJudgedLoggedAndReplayable) {
     EXPECT_TRUE(r->match()) << "logged " << r->logged_final_state << "\nreplayed "
                             << r->replayed_final_state;
   }
+}
+
+constexpr const char* kHud = R"(id: gui-hud
+title: The participant's glasses during live trials
+design: within
+order: fixed
+trials_per_condition: 1
+conditions:
+  - id: shelf
+    robot: jaco
+    scene: shelf
+    control: {scheme: adaptive_dof}
+    task: {kind: shelf, objects: [shelf_can], time_limit_s: 1}
+  - id: reach_hud
+    robot: panda
+    scene: table
+    control: {scheme: arbitration, method: adaptive, hud: true}
+    task: {kind: reach_grasp, time_limit_s: 1}
+  - id: reach
+    robot: panda
+    scene: table
+    control: {scheme: arbitration, method: adaptive}
+    task: {kind: reach_grasp, time_limit_s: 1}
+)";
+
+TEST_F(LiveStudyTasks, TheParticipantsHudShowsTheTrialsControllerWhereTheConditionUsesIt) {
+  const std::string dir = make_temp_dir("live-hud");
+  const std::string db = dir + "/hud.db";
+  write_file(dir + "/hud.yaml", kHud);
+  ui::MainWindow& w = make_window();
+  ui::StudyDock& dock = w.study_dock();
+  ASSERT_TRUE(
+      dock.new_study(QString::fromStdString(dir + "/hud.yaml"), QString::fromStdString(db)));
+  QTest::keyClicks(w.findChild<QLineEdit*>(QStringLiteral("study.participant")),
+                   QStringLiteral("P01"));
+  QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("study.start")), Qt::LeftButton);
+  ASSERT_NE(dock.live(), nullptr) << (errors_.empty() ? "" : errors_[0].text.toStdString());
+  ui::ParticipantWindow& p = dock.participant_window();
+  QWidget* view = p.view_widget();
+  const auto start_trial = [&] {
+    ASSERT_TRUE(pump([&] { return p.page() == QLatin1String("instructions"); }));
+    QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("study.start")), Qt::LeftButton);
+    ASSERT_TRUE(pump([&] { return p.page() == QLatin1String("trial"); }));
+    for (int i = 0; i < 200 && !(dock.live()->trial() && dock.live()->trial()->status().started);
+         ++i) {
+      run_wall_ms(w, 5);
+      QApplication::processEvents(QEventLoop::AllEvents, 5);
+    }
+    ASSERT_TRUE(dock.live()->trial() && dock.live()->trial()->status().started);
+    run_wall_ms(w, 100);
+    p.display_tick();
+  };
+
+  // Adaptive DoF: the glasses show the controlled DoF; the mode key puts the cardinal
+  // modes on them, one of them driven.
+  start_trial();
+  EXPECT_TRUE(p.hud_shown());
+  EXPECT_EQ(render::hud_status_text(p.hud().state()), QStringLiteral("ADAPTIVE"));
+  EXPECT_FALSE(p.hud().state().current_E.empty());
+  tap(view, Qt::Key_Tab, w);
+  p.display_tick();
+  EXPECT_EQ(render::hud_status_text(p.hud().state()), QStringLiteral("FALLBACK"));
+  EXPECT_GE(p.hud().state().active_mode, 0);
+  EXPECT_FALSE(render::hud_mode_labels(p.hud().state()).isEmpty());
+  EXPECT_EQ(p.hud().state().selection_gestures, 1);
+  ASSERT_TRUE(drive_until_trial_ends(w, dock, 5.0));
+  EXPECT_TRUE(p.hud().state().current_E.empty()) << "the glasses are cleared after the trial";
+
+  // Arbitration with the HUD asked for: the goal the controller pursues, in its colour.
+  start_trial();
+  EXPECT_TRUE(p.hud_shown());
+  const std::string state = dock.live()->trial()->status().state;  // "goal <name>"
+  ASSERT_THAT(state, HasSubstr("goal "));
+  EXPECT_EQ(p.hud().state().goal.toStdString(), state.substr(5));
+  EXPECT_EQ(render::hud_status_text(p.hud().state()), QStringLiteral("GOAL"));
+  ASSERT_TRUE(drive_until_trial_ends(w, dock, 5.0));
+
+  // Arbitration as its paper runs it: no HUD at all.
+  start_trial();
+  EXPECT_FALSE(p.hud_shown());
+  EXPECT_TRUE(p.hud().isHidden());
+  EXPECT_TRUE(p.hud().state().goal.isEmpty());
+  EXPECT_TRUE(p.hud().state().current_E.empty());
+  ASSERT_TRUE(drive_until_trial_ends(w, dock, 5.0));
+  ASSERT_TRUE(pump([&] { return !dock.live()->running(); }));
+}
+
+constexpr const char* kTemplate = R"(id: gui-template
+title: A template trial through the GUI
+design: within
+order: fixed
+trials_per_condition: 1
+conditions:
+  - id: grasp
+    robot: panda
+    scene: table
+    control: {scheme: template, template: grasp, automaton: true}
+    task: {kind: template_goal, time_limit_s: 3}
+)";
+
+TEST_F(LiveStudyTasks, ATemplateTrialRecordsThePersonsInputAndReplaysBitForBit) {
+  const std::string dir = make_temp_dir("live-template");
+  const std::string db = dir + "/template.db";
+  write_file(dir + "/template.yaml", kTemplate);
+  ui::MainWindow& w = make_window();
+  ui::StudyDock& dock = w.study_dock();
+  ASSERT_TRUE(
+      dock.new_study(QString::fromStdString(dir + "/template.yaml"), QString::fromStdString(db)));
+  QTest::keyClicks(w.findChild<QLineEdit*>(QStringLiteral("study.participant")),
+                   QStringLiteral("P01"));
+  QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("study.start")), Qt::LeftButton);
+  ASSERT_NE(dock.live(), nullptr) << (errors_.empty() ? "" : errors_[0].text.toStdString());
+  ui::ParticipantWindow& p = dock.participant_window();
+  QWidget* view = p.view_widget();
+  ASSERT_TRUE(pump([&] { return p.page() == QLatin1String("instructions"); }));
+  QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("study.start")), Qt::LeftButton);
+  ASSERT_TRUE(pump([&] { return p.page() == QLatin1String("trial"); }));
+  for (int i = 0; i < 200 && !(dock.live()->trial() && dock.live()->trial()->status().started);
+       ++i) {
+    run_wall_ms(w, 5);
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+  }
+  ASSERT_TRUE(dock.live()->trial() && dock.live()->trial()->status().started);
+  // The stick, the gripper, the automaton on and off again, the stick and the gripper.
+  QTest::keyPress(view, Qt::Key_W);
+  run_wall_ms(w, 300);
+  QTest::keyRelease(view, Qt::Key_W);
+  // Meanwhile the Task dock shows the trial's template (the studio runs none), read-only.
+  dock.refresh();
+  w.task_dock().refresh();
+  EXPECT_THAT(w.task_dock().status_label()->text().toStdString(), HasSubstr("State: "));
+  EXPECT_TRUE(w.task_dock().read_only());
+  EXPECT_FALSE(w.task_dock().template_combo()->isEnabled());
+  EXPECT_FALSE(w.task_dock().jump_button()->isEnabled());
+  tap(view, Qt::Key_C, w);
+  tap(view, Qt::Key_T, w);
+  tap(view, Qt::Key_T, w);
+  QTest::keyPress(view, Qt::Key_D);
+  run_wall_ms(w, 200);
+  QTest::keyRelease(view, Qt::Key_D);
+  tap(view, Qt::Key_O, w);
+  ASSERT_TRUE(drive_until_trial_ends(w, dock, 10.0))
+      << w.findChild<QLabel*>(QStringLiteral("study.last_trial"))->text().toStdString();
+  ASSERT_TRUE(pump([&] { return !dock.live()->running(); }));
+  ASSERT_TRUE(pump([&] { return !w.task_dock().read_only(); }));
+  w.task_dock().refresh();
+  EXPECT_EQ(w.task_dock().status_label()->text(),
+            QStringLiteral("Direct teleoperation: no template."));
+  EXPECT_TRUE(w.task_dock().template_combo()->isEnabled());
+
+  // The recording is the person's input in the template format: the stick, the gripper
+  // buttons, the autonomy presses.
+  const auto recording = rows(db, "SELECT input_recording FROM trials");
+  ASSERT_EQ(recording.size(), 1u);
+  EXPECT_THAT(recording[0], HasSubstr(R"("command":"template")"));
+  EXPECT_THAT(recording[0], HasSubstr(R"("buttons":["gripper_close","gripper_open"])"));
+  EXPECT_THAT(recording[0], HasSubstr(R"("event":"autonomy_on")"));
+  EXPECT_THAT(recording[0], HasSubstr(R"("event":"autonomy_off")"));
+  EXPECT_THAT(recording[0], HasSubstr(R"("buttons":"10")"));
+  EXPECT_THAT(recording[0], HasSubstr(R"("buttons":"01")"));
+  EXPECT_THAT(rows(db, "SELECT COUNT(*) FROM events WHERE kind = 'autonomy_on'"), ElementsAre("1"));
+
+  const Expected<study::ReplayResult> r = study::replay_trial(db, "P01", 1);
+  ASSERT_TRUE(r) << r.error().str();
+  EXPECT_GT(r->recorded_ticks, 2900);
+  EXPECT_TRUE(r->match()) << "logged " << r->logged_final_state << "\nreplayed "
+                          << r->replayed_final_state;
 }
 
 }  // namespace
