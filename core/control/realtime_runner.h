@@ -176,7 +176,7 @@ class RealtimeRunner {
     enum class Kind { kPause, kResume, kStep, kSpeed, kReset };
     Kind kind;
     double speed = 1.0;
-    std::optional<ControlLoopOptions> loop;  // kReset: new loop options
+    std::optional<ControlLoopOptions> loop = std::nullopt;  // kReset: new loop options
   };
   struct RtfSample {
     std::int64_t wall_ns;
