@@ -23,6 +23,7 @@
 #include "ui/live_study.h"
 #include "ui/main_window.h"
 #include "ui/participant_window.h"
+#include "ui/smart_glasses_panel.h"
 #include "ui/study_dock.h"
 #include "ui/task_dock.h"
 #include "ui_test_support.h"
