@@ -108,7 +108,9 @@ TEST(LiveTrial, WithoutInputTheRobotHoldsStillAndTheTrialEndsAtItsTimeLimit) {
   for (const auto& ch : sink.channels) ASSERT_EQ(ch[1], 0.0) << "the automaton stayed off";
   // After the end it commands nothing.
   EXPECT_TRUE((*trial)->next_command(0, 1.5, *b.loop).is_zero());
-  EXPECT_THAT(out->input_recording, HasSubstr("\"command\":\"twist\""));
+  // The person's input in the template format, without the press the condition ignores.
+  EXPECT_THAT(out->input_recording, HasSubstr("\"command\":\"template\""));
+  EXPECT_THAT(out->input_recording, testing::Not(HasSubstr("autonomy_on")));
 }
 
 TEST(LiveTrial, ThePersonHandsOverToTheAutomatonAndTheGraspSucceedsBeforeTheLimit) {
