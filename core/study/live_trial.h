@@ -26,10 +26,15 @@
 // runner reset for the trial, which `ready` tells); ticks of the loop before get a zero
 // command.
 //
-// The input recording (TrialOutcome::input_recording): for shelf and reach trials the
-// person's input in the headless trials' format (core/study/trial_recording.h), so
-// `scstudio replay` replays it; for template trials the command that reached the robot
-// (command "twist"), for reading only.
+// - template_goal, the input: the person's stick x and gripper buttons and (where the
+//   condition has the automaton) the autonomy button, read from the pipeline by the task
+//   and applied to the template's controller as its replay applies them
+//   (TemplateInputApplier); the controllers' automata seeded as a headless trial's are.
+//
+// The input recording (TrialOutcome::input_recording): the person's input in the headless
+// trials' format (core/study/trial_recording.h), so `scstudio replay` replays every live
+// trial bit for bit. The runner's loop for the trial is built with the trial's loop
+// options (trial_loop_options(): a template trial's IK seeded from the trial's seed).
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -40,6 +45,8 @@
 #include <string>
 #include <vector>
 
+#include "core/adaptive_dof/dof_command_source.h"
+#include "core/arbitration/arbitration_command_source.h"
 #include "core/common/diagnostic.h"
 #include "core/control/command_source.h"
 #include "core/control/tick_observer.h"
@@ -51,12 +58,24 @@
 
 namespace scs::study {
 
+// What the participant's smart glasses show of the running trial, from the sources the
+// GUI's own schemes show theirs with: shelf, the DoF controller's status as the Control
+// Modes dock reads it (dof_control_status()); reach, the goal the controller pursues
+// (reach_goal_view()) and the gripper. Template trials have none.
+struct LiveTrialHud {
+  std::optional<DofControlStatus> dof;
+  std::optional<ReachGoalView> reach_goal;
+  double gripper_opening = 1.0;
+  bool holding = false;
+};
+
 // What the experimenter's console shows of the running trial (any thread).
 struct LiveTrialStatus {
   bool started = false;  // the first tick of the trial's loop ran
   bool ended = false;
   double t_s = 0.0;   // trial time
   std::string state;  // "grasp/approach", "shelf_can", "goal red_cube": the task's state
+  LiveTrialHud hud;   // refreshed every LiveTrial::kHudEveryTicks ticks
 };
 
 // What a live trial asks of whoever runs it.
@@ -71,7 +90,6 @@ struct LiveTrialHooks {
 
 // Where a live task reads the person's input each tick: the pipeline (their devices
 // through the bindings), or `read` instead (a test's person, a recording played back).
-// Template tasks read the pipeline only.
 struct LiveInput {
   std::shared_ptr<InputPipeline> pipeline;
   std::function<InputCommand(std::int64_t tick, double t_s)> read;
@@ -103,6 +121,11 @@ class LiveTask {
   [[nodiscard]] virtual std::string state() const = 0;
   [[nodiscard]] virtual double duration_s(const ControlLoop& loop) const = 0;
   [[nodiscard]] virtual std::string recording() = 0;
+  // After a tick: what the participant's glasses show now (`ticks`: the trial's so far).
+  [[nodiscard]] virtual LiveTrialHud hud(const ControlLoop& /*loop*/,
+                                         std::int64_t /*ticks*/) const {
+    return {};
+  }
   // The template source that drives now (null for the other tasks).
   [[nodiscard]] virtual std::shared_ptr<TemplateCommandSource> template_stage() const {
     return nullptr;
@@ -111,6 +134,8 @@ class LiveTask {
 
 class LiveTrial final : public CommandSource, public TickObserver {
  public:
+  // The HUD's refresh (50 Hz at 1 kHz), as DofCommandSource refreshes the dock's status.
+  static constexpr int kHudEveryTicks = DofCommandSource::kRefreshEveryTicks;
   LiveTrial(TrialSink& sink, std::unique_ptr<LiveTask> task, LiveTrialHooks hooks = {});
 
   // --- the runner's thread -------------------------------------------------------------
@@ -143,6 +168,7 @@ class LiveTrial final : public CommandSource, public TickObserver {
   double last_t_s_ = 0.0;              // a clock that goes back: the runner was reset
   bool awaiting_scene_ = false;        // reach: a fresh scene was asked for
   Command command_;                    // of the tick under way
+  std::int64_t ticks_ = 0;             // of the trial
   double t_before_s_ = 0.0;
 
   mutable std::mutex mutex_;
