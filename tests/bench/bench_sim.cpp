@@ -1,10 +1,13 @@
-// Physics benchmarks: one 1 kHz step of the shipped Panda in the table scene, after
-// settling (resting objects asleep). Target: >= 50x real time, i.e. < 20 us per step.
+// Physics benchmarks: one 1 kHz control tick (IK + physics step) after settling (resting
+// objects asleep): the shipped Panda in the table scene, and Rollin' Justin (47 DoF: base,
+// torso, neck, two arms, two four-finger hands) on a bare floor. Target for both: >= 50x
+// real time, i.e. < 20 us per tick.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "core/control/control_loop.h"
 #include "core/robot/robot_registry.h"
@@ -15,10 +18,19 @@ namespace {
 
 enum class Mode { kTick, kRawStep, kTickMoving };
 
-std::unique_ptr<ControlLoop> settled_panda_on_table() {
-  const RobotSpec* spec = RobotRegistry::builtin().find("panda");
-  if (spec == nullptr) throw std::runtime_error("panda not found in " + assets_dir());
-  Expected<Scene> scene = load_scene_by_name("table");
+// The mobile robots stand on a floor (the shipped scenes put the base on the table top).
+constexpr const char* kFloorScene =
+    "name: floor\n"
+    "robot:\n"
+    "  base: {xyz: [0, 0, 0]}\n"
+    "objects:\n"
+    "  - {name: floor, shape: box, size: [6, 6, 0.1], mass: 0, pose: {xyz: [0, 0, -0.05]}}\n";
+
+std::unique_ptr<ControlLoop> settled(const std::string& robot, const std::string& scene_name) {
+  const RobotSpec* spec = RobotRegistry::builtin().find(robot);
+  if (spec == nullptr) throw std::runtime_error(robot + " not found in " + assets_dir());
+  Expected<Scene> scene = scene_name == "floor" ? load_scene_string(kFloorScene, "floor")
+                                                : load_scene_by_name(scene_name);
   if (!scene.ok()) throw std::runtime_error(scene.error().str());
   Expected<std::unique_ptr<ControlLoop>> loop = ControlLoop::create(*spec, scene.value());
   if (!loop.ok()) throw std::runtime_error(loop.error().str());
@@ -28,8 +40,9 @@ std::unique_ptr<ControlLoop> settled_panda_on_table() {
   return std::move(loop.value());
 }
 
-void BM_PhysicsStepPandaTable(benchmark::State& state, Mode mode) {
-  auto loop = settled_panda_on_table();
+void run_ticks(benchmark::State& state, const std::string& robot, const std::string& scene,
+               Mode mode) {
+  auto loop = settled(robot, scene);
   const Command zero;
   Command moving;
   std::int64_t i = 0;
@@ -56,10 +69,21 @@ void BM_PhysicsStepPandaTable(benchmark::State& state, Mode mode) {
                                                     benchmark::Counter::kIsRate);
 }
 
+void BM_PhysicsStepPandaTable(benchmark::State& state, Mode mode) {
+  run_ticks(state, "panda", "table", mode);
+}
+
+void BM_PhysicsStepJustinFloor(benchmark::State& state, Mode mode) {
+  run_ticks(state, "justin", "floor", mode);
+}
+
 BENCHMARK_CAPTURE(BM_PhysicsStepPandaTable, tick, Mode::kTick)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PhysicsStepPandaTable, raw_step, Mode::kRawStep)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PhysicsStepPandaTable, tick_moving, Mode::kTickMoving)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStepJustinFloor, tick, Mode::kTick)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStepJustinFloor, tick_moving, Mode::kTickMoving)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
