@@ -27,6 +27,42 @@ Eigen::Matrix3d orthonormalized(const Eigen::Matrix3d& R) {
   return Eigen::Quaterniond(R).normalized().toRotationMatrix();
 }
 
+// Joints no command reaches: neither the IK (whole-body or arm-only) nor the gripper command
+// moves them, nor the base or a coupling; they hold their start posture (Justin's neck, the
+// idle arm and its hand). The simulation welds them: each link in Bullet's articulated-body
+// dynamics costs as much as an arm link, and Justin has 21 such links of 47.
+std::vector<std::string> idle_joints(const RobotModel& m, const RobotSpec& spec, const IkSolver& ik,
+                                     const std::optional<WholeBodyIk>& wbik) {
+  std::vector<char> moved(static_cast<std::size_t>(m.dof), 0);
+  const auto mark = [&](int i) {
+    if (i >= 0 && i < m.dof) moved[static_cast<std::size_t>(i)] = 1;
+  };
+  const auto mark_joint = [&](const std::string& name) {
+    const int j = m.joint_index(name);
+    if (j >= 0) mark(m.joints[static_cast<std::size_t>(j)].q_index);
+  };
+  for (int i : ik.chain_q_indices()) mark(i);
+  if (wbik) {
+    for (bool whole_body : {true, false}) {
+      for (int i : wbik->moved_q_indices(whole_body)) mark(i);
+    }
+  }
+  for (const std::string& name : spec.gripper.joints) mark_joint(name);
+  if (spec.mobile_base) {
+    for (const std::string& name : spec.mobile_base->joints) mark_joint(name);
+  }
+  for (const JointCoupling& c : spec.couplings) {
+    mark_joint(c.joint);
+    for (const JointCoupling::Term& t : c.terms) mark_joint(t.joint);
+  }
+  std::vector<std::string> idle;
+  for (const Joint& j : m.joints) {
+    if (j.q_index < 0 || j.mimic || moved[static_cast<std::size_t>(j.q_index)]) continue;
+    idle.push_back(j.name);
+  }
+  return idle;
+}
+
 }  // namespace
 
 ControlLoop::~ControlLoop() = default;
@@ -121,6 +157,7 @@ Expected<std::unique_ptr<ControlLoop>> ControlLoop::create(const RobotModel& mod
   robot.q_initial = loop->q_home_;
   robot.mobile_base = spec.mobile_base;
   robot.couplings = spec.couplings;
+  robot.welded_joints = idle_joints(m, spec, *loop->ik_, loop->wbik_);
   Expected<std::unique_ptr<Simulation>> sim = Simulation::create(m, robot, scene, options.sim);
   if (!sim.ok()) return sim.error();
   loop->sim_ = std::move(sim.value());

@@ -258,7 +258,8 @@ struct Simulation::Impl {
   std::vector<int> link_body;           // model link -> body
   std::vector<Eigen::Isometry3d> X_BL;  // model link frame in its body's frame B
   std::vector<Eigen::Isometry3d> X_CL;  // model link frame in its body's C frame
-  std::vector<int> q_body;              // q index -> body
+  std::vector<int> q_body;              // q index -> body; -1 for a welded joint
+  std::vector<int> q_joint;             // q index -> model joint
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   // Joint servo data per q index: goals after clamping, effort limit, bandwidth.
   std::vector<double> q_goal, qd_goal, effort, bandwidth;
@@ -266,6 +267,7 @@ struct Simulation::Impl {
   std::vector<Eigen::Vector3d> p_CJ, axis_C;
   std::vector<std::vector<int>> ancestor_q;  // per q index: q indices of joints above it
   std::vector<char> joint_prismatic;         // per q index
+  std::vector<char> welded_joint;            // per model joint
   // Scratch of apply_joint_control (sized once: no allocation in a step).
   std::vector<Eigen::Vector3d> c_W, comp_mc, joint_a_W, joint_p_W;
   std::vector<Eigen::Matrix3d> R_WC, comp_IO;
@@ -431,9 +433,45 @@ struct Simulation::Impl {
     return true;
   }
 
-  // Bodies: a fixed joint merges the child link into its parent's body.
+  // Welded joints (SimRobotConfig::welded_joints) and the mimic joints of welded masters.
+  Expected<bool> find_welded_joints() {
+    welded_joint.assign(model.joints.size(), 0);
+    for (const std::string& name : robot.welded_joints) {
+      const int j = model.joint_index(name);
+      if (j < 0 || model.joints[static_cast<std::size_t>(j)].q_index < 0) {
+        return error(model.source_file, "welded joint '" + name + "' is not a movable joint");
+      }
+      welded_joint[static_cast<std::size_t>(j)] = 1;
+      const int i = model.joints[static_cast<std::size_t>(j)].q_index;
+      if (base && std::find(base->q_indices().begin(), base->q_indices().end(), i) !=
+                      base->q_indices().end()) {
+        return error(model.source_file, "welded joint '" + name + "' is a mobile base joint");
+      }
+    }
+    for (std::size_t j = 0; j < model.joints.size(); ++j) {
+      const auto& mimic = model.joints[j].mimic;
+      if (mimic && welded_joint[static_cast<std::size_t>(mimic->master_joint)]) welded_joint[j] = 1;
+    }
+    q = initial_q();
+    return true;
+  }
+
+  // A movable joint's motion at its initial position.
+  Eigen::Isometry3d joint_motion(const Joint& joint) const {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    const double qi = q[joint.q_index];
+    if (joint.type == JointType::kPrismatic) {
+      X.translation() = qi * joint.axis_J.normalized();
+    } else {
+      X.linear() = Eigen::AngleAxisd(qi, joint.axis_J.normalized()).toRotationMatrix();
+    }
+    return X;
+  }
+
+  // Bodies: a fixed (or welded) joint merges the child link into its parent's body.
   Expected<bool> group_links_into_bodies() {
     const std::string& file = model.source_file;
+    if (Expected<bool> r = find_welded_joints(); !r.ok()) return r;
     const int n_links = static_cast<int>(model.links.size());
     link_body.assign(static_cast<std::size_t>(n_links), -1);
     X_BL.assign(static_cast<std::size_t>(n_links), Eigen::Isometry3d::Identity());
@@ -452,6 +490,10 @@ struct Simulation::Impl {
         link_body[static_cast<std::size_t>(l)] = parent_body;
         X_BL[static_cast<std::size_t>(l)] =
             X_BL[static_cast<std::size_t>(joint.parent_link)] * joint.X_PJ;
+      } else if (welded_joint[static_cast<std::size_t>(link.parent_joint)]) {
+        link_body[static_cast<std::size_t>(l)] = parent_body;
+        X_BL[static_cast<std::size_t>(l)] =
+            X_BL[static_cast<std::size_t>(joint.parent_link)] * joint.X_PJ * joint_motion(joint);
       } else {
         RobotBody b;
         b.first_link = l;
@@ -563,12 +605,19 @@ struct Simulation::Impl {
     world->addMultiBody(mb.get());
 
     q_body.assign(static_cast<std::size_t>(model.dof), -1);
+    q_joint.assign(static_cast<std::size_t>(model.dof), -1);
+    for (std::size_t j = 0; j < model.joints.size(); ++j) {
+      const int i = model.joints[j].q_index;
+      if (i >= 0 && i < model.dof) q_joint[static_cast<std::size_t>(i)] = static_cast<int>(j);
+    }
     for (std::size_t b = 1; b < bodies.size(); ++b) {
       if (bodies[b].q_index >= 0 && bodies[b].q_index < model.dof) {
         q_body[static_cast<std::size_t>(bodies[b].q_index)] = static_cast<int>(b);
       }
     }
     for (int i = 0; i < model.dof; ++i) {
+      const int j = q_joint[static_cast<std::size_t>(i)];
+      if (j >= 0 && welded_joint[static_cast<std::size_t>(j)]) continue;
       if (q_body[static_cast<std::size_t>(i)] < 0) {
         return error(file, "configuration index " + std::to_string(i) + " has no movable joint");
       }
@@ -643,18 +692,25 @@ struct Simulation::Impl {
   }
 
   // The initial configuration, inside the joint limits.
-  void set_initial_configuration() {
-    q = Eigen::VectorXd::Zero(model.dof);
-    if (robot.q_initial.size() == model.dof) q = robot.q_initial;
-    model.apply_mimic(&q);
-    apply_couplings(couplings, q);
+  Eigen::VectorXd initial_q() const {
+    Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.dof);
+    if (robot.q_initial.size() == model.dof) q0 = robot.q_initial;
+    model.apply_mimic(&q0);
+    apply_couplings(couplings, q0);
     const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
     for (int i = 0; i < model.dof; ++i) {
-      if (!std::isfinite(q[i])) q[i] = 0.0;
-      if (std::isfinite(lo[i])) q[i] = std::max(q[i], lo[i]);
-      if (std::isfinite(hi[i])) q[i] = std::min(q[i], hi[i]);
-      mb->setJointPos(bodies[static_cast<std::size_t>(q_body[static_cast<std::size_t>(i)])].mb_link,
-                      q[i]);
+      if (!std::isfinite(q0[i])) q0[i] = 0.0;
+      if (std::isfinite(lo[i])) q0[i] = std::max(q0[i], lo[i]);
+      if (std::isfinite(hi[i])) q0[i] = std::min(q0[i], hi[i]);
+    }
+    return q0;
+  }
+
+  void set_initial_configuration() {
+    for (int i = 0; i < model.dof; ++i) {
+      if (const int b = q_body[static_cast<std::size_t>(i)]; b >= 0) {
+        mb->setJointPos(bodies[static_cast<std::size_t>(b)].mb_link, q[i]);
+      }
     }
     mb->forwardKinematics(scratch_rot, scratch_pos);
   }
@@ -724,9 +780,10 @@ struct Simulation::Impl {
     tau_gravity = Eigen::VectorXd::Zero(model.dof);
     tau_command = Eigen::VectorXd::Zero(model.dof);
     for (std::size_t i = 0; i < n_q; ++i) {
-      const RobotBody& body = bodies[static_cast<std::size_t>(q_body[i])];
       joint_prismatic[i] =
-          model.joints[static_cast<std::size_t>(body.joint)].type == JointType::kPrismatic;
+          model.joints[static_cast<std::size_t>(q_joint[i])].type == JointType::kPrismatic;
+      if (q_body[i] < 0) continue;  // welded
+      const RobotBody& body = bodies[static_cast<std::size_t>(q_body[i])];
       for (int a = body.parent_body; a > 0; a = bodies[static_cast<std::size_t>(a)].parent_body) {
         if (bodies[static_cast<std::size_t>(a)].q_index >= 0) {
           ancestor_q[i].push_back(bodies[static_cast<std::size_t>(a)].q_index);
@@ -734,8 +791,7 @@ struct Simulation::Impl {
       }
     }
     for (std::size_t i = 0; i < n_q; ++i) {
-      const Joint& joint =
-          model.joints[static_cast<std::size_t>(bodies[static_cast<std::size_t>(q_body[i])].joint)];
+      const Joint& joint = model.joints[static_cast<std::size_t>(q_joint[i])];
       if (joint.type != JointType::kContinuous && std::isfinite(joint.lower) &&
           std::isfinite(joint.upper) && joint.lower <= joint.upper) {
         q_lo[i] = joint.lower;
@@ -989,6 +1045,7 @@ struct Simulation::Impl {
     }
     const int n = model.dof;
     for (int i = 0; i < n; ++i) {
+      if (q_body[static_cast<std::size_t>(i)] < 0) continue;  // welded
       const auto b = static_cast<std::size_t>(q_body[static_cast<std::size_t>(i)]);
       joint_a_W[static_cast<std::size_t>(i)] = R_WC[b] * axis_C[b];
       joint_p_W[static_cast<std::size_t>(i)] = c_W[b] + R_WC[b] * p_CJ[b];
@@ -1008,6 +1065,7 @@ struct Simulation::Impl {
     const Eigen::Vector3d& g_W = scene.gravity_W;
     for (int i = 0; i < n; ++i) {
       const auto ki = static_cast<std::size_t>(i);
+      if (q_body[ki] < 0) continue;  // welded: its row of M and accel stay zero
       const auto b = static_cast<std::size_t>(q_body[ki]);
       const double m = comp_m[b];
       const Eigen::Vector3d c = comp_mc[b] / m;
@@ -1031,6 +1089,7 @@ struct Simulation::Impl {
     tau_command.noalias() = M * accel;
     for (int i = 0; i < n; ++i) {
       const auto ki = static_cast<std::size_t>(i);
+      if (q_body[ki] < 0) continue;
       const int link = bodies[static_cast<std::size_t>(q_body[ki])].mb_link;
       double tau = std::clamp(tau_command[i] - tau_gravity[i], -effort[ki], effort[ki]);
       // End stops: a stiff spring-damper beyond a joint limit, not bounded by the motor's
@@ -1085,7 +1144,7 @@ struct Simulation::Impl {
     }
     if (has_tau_external) {
       for (int i = 0; i < model.dof; ++i) {
-        if (tau_external[i] != 0.0) {
+        if (tau_external[i] != 0.0 && q_body[static_cast<std::size_t>(i)] >= 0) {
           mb->addJointTorque(
               bodies[static_cast<std::size_t>(q_body[static_cast<std::size_t>(i)])].mb_link,
               tau_external[i]);
@@ -1120,6 +1179,7 @@ struct Simulation::Impl {
 
   void read_robot_state() {
     for (int i = 0; i < model.dof; ++i) {
+      if (q_body[static_cast<std::size_t>(i)] < 0) continue;  // welded: q keeps its value
       const int link =
           bodies[static_cast<std::size_t>(q_body[static_cast<std::size_t>(i)])].mb_link;
       q[i] = mb->getJointPos(link);
@@ -1402,6 +1462,7 @@ struct Simulation::Impl {
   // Finds the first non-finite or absurd value; empty `what` = all good.
   void find_bad_state(std::string* what, std::string* message) const {
     for (int i = 0; i < model.dof; ++i) {
+      if (q_body[static_cast<std::size_t>(i)] < 0) continue;
       const RobotBody& body = bodies[static_cast<std::size_t>(q_body[static_cast<std::size_t>(i)])];
       const std::string& joint = model.joints[static_cast<std::size_t>(body.joint)].name;
       const double qi = mb->getJointPos(body.mb_link);
@@ -1624,6 +1685,10 @@ void Simulation::set_joint_positions(const Eigen::VectorXd& q) {
   apply_couplings(s.couplings, q_set);
   if (s.base) s.base->stop();
   for (int i = 0; i < s.model.dof; ++i) {
+    if (s.q_body[static_cast<std::size_t>(i)] < 0) {  // welded: stays where it is
+      q_set[i] = s.q[i];
+      continue;
+    }
     const int link =
         s.bodies[static_cast<std::size_t>(s.q_body[static_cast<std::size_t>(i)])].mb_link;
     s.mb->setJointPos(link, q_set[i]);

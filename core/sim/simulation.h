@@ -58,6 +58,11 @@ struct SimRobotConfig {
   // set_base_velocity() only; and joints whose servos follow others (Justin's torso).
   std::optional<MobileBaseSpec> mobile_base;
   std::vector<JointCoupling> couplings;
+  // Movable joints held rigidly at their initial position (with the mimic joints that follow
+  // them): no Bullet link, no servo, their targets and teleports ignored, q keeps the
+  // initial value. For joints no command reaches (ControlLoop: Justin's neck, idle arm and
+  // hand): each link in the articulated-body dynamics costs as much as an arm link.
+  std::vector<std::string> welded_joints;
 };
 
 // A contact point between two bodies. A body is a robot link (link >= 0, the first

@@ -5,9 +5,11 @@
 
 #include <random>
 
+#include "core/control/control_loop.h"
 #include "core/robot/joint_coupling.h"
 #include "core/robot/kinematics.h"
 #include "core/robot/robot_registry.h"
+#include "core/sim/scene.h"
 
 namespace scs {
 namespace {
@@ -182,6 +184,53 @@ TEST(DlrRobots, HomeIsInsideTheLimitsAndHandsInFrontOfTheRobot) {
     EXPECT_GT(p.z(), 0.8) << id;
     EXPECT_LT(p.z(), 1.1) << id;
   }
+}
+
+// Justin's neck, idle (left) arm and its hand: no command reaches them, so they hold their
+// start posture exactly (welded in the simulation) while the right arm, the torso and the
+// base reach forward; the right hand still closes.
+TEST(DlrRobots, JustinIdleArmNeckAndHandHoldTheirStartPoseExactly) {
+  const RobotSpec* spec = RobotRegistry::builtin().find("justin");
+  ASSERT_NE(spec, nullptr);
+  Expected<Scene> floor = load_scene_string(
+      "name: floor\nrobot:\n  base: {xyz: [0, 0, 0]}\nobjects:\n  - {name: floor, shape: box, "
+      "size: [6, 6, 0.1], mass: 0, pose: {xyz: [0, 0, -0.05]}}\n",
+      "floor");
+  ASSERT_TRUE(floor.ok()) << floor.error().str();
+  auto made = ControlLoop::create(*spec, floor.value());
+  ASSERT_TRUE(made.ok()) << made.error().str();
+  ControlLoop& loop = *made.value();
+  const RobotModel& m = loop.sim().model();
+  std::vector<std::string> idle = {"justin_neck_pan", "justin_neck_tilt"};
+  for (int k = 1; k <= 7; ++k) idle.push_back("justin_left_joint" + std::to_string(k));
+  for (const char* f : {"thumb", "finger1", "finger2", "finger3"}) {
+    for (int k = 1; k <= 3; ++k)
+      idle.push_back(std::string("justin_left_") + f + "_joint" + std::to_string(k));
+  }
+  const Eigen::VectorXd q0 = loop.sim().q();
+  const int chest = m.link_index("justin_left_arm_base");
+  const int palm = m.link_index("justin_left_thumb_link3");
+  ASSERT_GE(chest, 0);
+  ASSERT_GE(palm, 0);
+  const Eigen::Isometry3d X_CP = loop.sim().link_pose(chest).inverse() * loop.sim().link_pose(palm);
+  const int tcp = m.link_index(spec->tcp_link);
+  const Eigen::Vector3d p_start = loop.sim().link_pose(tcp).translation();
+  Command reach;
+  reach.twist_W[0] = 0.1;  // forward, 2 s
+  reach.gripper = GripperCommand::kClose;
+  for (int i = 0; i < 2000; ++i) loop.tick(reach);
+  EXPECT_GT(loop.sim().link_pose(tcp).translation().x() - p_start.x(), 0.1);
+  for (const std::string& name : idle) {
+    const int q = m.joints[static_cast<std::size_t>(m.joint_index(name))].q_index;
+    ASSERT_GE(q, 0) << name;
+    EXPECT_EQ(loop.sim().q()[q], q0[q]) << name;
+  }
+  const Eigen::Isometry3d X_CP_after =
+      loop.sim().link_pose(chest).inverse() * loop.sim().link_pose(palm);
+  EXPECT_TRUE(X_CP_after.isApprox(X_CP, 1e-9)) << (X_CP_after.matrix() - X_CP.matrix());
+  const int right_thumb =
+      m.joints[static_cast<std::size_t>(m.joint_index("justin_right_thumb_joint1"))].q_index;
+  EXPECT_GT(loop.sim().q()[right_thumb] - q0[right_thumb], 0.5);
 }
 
 }  // namespace

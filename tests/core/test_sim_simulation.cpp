@@ -575,6 +575,44 @@ TEST(Simulation, RejectsModelsItCannotDrive) {
   const auto bad_gripper = Simulation::create(p.model, robot, p.scene);
   ASSERT_FALSE(bad_gripper.ok());
   EXPECT_NE(bad_gripper.error().message.find("panda_finger_joint9"), std::string::npos);
+  robot.gripper = p.spec.gripper;
+  robot.welded_joints = {"panda_hand_joint"};  // a fixed joint
+  const auto bad_weld = Simulation::create(p.model, robot, p.scene);
+  ASSERT_FALSE(bad_weld.ok());
+  EXPECT_EQ(bad_weld.error().message, "welded joint 'panda_hand_joint' is not a movable joint");
+}
+
+// A welded joint is held rigidly at its initial position: its link does not sag under
+// gravity (a servoed one does, by a little), its target is ignored, and the mimic follower
+// of a welded master is welded with it. The joints around it still move.
+TEST(Simulation, WeldedJointsHoldTheirInitialPositionExactly) {
+  const Panda& p = panda();
+  SimRobotConfig robot;
+  robot.X_WB = p.X_WB;
+  robot.flange_link = p.spec.flange_link;
+  robot.q_initial = p.q_home;
+  robot.welded_joints = {"panda_joint6", "panda_finger_joint1"};
+  auto made = Simulation::create(p.model, robot, p.scene);
+  ASSERT_TRUE(made.ok()) << made.error().str();
+  Simulation& sim = *made.value();
+  const int q4 = p.q_index("panda_joint4"), q6 = p.q_index("panda_joint6");
+  const int f1 = p.q_index("panda_finger_joint1"), f2 = p.q_index("panda_finger_joint2");
+  const int link6 = p.model.link_index("panda_link6"), link7 = p.model.link_index("panda_link7");
+  const Eigen::Isometry3d X_67 = sim.link_pose(link6).inverse() * sim.link_pose(link7);
+  Eigen::VectorXd target = p.q_home;
+  target[q4] += 0.2;
+  target[q6] += 0.5;
+  target[f1] = 0.0;
+  for (int i = 0; i < 500; ++i) {
+    sim.set_joint_targets(target, Eigen::VectorXd::Zero(p.model.dof));
+    sim.step();
+  }
+  EXPECT_EQ(sim.q()[q6], p.q_home[q6]);
+  EXPECT_EQ(sim.q()[f1], p.q_home[f1]);
+  EXPECT_EQ(sim.q()[f2], p.q_home[f1]);
+  const Eigen::Isometry3d X_67_after = sim.link_pose(link6).inverse() * sim.link_pose(link7);
+  EXPECT_TRUE(X_67_after.isApprox(X_67, 1e-12)) << (X_67_after.matrix() - X_67.matrix());
+  EXPECT_NEAR(sim.q()[q4], target[q4], 1e-3);
 }
 
 }  // namespace
