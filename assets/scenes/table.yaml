@@ -7,6 +7,14 @@ name: table
 description: Table with a mug, a bottle, four coloured cubes, a basket, a cabinet with a drawer and a shelf.
 robot:
   base: {xyz: [0, 0, 0]}
+  # Robots with a mobile base stand on the floor (0.75 m below the top) in front of the
+  # table, facing it. EDAN's wheelchair has its front under the table top, its arm mount
+  # (0.75 m high, beside the seat) 3.5 cm behind the table's edge, the arm 0.1 m right of
+  # the table's centre line; Justin's torso 5 cm behind the edge.
+  mobile_base: {xyz: [-0.50, 0, -0.75]}
+  robots:
+    edan: {base: {xyz: [-0.50, 0.20, -0.75]}}
+    justin: {base: {xyz: [-0.42, 0, -0.75]}}
 
 objects:
   - name: floor

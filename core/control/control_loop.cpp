@@ -86,7 +86,8 @@ Expected<std::unique_ptr<ControlLoop>> ControlLoop::create(const RobotModel& mod
   loop->q_home_ = loop->q_home_.cwiseMax(lo).cwiseMin(hi);
   apply_couplings(spec, m, loop->q_home_);
 
-  const Eigen::Isometry3d X_WB = scene.X_WB ? *scene.X_WB : spec.X_WB;
+  const Eigen::Isometry3d X_WB =
+      scene.base_for(spec.id, spec.mobile_base.has_value()).value_or(spec.X_WB);
   loop->kinematics_ = std::make_unique<Kinematics>(m, X_WB);
   const Eigen::Isometry3d X_FT =
       loop->kinematics_->link_pose(loop->q_home_, loop->flange_link_).inverse() *

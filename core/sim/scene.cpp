@@ -18,6 +18,12 @@
 
 namespace scs {
 
+std::optional<Eigen::Isometry3d> Scene::base_for(const std::string& robot_id, bool mobile) const {
+  if (const auto it = X_WB_by_robot.find(robot_id); it != X_WB_by_robot.end()) return it->second;
+  if (mobile && X_WB_mobile) return X_WB_mobile;
+  return X_WB;
+}
+
 int Scene::object_index(const std::string& object_name) const {
   for (std::size_t i = 0; i < objects.size(); ++i) {
     if (objects[i].name == object_name) return static_cast<int>(i);
@@ -54,11 +60,7 @@ class SceneParser : private YamlReader {
     scene.source_file = file();
     scene.name = string(require(root, "name", ""), "name");
     if (root["description"]) scene.description = string(root["description"], "description");
-    if (const YAML::Node robot = root["robot"]) {
-      expect_map(robot, "robot");
-      check_keys(robot, "robot", {"base"});
-      scene.X_WB = pose(require(robot, "base", "robot"), "robot.base");
-    }
+    if (const YAML::Node robot = root["robot"]) placements(robot, scene);
     if (root["gravity"]) scene.gravity_W = vector3(root["gravity"], "gravity");
 
     const YAML::Node objects = require(root, "objects", "");
@@ -84,6 +86,37 @@ class SceneParser : private YamlReader {
   }
 
  private:
+  // `robot:` — where robots stand: `base` (all), `mobile_base` (robots with a mobile base:
+  // a table scene puts arms on the table top and wheeled robots on the floor beside it),
+  // `robots: {ID: {base: POSE}}` (one shipped robot).
+  void placements(const YAML::Node& robot, Scene& scene) const {
+    expect_map(robot, "robot");
+    check_keys(robot, "robot", {"base", "mobile_base", "robots"});
+    if (robot.size() == 0) fail(robot, "expected base, mobile_base or robots", "robot");
+    if (robot["base"]) scene.X_WB = pose(robot["base"], "robot.base");
+    if (robot["mobile_base"]) scene.X_WB_mobile = pose(robot["mobile_base"], "robot.mobile_base");
+    const YAML::Node robots = robot["robots"];
+    if (!robots) return;
+    expect_map(robots, "robot.robots");
+    check_keys(robots, "robot.robots", {}, true);
+    std::vector<std::string> known;
+    for (const RobotSpec& spec : RobotRegistry::builtin().robots()) known.push_back(spec.id);
+    std::sort(known.begin(), known.end());
+    for (const auto& kv : robots) {
+      const std::string id = kv.first.as<std::string>();
+      const std::string path = join("robot.robots", id);
+      if (std::find(known.begin(), known.end(), id) == known.end()) {
+        fail(kv.first,
+             "unknown robot '" + id + "' (known: " + comma_list(known) + ")" +
+                 did_you_mean(id, known),
+             path);
+      }
+      expect_map(kv.second, path);
+      check_keys(kv.second, path, {"base"});
+      scene.X_WB_by_robot[id] = pose(require(kv.second, "base", path), join(path, "base"));
+    }
+  }
+
   // Reads `shape` and its size keys from `map` (an object or a part).
   Geometry shape(const YAML::Node& map, const std::string& path) const {
     const YAML::Node shape_node = require(map, "shape", path);

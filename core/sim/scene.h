@@ -46,11 +46,20 @@ struct Scene {
   std::string name;
   std::string description;
   std::string source_file;
-  std::optional<Eigen::Isometry3d> X_WB;  // robot base placement, overrides the robot's own
+  // Robot base placement, overriding the robot's own (`robot:` in the file): `base` for
+  // every robot, `mobile_base` for robots with a mobile base (on the floor beside the
+  // table rather than on its top), `robots.<id>.base` for one robot. base_for() picks.
+  std::optional<Eigen::Isometry3d> X_WB;
+  std::optional<Eigen::Isometry3d> X_WB_mobile;
+  std::map<std::string, Eigen::Isometry3d> X_WB_by_robot;
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};
   std::vector<SceneObject> objects;
 
   [[nodiscard]] int object_index(const std::string& object_name) const;  // -1 if absent
+  // Where robot `robot_id` (with a mobile base or not) stands: its own entry, else the
+  // mobile-base placement for a mobile robot, else `base`; empty: the robot's own.
+  [[nodiscard]] std::optional<Eigen::Isometry3d> base_for(const std::string& robot_id,
+                                                          bool mobile) const;
   [[nodiscard]] const SceneObject* find(const std::string& object_name) const;
 };
 

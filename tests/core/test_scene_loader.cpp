@@ -378,5 +378,66 @@ objects:
   EXPECT_EQ(ok->objects[0].parts[0].mesh_scale, Eigen::Vector3d(2, 2, 2));
 }
 
+// Where a robot stands: a table scene puts fixed arms on the top and mobile robots on the
+// floor beside the table; one robot can have its own place.
+TEST(ScenePlacement, ARobotsOwnEntryBeatsTheMobileBaseEntryWhichBeatsTheBase) {
+  const Expected<Scene> scene = load_scene_string(R"(name: t
+robot:
+  base: {xyz: [0, 0, 0]}
+  mobile_base: {xyz: [-0.5, 0, -0.75]}
+  robots:
+    justin: {base: {xyz: [-0.42, 0.1, -0.75], rpy: [0, 0, 0.5]}}
+objects: []
+)",
+                                                  "t.yaml");
+  ASSERT_TRUE(scene.ok()) << scene.error().str();
+  const auto where = [&](const char* id, bool mobile) {
+    const std::optional<Eigen::Isometry3d> X_WB = scene->base_for(id, mobile);
+    return X_WB ? Eigen::Vector3d(X_WB->translation()) : Eigen::Vector3d::Constant(99);
+  };
+  EXPECT_EQ(where("panda", false), Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(where("edan", true), Eigen::Vector3d(-0.5, 0, -0.75));
+  EXPECT_EQ(where("justin", true), Eigen::Vector3d(-0.42, 0.1, -0.75));
+  EXPECT_NEAR(Eigen::AngleAxisd(scene->base_for("justin", true)->linear()).angle(), 0.5, 1e-12);
+  // Without a `robot:` section every robot keeps its own base pose.
+  const Expected<Scene> bare = load_scene_string("name: t\nobjects: []\n", "t.yaml");
+  ASSERT_TRUE(bare.ok());
+  EXPECT_FALSE(bare->base_for("edan", true).has_value());
+}
+
+TEST(ScenePlacement, TheShippedTableScenesPutTheMobileRobotsOnTheFloorInFrontOfTheTable) {
+  for (const char* name : {"table", "shelf"}) {
+    const Expected<Scene> scene = load_scene_by_name(name);
+    ASSERT_TRUE(scene.ok()) << scene.error().str();
+    const SceneObject* floor = scene->find("floor");
+    ASSERT_NE(floor, nullptr);
+    const double floor_top_z = floor->X_WO.translation().z() + 0.5 * floor->parts[0].box_size_m.z();
+    for (const char* id : {"edan", "justin"}) {
+      const std::optional<Eigen::Isometry3d> X_WB = scene->base_for(id, true);
+      ASSERT_TRUE(X_WB.has_value()) << name << " " << id;
+      EXPECT_NEAR(X_WB->translation().z(), floor_top_z, 1e-9) << name << " " << id;
+      EXPECT_LT(X_WB->translation().x(), -0.3) << name << " " << id;  // the table's near edge
+    }
+    EXPECT_NEAR(scene->base_for("panda", false)->translation().z(), 0.0, 1e-12) << name;
+  }
+}
+
+TEST(ScenePlacement, MistakesNameLineColumnAndKey) {
+  EXPECT_EQ(
+      load_error("name: t\nrobot:\n  robots:\n    edna: {base: {xyz: [0, 0, 0]}}\nobjects: []\n"),
+      "bad.yaml:4:5: unknown robot 'edna' (known: edan, jaco, justin, panda); did you mean "
+      "'edan'? (robot.robots.edna)");
+  EXPECT_EQ(load_error("name: t\nrobot:\n  robots:\n    edan: {xyz: [0, 0, 0]}\nobjects: []\n"),
+            "bad.yaml:4:12: unknown key 'xyz' (robot.robots.edan.xyz)");
+  EXPECT_EQ(load_error("name: t\nrobot:\n  robots:\n    edan: {}\nobjects: []\n"),
+            "bad.yaml:4:11: missing required key 'base' (robot.robots.edan.base)");
+  EXPECT_EQ(load_error("name: t\nrobot:\n  mobile: {xyz: [0, 0, 0]}\nobjects: []\n"),
+            "bad.yaml:3:3: unknown key 'mobile' (robot.mobile)");
+  EXPECT_EQ(load_error("name: t\nrobot: {}\nobjects: []\n"),
+            "bad.yaml:2:8: expected base, mobile_base or robots (robot)");
+  EXPECT_EQ(load_error("name: t\nrobot:\n  mobile_base: [0, 0, 0]\nobjects: []\n"),
+            "bad.yaml:3:16: expected a map, got a sequence (robot.mobile_base)");
+}
+
 }  // namespace
 }  // namespace scs
