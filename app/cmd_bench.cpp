@@ -51,7 +51,7 @@ constexpr const char* kGuiUsage =
     "  xvfb-run -a --server-args='-screen 0 1600x1000x24' scstudio bench gui --json\n";
 
 constexpr const char* kUsage =
-    "usage: scstudio bench render [--robot panda|jaco|FILE.urdf] [--scene NAME|FILE|none]\n"
+    "usage: scstudio bench render [--robot ROBOTS|FILE.urdf] [--scene NAME|FILE|none]\n"
     "                             [--size WxH] [--frames N] [--warmup N] [--camera PRESET]\n"
     "                             [--max-triangles N] [--full-detail] [--msaa N]\n"
     "                             [--shadows MODE] [--shadow-map N] [--min-fps F]\n"
@@ -109,7 +109,7 @@ int bench_render(const std::vector<std::string>& argv) {
              "--msaa", "--shadows", "--shadow-map", "--min-fps", "--package-path", "--ee"},
             {"--full-detail", "--json", "--help"});
   if (args.has("--help")) {
-    std::cout << kUsage;
+    std::cout << with_robot_ids(kUsage);
     return kExitOk;
   }
   const long long frames = args.integer("--frames", 300);
@@ -121,7 +121,7 @@ int bench_render(const std::vector<std::string>& argv) {
     std::cerr << "scstudio bench render: "
               << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
               << "\n"
-              << kUsage;
+              << with_robot_ids(kUsage);
     return kExitBadInput;
   }
   if (frames < 1 || warmup < 0 || msaa < 0 || msaa > 16 || shadow_map < 256 || shadow_map > 8192) {
@@ -462,7 +462,7 @@ int bench_editor(const std::vector<std::string>& argv) {
 
 int cmd_bench(const std::vector<std::string>& args) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::cout << kUsage << kGuiUsage;
+    std::cout << with_robot_ids(kUsage) << kGuiUsage;
     return args.empty() ? kExitBadInput : kExitOk;
   }
   if (args[0] != "render" && args[0] != "gui" && args[0] != "editor") {

@@ -22,7 +22,7 @@ namespace scs::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: scstudio run --robot panda|jaco|FILE.urdf [--scene NAME|FILE] --steps N --seed K\n"
+    "usage: scstudio run --robot ROBOTS|FILE.urdf [--scene NAME|FILE] --steps N --seed K\n"
     "                    [--package-path NAME=DIR]... [--ee LINK] [--json]\n"
     "                    [--keys SCRIPT | --input RECORDING] [--bindings NAME|FILE]...\n"
     "                    [--record FILE] [--template NAME|FILE[,NAME|FILE]...] [--arm-only]\n"
@@ -53,7 +53,7 @@ int cmd_run(const std::vector<std::string>& argv) {
              "--input", "--bindings", "--record", "--template"},
             {"--json", "--help", kArmOnlyFlag});
   if (args.has("--help")) {
-    std::cout << kUsage;
+    std::cout << with_robot_ids(kUsage);
     return kExitOk;
   }
   if (args.has("--keys") && args.has("--input")) {
@@ -76,7 +76,7 @@ int cmd_run(const std::vector<std::string>& argv) {
     std::cerr << "scstudio run: "
               << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
               << "\n"
-              << kUsage;
+              << with_robot_ids(kUsage);
     return kExitBadInput;
   }
   if (steps < 0) {

@@ -27,7 +27,7 @@ namespace scs::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: scstudio screenshot --out FILE.png [--robot panda|jaco|FILE.urdf] [--scene "
+    "usage: scstudio screenshot --out FILE.png [--robot ROBOTS|FILE.urdf] [--scene "
     "NAME|FILE|none]\n"
     "                           [--camera front|side|top|over-shoulder|iso] [--size WxH]\n"
     "                           [--full-detail] [--aids LIST] [--msaa N] [--shadows MODE]\n"
@@ -100,14 +100,14 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
              "--aids", "--msaa", "--shadows"},
             {"--full-detail", "--json", "--help"});
   if (args.has("--help")) {
-    std::cout << kUsage;
+    std::cout << with_robot_ids(kUsage);
     return kExitOk;
   }
   if (!args.ok() || !args.positionals().empty()) {
     std::cerr << "scstudio screenshot: "
               << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
               << "\n"
-              << kUsage;
+              << with_robot_ids(kUsage);
     return kExitBadInput;
   }
   const std::string camera_name = args.value("--camera").value_or("iso");
@@ -156,7 +156,7 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
   }
   const auto out = args.value("--out");
   if (!out || out->empty()) {
-    std::cerr << "scstudio screenshot: --out FILE.png is required\n" << kUsage;
+    std::cerr << "scstudio screenshot: --out FILE.png is required\n" << with_robot_ids(kUsage);
     return kExitBadInput;
   }
   const std::string suffix = std::filesystem::path(*out).extension().string();

@@ -14,8 +14,8 @@ namespace scs::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: scstudio trials --task pour|grasp-release|drawer|pick-and-place [--robot R]\n"
-    "                       [--trials N] [--first I] [--seed K]\n"
+    "usage: scstudio trials --task pour|grasp-release|drawer|pick-and-place|far-drawer\n"
+    "                       [--robot ROBOTS|FILE.urdf] [--trials N] [--first I] [--seed K]\n"
     "                       [--start-box X0,Y0,Z0,X1,Y1,Z1]\n"
     "                       [--scene NAME|FILE] [--timeout S] [--manipulability]\n"
     "                       [--escape-blocked] [--arm-only] [--json]\n"
@@ -27,8 +27,11 @@ constexpr const char* kUsage =
     "fails when the task's criterion does not hold at its end, or when the surroundings\n"
     "pushed on the hand or the held object with more than 40 N.\n"
     "  --task T           pour (grasp the bottle, pour over the mug), grasp-release\n"
-    "                     (pick-and-place, bottle at random), drawer, pick-and-place\n"
-    "  --robot R          a shipped robot id or a URDF file (default: panda)\n"
+    "                     (pick-and-place, bottle at random), drawer, pick-and-place,\n"
+    "                     far-drawer (the kitchen's drawer, out of the arm's reach from\n"
+    "                     the start: the base has to move)\n"
+    "  --scene S          default: table (kitchen for far-drawer)\n"
+    "  --robot R          a shipped robot (ROBOTS) or a URDF file (default: panda)\n"
     "  --trials N         how many (default 15)\n"
     "  --first I          start at trial I (default 0): trial I alone reproduces row I\n"
     "  --seed K           trial i draws from its own stream of seed K (default 1)\n"
@@ -69,7 +72,7 @@ int cmd_trials(const std::vector<std::string>& argv) {
              "--timeout", "--package-path", "--ee"},
             {"--json", "--help", "--manipulability", "--escape-blocked", kArmOnlyFlag});
   if (args.has("--help")) {
-    std::cout << kUsage;
+    std::cout << with_robot_ids(kUsage);
     return kExitOk;
   }
   TrialOptions options;
@@ -83,14 +86,14 @@ int cmd_trials(const std::vector<std::string>& argv) {
     std::cerr << "scstudio trials: "
               << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
               << "\n"
-              << kUsage;
+              << with_robot_ids(kUsage);
     return kExitBadInput;
   }
   const std::string task_name = args.value("--task").value_or("");
   const std::optional<TrialTask> task = trial_task_from_name(task_name);
   if (!task) {
-    std::cerr << "scstudio trials: --task must be pour, grasp-release, drawer or "
-                 "pick-and-place"
+    std::cerr << "scstudio trials: --task must be pour, grasp-release, drawer, "
+                 "pick-and-place or far-drawer"
               << (task_name.empty() ? "" : " (got '" + task_name + "')") << "\n";
     return kExitBadInput;
   }
@@ -120,7 +123,8 @@ int cmd_trials(const std::vector<std::string>& argv) {
     }
     options.timeout_s = *s;
   }
-  std::optional<RobotAndScene> world = robot_and_scene_from(args, "trials", "panda", "table");
+  std::optional<RobotAndScene> world =
+      robot_and_scene_from(args, "trials", "panda", default_scene(*task));
   if (!world) return kExitBadInput;
   const Robot& robot = world->robot;
   const Scene& scene = world->scene;

@@ -52,4 +52,17 @@ void apply_arm_only(const Args& args, ControlLoopOptions* options) {
   options->whole_body = !args.has(kArmOnlyFlag);
 }
 
+std::string with_robot_ids(std::string usage) {
+  std::string ids;
+  for (const RobotSpec& spec : RobotRegistry::builtin().robots()) {
+    ids += (ids.empty() ? "" : "|") + spec.id;
+  }
+  const std::string token = "ROBOTS";
+  for (std::size_t at = usage.find(token); at != std::string::npos;
+       at = usage.find(token, at + ids.size())) {
+    usage.replace(at, token.size(), ids);
+  }
+  return usage;
+}
+
 }  // namespace scs::app

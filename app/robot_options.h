@@ -40,4 +40,8 @@ struct RobotAndScene {
 inline constexpr const char* kArmOnlyFlag = "--arm-only";
 void apply_arm_only(const Args& args, ControlLoopOptions* options);
 
+// `usage` with each "ROBOTS" replaced by the shipped robots' ids ("panda|jaco|..."), so a
+// subcommand's help lists the registry as it is.
+[[nodiscard]] std::string with_robot_ids(std::string usage);
+
 }  // namespace scs::app

@@ -30,6 +30,7 @@ TaskSetup setup_for(TrialTask task) {
     case TrialTask::kGraspRelease:
       return {{"pick-and-place"}, "bottle", {0.04, 0.04}, "bottle"};
     case TrialTask::kDrawer:
+    case TrialTask::kFarDrawer:  // the same template: the kitchen's drawer is the far one
       return {{"drawer-open"}, "", {0, 0}, "drawer"};
     case TrialTask::kPickAndPlace:
       return {{"pick-and-place"}, "", {0, 0}, "bottle"};
@@ -158,6 +159,7 @@ std::string judge_trial(const TrialOutcome& outcome, const TrialOptions& options
       failure = judge_pick_and_place(outcome);
       break;
     case TrialTask::kDrawer:
+    case TrialTask::kFarDrawer:
       failure = judge_drawer(outcome);
       break;
   }
@@ -178,13 +180,19 @@ const char* to_string(TrialTask task) {
       return "drawer";
     case TrialTask::kPickAndPlace:
       return "pick-and-place";
+    case TrialTask::kFarDrawer:
+      return "far-drawer";
   }
   return "?";
 }
 
+const char* default_scene(TrialTask task) {
+  return task == TrialTask::kFarDrawer ? "kitchen" : "table";
+}
+
 std::optional<TrialTask> trial_task_from_name(std::string_view name) {
-  for (TrialTask t :
-       {TrialTask::kPour, TrialTask::kGraspRelease, TrialTask::kDrawer, TrialTask::kPickAndPlace}) {
+  for (TrialTask t : {TrialTask::kPour, TrialTask::kGraspRelease, TrialTask::kDrawer,
+                      TrialTask::kPickAndPlace, TrialTask::kFarDrawer}) {
     if (name == to_string(t)) return t;
   }
   return std::nullopt;

@@ -26,9 +26,12 @@ enum class TrialTask {
   kGraspRelease,  // pick-and-place with the bottle placed at random (Table II's row)
   kDrawer,        // open the drawer
   kPickAndPlace,  // pick-and-place with the bottle where the scene puts it
+  kFarDrawer,     // open a drawer out of the arm's reach from the start (kitchen scene)
 };
 [[nodiscard]] const char* to_string(TrialTask task);
 [[nodiscard]] std::optional<TrialTask> trial_task_from_name(std::string_view name);
+// The scene a task runs in unless one is given: "kitchen" for far-drawer, else "table".
+[[nodiscard]] const char* default_scene(TrialTask task);
 
 struct TrialOptions {
   TrialTask task = TrialTask::kPour;

@@ -75,8 +75,8 @@ TEST(CliTrials, TheJacoPoursOverTheMugWithoutPressingOnIt) {
 TEST(CliTrials, BadArgumentsAreExitCode2WithAMessage) {
   auto r = test::run_scstudio({"trials", "--task", "juggle"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--task must be pour, grasp-release, drawer or pick-and-place "
-                               "(got 'juggle')"));
+  EXPECT_THAT(r.err, HasSubstr("--task must be pour, grasp-release, drawer, pick-and-place or "
+                               "far-drawer (got 'juggle')"));
   r = test::run_scstudio({"trials", "--task", "pour", "--start-box", "0.1,0.2,0.3"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--start-box wants X0,Y0,Z0,X1,Y1,Z1"));
