@@ -37,7 +37,8 @@ constexpr const char* kUsage =
     "  --seed K           trial i draws from its own stream of seed K (default 1)\n"
     "  --start-box B      hand start box in the world frame, metres (default: the home\n"
     "                     TCP +- 8, 8, 4 cm)\n"
-    "  --timeout S        simulated seconds per trial before it counts as failed (60)\n"
+    "  --timeout S        simulated seconds per trial before it counts as failed (60;\n"
+    "                     120 for far-drawer)\n"
     "  --manipulability   add the robot's manipulability and joint-limit terms to the\n"
     "                     automaton's loss (beyond the paper)\n"
     "  --escape-blocked   the automaton remembers directions the engine kept refusing\n"
@@ -98,6 +99,7 @@ int cmd_trials(const std::vector<std::string>& argv) {
     return kExitBadInput;
   }
   options.task = *task;
+  options.timeout_s = default_timeout_s(*task);
   if (options.trials < 1) {
     std::cerr << "scstudio trials: --trials must be >= 1\n";
     return kExitBadInput;

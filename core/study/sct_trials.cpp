@@ -190,6 +190,8 @@ const char* default_scene(TrialTask task) {
   return task == TrialTask::kFarDrawer ? "kitchen" : "table";
 }
 
+double default_timeout_s(TrialTask task) { return task == TrialTask::kFarDrawer ? 120.0 : 60.0; }
+
 std::optional<TrialTask> trial_task_from_name(std::string_view name) {
   for (TrialTask t : {TrialTask::kPour, TrialTask::kGraspRelease, TrialTask::kDrawer,
                       TrialTask::kPickAndPlace, TrialTask::kFarDrawer}) {

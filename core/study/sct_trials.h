@@ -32,6 +32,9 @@ enum class TrialTask {
 [[nodiscard]] std::optional<TrialTask> trial_task_from_name(std::string_view name);
 // The scene a task runs in unless one is given: "kitchen" for far-drawer, else "table".
 [[nodiscard]] const char* default_scene(TrialTask task);
+// Simulated seconds a trial gets unless told: 60, and 120 for far-drawer, whose hand first
+// travels about 1.1 m at the automaton's ~5 cm/s (docs/sct-yaml.md: gamma 0.5).
+[[nodiscard]] double default_timeout_s(TrialTask task);
 
 struct TrialOptions {
   TrialTask task = TrialTask::kPour;
