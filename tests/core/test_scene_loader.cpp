@@ -436,7 +436,7 @@ TEST(ScenePlacement, MistakesNameLineColumnAndKey) {
   EXPECT_EQ(load_error("name: t\nrobot: {}\nobjects: []\n"),
             "bad.yaml:2:8: expected base, mobile_base or robots (robot)");
   EXPECT_EQ(load_error("name: t\nrobot:\n  mobile_base: [0, 0, 0]\nobjects: []\n"),
-            "bad.yaml:3:16: expected a map, got a sequence (robot.mobile_base)");
+            "bad.yaml:3:16: expected a map, got a list (robot.mobile_base)");
 }
 
 }  // namespace
