@@ -112,7 +112,7 @@ TEST(BatchSpec, EveryMistakeNamesItsLineColumnAndKey) {
             "'panda'? (robots[0])");
   // 3. a scene that does not exist
   EXPECT_EQ(error_of(with("scene: table", "scene: tabel")),
-            "s.yaml:4:18: no scene 'tabel' (known: shelf, table); did you mean 'table'? "
+            "s.yaml:4:18: no scene 'tabel' (known: kitchen, shelf, table); did you mean 'table'? "
             "(tasks.reach.scene)");
   // 4. a task kind that does not exist
   EXPECT_EQ(error_of(with("reach_grasp", "reach_grab")),

@@ -92,9 +92,9 @@ TEST_F(SessionTest, AnUnknownRobotOrSceneNameSaysWhatThereIs) {
   ASSERT_FALSE(robot.ok());
   EXPECT_EQ(robot.error().message, "Unknown robot 'no_such_robot'. Known robots: " + robots +
                                        ". A path to a .urdf file works too.");
-  const Expected<void> scene = session_.load_scene("kitchen");
+  const Expected<void> scene = session_.load_scene("attic");
   ASSERT_FALSE(scene.ok());
-  EXPECT_EQ(scene.error().message, "Unknown scene 'kitchen'. Shipped scenes: " + scenes +
+  EXPECT_EQ(scene.error().message, "Unknown scene 'attic'. Shipped scenes: " + scenes +
                                        ". A path to a .yaml file works too.");
   EXPECT_EQ(session_.scene()->name, "table");
   EXPECT_EQ(session_.robot()->spec.id, "panda");

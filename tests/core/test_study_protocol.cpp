@@ -123,8 +123,8 @@ TEST(StudyProtocol, EachMistakeGetsItsExactMessageLineColumnAndKey) {
        "p.yaml:5:12: no robot 'jacco' (known: edan, jaco, justin, panda); did you mean 'jaco'? "
        "(conditions[0].robot)"},
       {"unknown scene",
-       "id: p\ntitle: t\nconditions:\n  - id: a\n    robot: jaco\n    scene: kitchen\n" + kClassic,
-       "p.yaml:6:12: no scene 'kitchen' (known: shelf, table) (conditions[0].scene)"},
+       "id: p\ntitle: t\nconditions:\n  - id: a\n    robot: jaco\n    scene: attic\n" + kClassic,
+       "p.yaml:6:12: no scene 'attic' (known: kitchen, shelf, table) (conditions[0].scene)"},
       {"misspelt scheme",
        protocol("",
                 "    control: {scheme: adaptive_doff}\n"

@@ -141,10 +141,9 @@ TEST_F(MainWindowScene, BrokenSceneIsReportedAndThePreviousSimulationKeepsRunnin
 
 TEST_F(MainWindowScene, UnknownSceneNameListsTheShippedOnes) {
   ui::MainWindow& w = make_window();
-  EXPECT_FALSE(w.load_scene(QStringLiteral("kitchen")));
+  EXPECT_FALSE(w.load_scene(QStringLiteral("attic")));
   ASSERT_EQ(errors_.size(), 1u);
-  EXPECT_TRUE(
-      errors_[0].text.startsWith(QStringLiteral("Unknown scene 'kitchen'. Shipped scenes: ")))
+  EXPECT_TRUE(errors_[0].text.startsWith(QStringLiteral("Unknown scene 'attic'. Shipped scenes: ")))
       << errors_[0].text.toStdString();
   EXPECT_TRUE(errors_[0].text.contains(QStringLiteral("table")));
   EXPECT_TRUE(w.scene().isEmpty());
@@ -230,11 +229,11 @@ TEST_F(MainWindowScene, StartupLoadsSceneAndRobotAndLogsTheFirstFrame) {
 
 TEST_F(MainWindowScene, StartupWithABadSceneStillShowsTheRobot) {
   ui::GuiOptions options;
-  options.scene = "kitchen";
+  options.scene = "attic";
   ui::MainWindow& w = make_window(options);
   w.load_startup_content();
   ASSERT_EQ(errors_.size(), 1u);
-  EXPECT_TRUE(errors_[0].text.contains(QStringLiteral("kitchen")));
+  EXPECT_TRUE(errors_[0].text.contains(QStringLiteral("attic")));
   ASSERT_NE(w.robot(), nullptr) << "the robot loads into an empty world";
   ASSERT_NE(w.runner(), nullptr);
   EXPECT_TRUE(w.runner()->snapshot()->X_WO.empty());
