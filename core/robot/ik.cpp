@@ -157,10 +157,21 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& X_WT_goal, const Eigen::Vector
   double best_cost = std::numeric_limits<double>::infinity();
   std::mt19937_64 rng(options.seed);
   Eigen::VectorXd q = q_seed;
+  std::vector<bool> held(static_cast<std::size_t>(n), false);
   for (Eigen::Index k = 0; k < n; ++k) {
     const int qi = chain_[static_cast<std::size_t>(k)].q_index;
-    q[qi] = std::clamp(q[qi], lower_[k], upper_[k]);
+    held[static_cast<std::size_t>(k)] =
+        std::find(options.held_q.begin(), options.held_q.end(), qi) != options.held_q.end();
+    if (!held[static_cast<std::size_t>(k)]) q[qi] = std::clamp(q[qi], lower_[k], upper_[k]);
   }
+  // A held joint's column is zero: the damped step leaves it where the seed put it.
+  const auto fk_jacobian = [&](const Eigen::VectorXd& qq, Eigen::Isometry3d* X,
+                               Eigen::Matrix<double, 6, Eigen::Dynamic>* JJ) {
+    chain_fk_jacobian(qq, X, JJ);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      if (held[static_cast<std::size_t>(k)]) JJ->col(k).setZero();
+    }
+  };
   Eigen::VectorXd q_try = q;
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n), J_try(6, n);
   Eigen::Isometry3d X_WT, X_try;
@@ -181,16 +192,18 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& X_WT_goal, const Eigen::Vector
   for (int attempt = 0; attempt <= options.random_restarts; ++attempt) {
     if (attempt == 1) {
       q = q_posture;  // the preferred posture is the first fallback
+      for (const int qi : options.held_q) q[qi] = q_seed[qi];
     } else if (attempt > 1) {
       // Restart from a seeded random configuration inside the limits.
       for (Eigen::Index k = 0; k < n; ++k) {
         const double lo = std::isfinite(lower_[k]) ? lower_[k] : -M_PI;
         const double hi = std::isfinite(upper_[k]) ? upper_[k] : M_PI;
-        q[chain_[static_cast<std::size_t>(k)].q_index] =
-            std::uniform_real_distribution<double>(lo, hi)(rng);
+        const double draw = std::uniform_real_distribution<double>(lo, hi)(rng);
+        if (!held[static_cast<std::size_t>(k)])
+          q[chain_[static_cast<std::size_t>(k)].q_index] = draw;
       }
     }
-    chain_fk_jacobian(q, &X_WT, &J);
+    fk_jacobian(q, &X_WT, &J);
     Vector6d e = pose_error(X_WT, X_WT_goal);
     if (record(e, q)) break;
     // Levenberg-Marquardt with step acceptance: lambda shrinks while steps succeed
@@ -228,9 +241,11 @@ IkResult IkSolver::solve(const Eigen::Isometry3d& X_WT_goal, const Eigen::Vector
       q_try = q;
       for (Eigen::Index k = 0; k < n; ++k) {
         const int qi = chain_[static_cast<std::size_t>(k)].q_index;
-        q_try[qi] = std::clamp(q[qi] + dq[k], lower_[k], upper_[k]);
+        if (!held[static_cast<std::size_t>(k)]) {
+          q_try[qi] = std::clamp(q[qi] + dq[k], lower_[k], upper_[k]);
+        }
       }
-      chain_fk_jacobian(q_try, &X_try, &J_try);
+      fk_jacobian(q_try, &X_try, &J_try);
       const Vector6d e_try = pose_error(X_try, X_WT_goal);
       if (e_try.squaredNorm() < e.squaredNorm()) {
         slow = e_try.squaredNorm() > 0.98 * e.squaredNorm() ? slow + 1 : 0;

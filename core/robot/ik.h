@@ -18,6 +18,9 @@ struct IkOptions {
   double max_posture_step_rad = 0.3;  // per step and joint, before the null-space projection
   int random_restarts = 40;  // seeded restarts when a solve stalls (first from the posture)
   std::uint64_t seed = 1;
+  // solve(): joints (q indices) held at their q_seed values, e.g. a mobile robot's base
+  // and torso when only its arm may move. Empty: every chain joint moves.
+  std::vector<int> held_q;
 };
 
 struct IkResult {

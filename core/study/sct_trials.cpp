@@ -107,6 +107,15 @@ int place_hand(ControlLoop& loop, const Eigen::AlignedBox3d& box, std::mt19937_6
     }
     return false;
   };
+  // The hand is placed by the arm alone: a base or torso solved freely would be teleported
+  // (into the table) and the coupled torso joint left off its coupling.
+  IkOptions ik_options;
+  if (const WholeBodyIk* whole_body = loop.whole_body_ik()) {
+    const std::vector<int> arm_q = whole_body->moved_q_indices(false);
+    for (const int qi : loop.ik().chain_q_indices()) {
+      if (std::find(arm_q.begin(), arm_q.end(), qi) == arm_q.end()) ik_options.held_q.push_back(qi);
+    }
+  }
   for (int attempt = 0; attempt < 20; ++attempt) {
     Eigen::Isometry3d X_WT_start = X_WT_home;
     for (int axis = 0; axis < 3; ++axis) {
@@ -114,7 +123,7 @@ int place_hand(ControlLoop& loop, const Eigen::AlignedBox3d& box, std::mt19937_6
           box.min()[axis] + u(rng) * (box.max()[axis] - box.min()[axis]);
     }
     *p_WT_start = X_WT_start.translation();
-    const IkResult ik = loop.ik().solve(X_WT_start, loop.home(), loop.home());
+    const IkResult ik = loop.ik().solve(X_WT_start, loop.home(), loop.home(), ik_options);
     if (!ik.converged) continue;
     loop.sim().set_joint_positions(ik.q);
     loop.reset_target_to_actual();

@@ -2,6 +2,7 @@
 // stays finite and bounded where the Jacobian loses rank.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "core/robot/ik.h"
@@ -119,6 +120,25 @@ TEST(Ik, SameSeedSameSolution) {
   const IkResult b = ik.solve(goal, r.home_q(), r.home_q());
   EXPECT_EQ(a.q, b.q);
   EXPECT_EQ(a.iterations, b.iterations);
+}
+
+// A trial places a mobile robot's hand by its arm alone: the base and the torso held at
+// the seed, not teleported (sct_trials' start draw).
+TEST(Ik, HeldJointsStayAtTheSeedWhileTheArmReaches) {
+  const Robot r = load_builtin("justin");
+  const Kinematics kin(r.model);
+  const IkSolver ik(kin, r.flange_link);
+  IkOptions options;
+  const std::vector<int> arm = r.arm_q_indices();
+  for (const int qi : ik.chain_q_indices()) {
+    if (std::find(arm.begin(), arm.end(), qi) == arm.end()) options.held_q.push_back(qi);
+  }
+  ASSERT_GE(options.held_q.size(), 6U);  // x, y, yaw and the torso
+  std::mt19937_64 rng(7);
+  const Eigen::Isometry3d goal = ik.tip_pose(random_arm_q(r, rng));
+  const IkResult res = ik.solve(goal, r.home_q(), r.home_q(), options);
+  EXPECT_TRUE(res.converged);
+  for (const int qi : options.held_q) EXPECT_EQ(res.q[qi], r.home_q()[qi]) << "q index " << qi;
 }
 
 }  // namespace
