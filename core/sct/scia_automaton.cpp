@@ -207,11 +207,13 @@ SciaStep SciaAutomaton::step(const SctEngine& engine, int s, const Eigen::Isomet
   // The blocked-direction memory ages by one tick per Alg. 1 run.
   for (Blocked& m : blocked_) --m.ticks_left;
   std::erase_if(blocked_, [](const Blocked& m) { return m.ticks_left <= 0; });
+  // All n candidates in one call: the engine computes what they share once.
+  const std::span<const Eigen::Isometry3d> H =
+      engine.phi_and_loss(s, k, options_.gamma, samples_, H_prev, losses_);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t i = 0; i < samples_.size(); ++i) {
-    const Eigen::Isometry3d H_i = engine.phi(s, options_.gamma * samples_[i], H_prev);
-    double L = engine.loss(s, k, H_i, H_prev);
-    if (extra) L += options_.extra_loss_weight * options_.extra_loss(H_i);
+    double L = losses_[i];
+    if (extra) L += options_.extra_loss_weight * options_.extra_loss(H[i]);
     for (const Blocked& m : blocked_) {
       L += options_.blocked_penalty * std::max(0.0, samples_[i].dot(m.b));
     }

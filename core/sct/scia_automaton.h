@@ -8,6 +8,7 @@
 //   x_i ~ vMF(mu, kappa), i = 1..n                          line 3, eq. (5)
 //   H_i = phi_s(gamma x_i, H_{t-1})                          line 5, eq. (1)
 //   L_i = D_s^{s+1}(H_i) = engine.loss(s, k, H_i, H_{t-1})   line 6, eq. (3)
+//   (lines 5-6 for all n at once: SctEngine::phi_and_loss, bit for bit the same)
 //   x*  = argmin_i L_i                                       line 8, eq. (4)
 //   elite = the round(p_elite n) best                        line 9
 //   kappa <- clip(kappa from the elite about the old mu)     lines 10, 12

@@ -105,12 +105,40 @@ struct SctEngine::Impl {
     return it == frame_names.end() ? -1 : static_cast<int>(it - frame_names.begin());
   }
 
+  // For one batch of candidates (SctEngine::phi_and_loss): the poses in W of the frames
+  // that do not ride with the hand (and their inverses) are the same for every candidate,
+  // so they are computed once, by the same expressions as pose() (bit for bit). Sized at
+  // creation: no allocation per tick.
+  mutable std::vector<Eigen::Isometry3d> X_WF_fixed, X_FW_fixed;
+  mutable bool use_fixed = false;
+  mutable std::vector<Eigen::Isometry3d> candidates;  // phi_and_loss's H_i
+
+  [[nodiscard]] bool rides_with_hand(const CompiledFrame& cf) const {
+    return cf.root == kRootTcp || cf.root == grasped_root;
+  }
+
   // Pose of frame f in W when the TCP is at H.
   [[nodiscard]] Eigen::Isometry3d pose(int f, const Eigen::Isometry3d& H) const {
     const CompiledFrame& cf = frames[static_cast<std::size_t>(f)];
     if (cf.root == kRootTcp) return H * cf.X_RF;
     if (cf.root == grasped_root) return H * X_TG * cf.X_RF;
+    if (use_fixed) return X_WF_fixed[static_cast<std::size_t>(f)];
     return X_W_root[static_cast<std::size_t>(cf.root)] * cf.X_RF;
+  }
+  // pose(f, H).inverse().
+  [[nodiscard]] Eigen::Isometry3d pose_inverse(int f, const Eigen::Isometry3d& H) const {
+    if (use_fixed && !rides_with_hand(frames[static_cast<std::size_t>(f)])) {
+      return X_FW_fixed[static_cast<std::size_t>(f)];
+    }
+    return pose(f, H).inverse();
+  }
+  void fill_fixed() const {
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const CompiledFrame& cf = frames[f];
+      if (rides_with_hand(cf)) continue;
+      X_WF_fixed[f] = X_W_root[static_cast<std::size_t>(cf.root)] * cf.X_RF;
+      X_FW_fixed[f] = X_WF_fixed[f].inverse();
+    }
   }
 
   // The controlled frame in the TCP frame: it must move with the hand.
@@ -321,6 +349,8 @@ Expected<std::unique_ptr<SctEngine>> SctEngine::create(Template t,
   e->goal_ = goal;
   im.X_W_root.assign(static_cast<std::size_t>(kFirstObject + im.object_count),
                      Eigen::Isometry3d::Identity());
+  im.X_WF_fixed.assign(im.frames.size(), Eigen::Isometry3d::Identity());
+  im.X_FW_fixed.assign(im.frames.size(), Eigen::Isometry3d::Identity());
   return e;
 }
 
@@ -354,20 +384,55 @@ Eigen::Isometry3d SctEngine::phi(int s, const Eigen::Vector3d& x,
   // Safety rule and eq. (2) for x = 0: the pose stays exactly where it is (recomputing an
   // orientation from the position would change it by rounding every tick).
   if (x.isZero(0.0)) return H_prev;
-  return map_and_project(s, x, H_prev);
+  return map_and_project(s, x, H_prev, tick_constants(s, H_prev));
 }
 
 Eigen::Isometry3d SctEngine::project(int s, const Eigen::Isometry3d& H) const {
-  return map_and_project(s, Eigen::Vector3d::Zero(), H);
+  return map_and_project(s, Eigen::Vector3d::Zero(), H, tick_constants(s, H));
+}
+
+SctEngine::TickConstants SctEngine::tick_constants(int s, const Eigen::Isometry3d& H_prev) const {
+  const Impl& im = *impl_;
+  const CompiledState& cs = im.states[static_cast<std::size_t>(s)];
+  TickConstants c;
+  c.X_TC = im.X_TC(cs.controlled);
+  c.X_CT = c.X_TC.inverse();
+  c.C_prev = H_prev * c.X_TC;
+  const auto rides = [&](int f) {
+    return im.rides_with_hand(im.frames[static_cast<std::size_t>(f)]);
+  };
+  for (const CompiledConstraint& cc : cs.constraints)
+    c.frames_ride = c.frames_ride || rides(cc.frame);
+  if (cs.orient) c.frames_ride = c.frames_ride || rides(cs.orient->target);
+  return c;
+}
+
+std::span<const Eigen::Isometry3d> SctEngine::phi_and_loss(int s, int k, double scale,
+                                                           std::span<const Eigen::Vector3d> u,
+                                                           const Eigen::Isometry3d& H_prev,
+                                                           std::span<double> L) const {
+  const Impl& im = *impl_;
+  if (im.candidates.size() < u.size()) im.candidates.resize(u.size());
+  im.fill_fixed();
+  im.use_fixed = true;
+  const TickConstants c = tick_constants(s, H_prev);
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const Eigen::Vector3d x = scale * u[i];
+    Eigen::Isometry3d& H = im.candidates[i];
+    H = x.isZero(0.0) ? H_prev : map_and_project(s, x, H_prev, c);  // as phi()
+    L[i] = loss(s, k, H, H_prev);
+  }
+  im.use_fixed = false;
+  return {im.candidates.data(), u.size()};
 }
 
 Eigen::Isometry3d SctEngine::map_and_project(int s, const Eigen::Vector3d& x,
-                                             const Eigen::Isometry3d& H_prev) const {
+                                             const Eigen::Isometry3d& H_prev,
+                                             const TickConstants& tc) const {
   const Impl& im = *impl_;
   const CompiledState& cs = im.states[static_cast<std::size_t>(s)];
   const double dt = options_.dt_s;
-  const Eigen::Isometry3d X_TC = im.X_TC(cs.controlled);
-  Eigen::Isometry3d C = H_prev * X_TC;
+  Eigen::Isometry3d C = tc.C_prev;
 
   // Input mapping: each x_i moves the controlled frame along / about its axis.
   for (const CompiledAxis& a : cs.axes) {
@@ -387,7 +452,8 @@ Eigen::Isometry3d SctEngine::map_and_project(int s, const Eigen::Vector3d& x,
   if (cs.path && x[cs.path->input] != 0.0) {
     // 1-D motion along the polyline: project, advance by the arc length, clamp to the ends.
     const Eigen::Isometry3d X_WF = im.pose(cs.path->frame, H_prev);
-    const Eigen::Vector3d p_F = X_WF.inverse() * Eigen::Vector3d(C.translation());
+    const Eigen::Vector3d p_F =
+        im.pose_inverse(cs.path->frame, H_prev) * Eigen::Vector3d(C.translation());
     const auto& pts = cs.path->points_F;
     double best = std::numeric_limits<double>::infinity(), s_at = 0.0, s_run = 0.0;
     for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
@@ -416,7 +482,8 @@ Eigen::Isometry3d SctEngine::map_and_project(int s, const Eigen::Vector3d& x,
 
   // Active constraints as projections (eq. 2): positions first, a few passes since one
   // projection can push out of another, then the orientation that follows the position.
-  const Eigen::Isometry3d H_of_C = C * X_TC.inverse();  // frames are read at the new pose
+  // Frames are read at the new pose (only those riding with the hand depend on it).
+  const Eigen::Isometry3d H_of_C = tc.frames_ride ? C * tc.X_CT : H_prev;
   for (int pass = 0; pass < options_.projection_passes; ++pass) {
     bool moved = false;
     for (const CompiledConstraint& cc : cs.constraints) {
@@ -444,11 +511,11 @@ Eigen::Isometry3d SctEngine::map_and_project(int s, const Eigen::Vector3d& x,
               }
             } else if constexpr (std::is_same_v<T, Box>) {
               const Eigen::Isometry3d F = im.pose(cc.frame, H_of_C);
-              const Eigen::Vector3d q = F.inverse() * p;
+              const Eigen::Vector3d q = im.pose_inverse(cc.frame, H_of_C) * p;
               p = F * q.cwiseMax(shape.min).cwiseMin(shape.max);
             } else if constexpr (std::is_same_v<T, Cylinder>) {
               const Eigen::Isometry3d F = im.pose(cc.frame, H_of_C);
-              Eigen::Vector3d q = F.inverse() * p;
+              Eigen::Vector3d q = im.pose_inverse(cc.frame, H_of_C) * p;
               const double r = q.head<2>().norm();
               if (r > shape.radius_m) q.head<2>() *= shape.radius_m / r;
               q.z() = std::clamp(q.z(), shape.z_min_m, shape.z_max_m);
@@ -484,16 +551,21 @@ Eigen::Isometry3d SctEngine::map_and_project(int s, const Eigen::Vector3d& x,
       C.linear() = R_WF * (lock->R_FC ? *lock->R_FC : cs.locked_R_FC[i]);
     }
   }
-  const Eigen::Isometry3d H = orthonormal(orthonormal(C) * X_TC.inverse());
+  const Eigen::Isometry3d H = orthonormal(orthonormal(C) * tc.X_CT);
   // eq. (2) by construction: a step the projections cannot bring onto M(s) is refused.
-  if (violation(s, H) > options_.tolerance) return H_prev;
+  if (violation(s, H, tc.X_TC) > options_.tolerance) return H_prev;
   return H;
 }
 
 double SctEngine::violation(int s, const Eigen::Isometry3d& H) const {
+  return violation(s, H, impl_->X_TC(impl_->states[static_cast<std::size_t>(s)].controlled));
+}
+
+double SctEngine::violation(int s, const Eigen::Isometry3d& H,
+                            const Eigen::Isometry3d& X_TC) const {
   const Impl& im = *impl_;
   const CompiledState& cs = im.states[static_cast<std::size_t>(s)];
-  const Eigen::Isometry3d C = H * im.X_TC(cs.controlled);
+  const Eigen::Isometry3d C = H * X_TC;
   const Eigen::Vector3d p = C.translation();
   double worst = 0.0;
   for (std::size_t i = 0; i < cs.constraints.size(); ++i) {
@@ -520,10 +592,10 @@ double SctEngine::violation(int s, const Eigen::Isometry3d& H) const {
             const double r = (p - im.pose(cc.frame, H).translation()).norm();
             return std::max({0.0, shape.min_m - r, r - shape.max_m});
           } else if constexpr (std::is_same_v<T, Box>) {
-            const Eigen::Vector3d q = im.pose(cc.frame, H).inverse() * p;
+            const Eigen::Vector3d q = im.pose_inverse(cc.frame, H) * p;
             return ((q - shape.max).cwiseMax(0.0) + (shape.min - q).cwiseMax(0.0)).norm();
           } else if constexpr (std::is_same_v<T, Cylinder>) {
-            const Eigen::Vector3d q = im.pose(cc.frame, H).inverse() * p;
+            const Eigen::Vector3d q = im.pose_inverse(cc.frame, H) * p;
             return std::max({0.0, q.head<2>().norm() - shape.radius_m, shape.z_min_m - q.z(),
                              q.z() - shape.z_max_m});
           } else {  // OrientationLock

@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -117,6 +118,15 @@ class SctEngine {
   // H_prev bit for bit: with no command nothing moves.
   [[nodiscard]] Eigen::Isometry3d phi(int s, const Eigen::Vector3d& x,
                                       const Eigen::Isometry3d& H_prev) const;
+  // The automaton's candidates at once (Alg. 1 lines 5-6): H_i = phi(s, scale u[i], H_prev)
+  // and L[i] = loss(s, k, H_i, H_prev), bit for bit as those calls, with what no candidate
+  // changes (the poses of frames that do not ride with the hand, the controlled frame's
+  // offset and its pose at H_prev) computed once. Returns the H_i, held by the engine until
+  // the next call (allocated only when u is longer than ever before). L: u's size.
+  [[nodiscard]] std::span<const Eigen::Isometry3d> phi_and_loss(int s, int k, double scale,
+                                                                std::span<const Eigen::Vector3d> u,
+                                                                const Eigen::Isometry3d& H_prev,
+                                                                std::span<double> L) const;
   // The pose the constraints and the mapping's orientation make of H (the alignment on
   // entering a state starts from here); H itself if that fails.
   [[nodiscard]] Eigen::Isometry3d project(int s, const Eigen::Isometry3d& H) const;
@@ -154,8 +164,19 @@ class SctEngine {
  private:
   SctEngine() = default;
   void enter(int s, int from);
+  // What phi_s needs from H_prev that no candidate x changes.
+  struct TickConstants {
+    Eigen::Isometry3d X_TC;    // the controlled frame in the TCP frame
+    Eigen::Isometry3d X_CT;    // its inverse
+    Eigen::Isometry3d C_prev;  // H_prev X_TC
+    bool frames_ride = false;  // a constraint or orient frame moves with the hand
+  };
+  [[nodiscard]] TickConstants tick_constants(int s, const Eigen::Isometry3d& H_prev) const;
   [[nodiscard]] Eigen::Isometry3d map_and_project(int s, const Eigen::Vector3d& x,
-                                                  const Eigen::Isometry3d& H_prev) const;
+                                                  const Eigen::Isometry3d& H_prev,
+                                                  const TickConstants& tc) const;
+  [[nodiscard]] double violation(int s, const Eigen::Isometry3d& H,
+                                 const Eigen::Isometry3d& X_TC) const;
   // Orientation locks without a given orientation keep the one of this moment.
   void capture_locks();
   // The condition of transition k of the current state holds now (hold_s not counted).
