@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <random>
+#include <span>
 #include <vector>
 
 #include "bench/bench_stats.h"
@@ -15,6 +17,7 @@
 #include "core/sct/robot_aware_loss.h"
 #include "core/sct/scia_automaton.h"
 #include "core/sct/sct_engine.h"
+#include "core/sct/von_mises_fisher.h"
 #include "core/sim/scene.h"
 
 namespace scs::sct {
@@ -62,6 +65,55 @@ void BM_SciaStepPourLikeN100(benchmark::State& state) {
   scs::bench::report_latency(state, us);
 }
 BENCHMARK(BM_SciaStepPourLikeN100)->Unit(benchmark::kMicrosecond);
+
+// Alg. 1 lines 5-6 alone for n = 100 candidates on the pour-like state, the two ways the
+// automaton can evaluate them, in one run: one phi + loss call per candidate (the step
+// before issue 20) and phi_and_loss (the step now), which computes the frames that do not
+// ride with the hand and the controlled frame's offset once. Same results bit for bit
+// (test SctTemplates.CandidatesAtOnceAreBitForBitTheOneAtATimeResults).
+template <bool kAtOnce>
+void BM_SciaCandidatesN100(benchmark::State& state) {
+  EngineOptions options;
+  options.transitions_on_actual_pose = false;
+  auto engine = SctEngine::create(pour_like(), {"mug", "bottle"}, options).value();
+  WorldState w;
+  w.X_WO = {at(0.6, 0, 0), at(0.6, 0, 0.2)};
+  w.X_WT = at(0.6, 0, 0.3);
+  w.grasped_object = "bottle";
+  engine->reset(w);
+  (void)engine->step(Eigen::Vector3d::Zero(), w);  // the grasp offset
+  std::mt19937_64 rng(3);
+  std::vector<Eigen::Vector3d> x(100);
+  sample_vmf(Eigen::Vector3d(0.3, -0.2, 0.9), 10.0, rng, std::span<Eigen::Vector3d>(x));
+  constexpr double kGamma = 0.5;
+  std::vector<Eigen::Isometry3d> H(x.size());
+  std::vector<double> L(x.size());
+  const Eigen::Isometry3d H_prev = engine->pose();
+  const int s = engine->state();
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if constexpr (kAtOnce) {
+      benchmark::DoNotOptimize(engine->phi_and_loss(s, 0, kGamma, x, H_prev, L).data());
+    } else {
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        H[i] = engine->phi(s, kGamma * x[i], H_prev);
+        L[i] = engine->loss(s, 0, H[i], H_prev);
+      }
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(L.data());
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  scs::bench::report_latency(state, us);
+}
+BENCHMARK(BM_SciaCandidatesN100<false>)
+    ->Name("BM_SciaCandidatesN100/one_at_a_time")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SciaCandidatesN100<true>)
+    ->Name("BM_SciaCandidatesN100/at_once")
+    ->Unit(benchmark::kMicrosecond);
 
 // The same step with the robot-aware loss on (beyond the paper, issue 6): the timed part is
 // what SctController does per tick, prepare(q) (J, J^+, grad M: 2 n + 1 Jacobians) then
