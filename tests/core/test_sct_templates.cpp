@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "core/sct/sct_engine.h"
@@ -109,6 +110,69 @@ TEST(SctTemplates, EveryStateKeepsRandomCommandsOnItsManifold) {
       }
     }
   }
+}
+
+// The automaton evaluates its n candidates through phi_and_loss (what they share computed
+// once): every shipped state and transition gives bit for bit what phi and loss give one
+// candidate at a time, with and without the object grasped, from poses on M(s).
+TEST(SctTemplates, CandidatesAtOnceAreBitForBitTheOneAtATimeResults) {
+  std::vector<std::string> objects;
+  WorldState base_world;
+  for (const SceneObject& o : table().objects) {
+    objects.push_back(o.name);
+    base_world.X_WO.push_back(o.X_WO);
+  }
+  const auto same = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * 16) == 0;
+  };
+  int compared = 0, moved = 0;
+  for (const std::string& name : shipped_template_names()) {
+    Expected<Template> t = resolve_template(name);
+    ASSERT_TRUE(t.ok()) << t.error().str();
+    auto created = SctEngine::create(t.value(), objects);
+    ASSERT_TRUE(created.ok()) << created.error().str();
+    SctEngine& engine = *created.value();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> ux(0.2, 0.8), uy(-0.6, 0.5), uz(0.02, 0.6), u(-1, 1);
+    std::vector<Eigen::Vector3d> x(40);
+    std::vector<double> L(x.size());
+    for (int s = 0; s < static_cast<int>(t->states.size()); ++s) {
+      const State& st = t->states[static_cast<std::size_t>(s)];
+      for (const std::string& grasped : {std::string(), object_of(*t, st.mapping.controlled)}) {
+        WorldState world = base_world;
+        world.grasped_object = grasped;
+        for (int start = 0; start < 20; ++start) {
+          world.X_WT = Eigen::Isometry3d::Identity();
+          world.X_WT.linear() = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+          world.X_WT.translation() = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+          engine.reset(world);
+          engine.jump_to(s);
+          (void)engine.step(Eigen::Vector3d::Zero(), world);
+          const Eigen::Isometry3d H_prev = engine.project(s, engine.pose());
+          for (auto& xi : x) xi = Eigen::Vector3d(u(rng), u(rng), u(rng));
+          x[0].setZero();  // no command: H_prev itself
+          for (int k = 0; k < static_cast<int>(st.transitions.size()); ++k) {
+            const auto H = engine.phi_and_loss(s, k, 0.5, x, H_prev, L);
+            ASSERT_EQ(H.size(), x.size());
+            for (std::size_t i = 0; i < x.size(); ++i, ++compared) {
+              const Eigen::Isometry3d H_one = engine.phi(s, 0.5 * x[i], H_prev);
+              const double L_one = engine.loss(s, k, H_one, H_prev);
+              moved += same(H_one, H_prev) ? 0 : 1;
+              ASSERT_TRUE(same(H[i], H_one))
+                  << name << " state '" << st.name << "' candidate " << i << "\n"
+                  << H[i].matrix() << "\nvs\n"
+                  << H_one.matrix();
+              ASSERT_EQ(std::memcmp(&L[i], &L_one, sizeof(double)), 0)
+                  << name << " state '" << st.name << "' transition " << k << ": " << L[i] << " vs "
+                  << L_one;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(moved, compared / 2);  // most candidates moved: the projections were exercised
 }
 
 }  // namespace
