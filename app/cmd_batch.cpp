@@ -40,9 +40,10 @@ constexpr const char* kRunUsage =
     "Runs done in FILE already are skipped, so the same command goes on after a stop.\n"
     "  --shard I/N    only the I-th of N disjoint parts (runs whose index % N == I); without\n"
     "                 it, SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when they are set\n"
-    "  --jobs J       J processes on this machine, each a part into FILE.job-K-of-J.db,\n"
-    "                 merged into FILE at the end\n"
+    "  --jobs J       J processes on this machine, each taking the next run not yet taken\n"
+    "                 into FILE.job-K-of-J.db, merged into FILE at the end\n"
     "  --done-in DB   skip the runs done in DB too (--jobs gives its children FILE)\n"
+    "  --claims DIR   take a run only by creating DIR/run-<index> first (--jobs's children)\n"
     "  --no-progress  no progress output on stderr\n"
     "  --json         the report as one JSON object on stdout\n"
     "On a terminal a progress bar shows runs done, rate and ETA; elsewhere a line every 10 s.\n"
@@ -170,7 +171,7 @@ Expected<batch::Shard> shard_of(const Args& args) {
 }
 
 int cmd_batch_run(const std::vector<std::string>& argv) {
-  Args args(argv, {"--out", "--shard", "--jobs", "--done-in"},
+  Args args(argv, {"--out", "--shard", "--jobs", "--done-in", "--claims"},
             {"--json", "--no-progress", "--help"});
   if (args.has("--help")) {
     std::cout << kRunUsage;
@@ -211,6 +212,7 @@ int cmd_batch_run(const std::vector<std::string>& argv) {
     batch::BatchRunOptions o;
     o.shard = *shard;
     o.done_in = args.values("--done-in");
+    o.claims_dir = args.value("--claims").value_or("");
     o.progress = [&](const batch::BatchProgress& p) { bar.show(p); };
     o.host = host_name();
     o.app_version = SCS_VERSION;

@@ -92,18 +92,29 @@ Expected<JobsReport> run_batch_jobs(const BatchSpec& spec, const JobsOptions& o)
     ++report.runs.shard_runs;
     if (out_done.count(r.participant_id) != 0) ++report.runs.already_done;
   }
+  // Every child walks the whole shard and takes the next run no other child has claimed:
+  // runs differ in length (a fixed split of 12 pour runs left one core idle for 3 of 24 s).
+  const std::string claims = o.out_db + ".claims";
+  std::error_code claims_ec;
+  std::filesystem::remove_all(claims, claims_ec);  // a killed run's stale claims
+  std::filesystem::create_directories(claims, claims_ec);
+  if (claims_ec) {
+    return Diagnostic{claims, 0, 0, "cannot create the jobs' claims folder: " + claims_ec.message(),
+                      ""};
+  }
   std::vector<Child> children(static_cast<std::size_t>(o.jobs));
   for (int k = 0; k < o.jobs; ++k) {
     Child& c = children[static_cast<std::size_t>(k)];
-    c.shard = child_shard(o.shard, k, o.jobs);
+    c.shard = o.shard;
     const std::string stem =
         o.out_db + ".job-" + std::to_string(k + 1) + "-of-" + std::to_string(o.jobs);
     c.db = stem + ".db";
     c.report = stem + ".json";
     c.done_before = new_done(c.db, out_done);
-    c.pid = spawn({o.executable, "batch", "run", o.spec_path, "--out", c.db, "--shard",
-                   c.shard.str(), "--done-in", o.out_db, "--no-progress", "--json"},
-                  c.report);
+    c.pid =
+        spawn({o.executable, "batch", "run", o.spec_path, "--out", c.db, "--shard", c.shard.str(),
+               "--done-in", o.out_db, "--claims", claims, "--no-progress", "--json"},
+              c.report);
     if (c.pid < 0)
       return Diagnostic{o.out_db, 0, 0, "cannot start job " + std::to_string(k + 1), ""};
     c.running = true;
@@ -139,6 +150,8 @@ Expected<JobsReport> run_batch_jobs(const BatchSpec& spec, const JobsOptions& o)
     if (!merged) return merged.error();
     report.merge = *merged;
   }
+  std::error_code ec_claims;
+  std::filesystem::remove_all(claims, ec_claims);
   // The parts are kept when a job failed (its runs are in OUT; the next run goes on).
   for (const Child& c : children) {
     std::error_code ec;

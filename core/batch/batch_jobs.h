@@ -1,8 +1,10 @@
 #pragma once
-// `batch run --jobs J`: J child processes of scstudio itself on this machine, each one
-// shard of the caller's shard into its own database (OUT.job-K-of-J.db), merged into OUT
-// when all have ended. Each child skips what OUT already has done. The parent watches the
-// children's databases (read-only) for its progress bar.
+// `batch run --jobs J`: J child processes of scstudio itself on this machine, each into its
+// own database (OUT.job-K-of-J.db), merged into OUT when all have ended. The children walk
+// the caller's shard alike and each takes the next run none has claimed yet (a file per
+// run in OUT.claims/, created O_EXCL), so the cores stay busy however long the runs are. Each child
+// skips what OUT already has done. The parent watches the children's databases (read-only) for its
+// progress bar.
 #include <functional>
 #include <string>
 #include <vector>

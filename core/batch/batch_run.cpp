@@ -1,8 +1,13 @@
 #include "core/batch/batch_run.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -130,6 +135,19 @@ Expected<bool> record_run(const BatchSpec& spec, const BatchRun& run, StudyLog& 
   return outcome.ok();
 }
 
+// Whether this process takes run `index` (always, without a claims directory).
+Expected<bool> claim(const std::string& dir, int index) {
+  if (dir.empty()) return true;
+  const std::string path = dir + "/run-" + std::to_string(index);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd >= 0) {
+    ::close(fd);
+    return true;
+  }
+  if (errno == EEXIST) return false;
+  return Diagnostic{path, 0, 0, std::string("cannot claim the run: ") + std::strerror(errno), ""};
+}
+
 }  // namespace
 
 Expected<BatchRunReport> run_batch(const BatchSpec& spec, const std::string& out_db,
@@ -161,6 +179,9 @@ Expected<BatchRunReport> run_batch(const BatchSpec& spec, const std::string& out
   if (options.progress) options.progress(progress);
   study::TrialResources resources;  // robots, scenes and the agent, shared read-only
   for (const BatchRun* run : todo) {
+    Expected<bool> mine = claim(options.claims_dir, run->index);
+    if (!mine) return mine.error();
+    if (!*mine) continue;  // another job took it
     Expected<bool> ran = record_run(spec, *run, **log, resources, options, report);
     if (!ran) return ran.error();  // the database could not be written: stop
     ++report.ran;

@@ -24,6 +24,9 @@ struct BatchProgress {
 struct BatchRunOptions {
   Shard shard;
   std::vector<std::string> done_in;  // other databases of the spec whose done runs to skip
+  // `--jobs` children: a run is taken by creating claims_dir/run-<index> first (O_EXCL);
+  // one another child created is skipped, so the children share the runs as they go.
+  std::string claims_dir;
   std::function<void(const BatchProgress&)> progress;  // after each run
   std::string app_version, git_commit, host;           // into each run's session row
 };
