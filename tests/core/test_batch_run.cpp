@@ -198,5 +198,36 @@ TEST(BatchRun, AMergeOfTheShardsHoldsTheRowsOfOneUnshardedRun) {
   EXPECT_FALSE(a[0].events.empty());
 }
 
+// `--jobs` children share one claims folder: a run another child claimed is not run again,
+// and a runner whose claims folder is gone stops saying where.
+TEST(BatchRun, RunnersSharingAClaimsFolderRunEachRunOnce) {
+  const BatchSpec spec = spec_of(kSpec);
+  const std::string dir = test::make_temp_dir("batch-claims");
+  const std::string claims = dir + "/claims";
+  std::filesystem::create_directories(claims);
+  for (const char* taken : {"/run-1", "/run-5"}) test::write_file(claims + taken, "");
+  BatchRunOptions o;
+  o.claims_dir = claims;
+  const Expected<BatchRunReport> a = run_batch(spec, dir + "/a.db", o);
+  ASSERT_TRUE(a.ok()) << a.error().str();
+  EXPECT_EQ(a->ran, 6);
+  const std::vector<std::vector<std::string>> ids =
+      rows(dir + "/a.db", "SELECT participant_id FROM sessions ORDER BY participant_id");
+  ASSERT_EQ(ids.size(), 6u);
+  for (const auto& id : ids) {
+    EXPECT_NE(id[0], spec.runs[1].participant_id);
+    EXPECT_NE(id[0], spec.runs[5].participant_id);
+  }
+  const Expected<BatchRunReport> b = run_batch(spec, dir + "/b.db", o);
+  ASSERT_TRUE(b.ok()) << b.error().str();
+  EXPECT_EQ(b->ran, 0);  // everything is claimed
+
+  o.claims_dir = dir + "/gone";
+  const Expected<BatchRunReport> c = run_batch(spec, dir + "/c.db", o);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().file, dir + "/gone/run-0");
+  EXPECT_EQ(c.error().message, "cannot claim the run: No such file or directory");
+}
+
 }  // namespace
 }  // namespace scs::batch
