@@ -31,13 +31,7 @@ Template pour_like() { return bench::pour_like(true); }
 void BM_SciaStepPourLikeN100(benchmark::State& state) {
   EngineOptions options;
   options.transitions_on_actual_pose = false;
-  auto engine = SctEngine::create(pour_like(), {"mug", "bottle"}, options).value();
-  WorldState w;
-  w.X_WO = {at(0.6, 0, 0), at(0.6, 0, 0.2)};
-  w.X_WT = at(0.6, 0, 0.3);
-  w.grasped_object = "bottle";
-  engine->reset(w);
-  (void)engine->step(Eigen::Vector3d::Zero(), w);  // the grasp offset
+  auto [engine, w] = bench::holding_the_bottle(pour_like(), options);
   SciaOptions o;
   o.n_samples = 100;
   SciaAutomaton automaton(o);
@@ -75,13 +69,7 @@ template <bool kAtOnce>
 void BM_SciaCandidatesN100(benchmark::State& state) {
   EngineOptions options;
   options.transitions_on_actual_pose = false;
-  auto engine = SctEngine::create(pour_like(), {"mug", "bottle"}, options).value();
-  WorldState w;
-  w.X_WO = {at(0.6, 0, 0), at(0.6, 0, 0.2)};
-  w.X_WT = at(0.6, 0, 0.3);
-  w.grasped_object = "bottle";
-  engine->reset(w);
-  (void)engine->step(Eigen::Vector3d::Zero(), w);  // the grasp offset
+  auto [engine, w] = bench::holding_the_bottle(pour_like(), options);
   std::mt19937_64 rng(3);
   std::vector<Eigen::Vector3d> x(100);
   sample_vmf(Eigen::Vector3d(0.3, -0.2, 0.9), 10.0, rng, std::span<Eigen::Vector3d>(x));

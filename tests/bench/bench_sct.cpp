@@ -16,13 +16,7 @@ using bench::kPi;
 Template pour_like() { return bench::pour_like(false); }
 
 void BM_SctPhiPourLikeState(benchmark::State& state) {
-  auto engine = SctEngine::create(pour_like(), {"mug", "bottle"}).value();
-  WorldState w;
-  w.X_WO = {at(0.6, 0, 0), at(0.6, 0, 0.2)};
-  w.X_WT = at(0.6, 0, 0.3);
-  w.grasped_object = "bottle";
-  engine->reset(w);
-  (void)engine->step(Eigen::Vector3d::Zero(), w);  // the grasp offset
+  auto [engine, w] = bench::holding_the_bottle(pour_like());
   const Eigen::Isometry3d H = engine->pose();
   std::mt19937 rng(1);
   std::normal_distribution<double> n;
@@ -36,13 +30,7 @@ void BM_SctPhiPourLikeState(benchmark::State& state) {
 BENCHMARK(BM_SctPhiPourLikeState);
 
 void BM_SctPhiAndLoss(benchmark::State& state) {
-  auto engine = SctEngine::create(pour_like(), {"mug", "bottle"}).value();
-  WorldState w;
-  w.X_WO = {at(0.6, 0, 0), at(0.6, 0, 0.2)};
-  w.X_WT = at(0.6, 0, 0.3);
-  w.grasped_object = "bottle";
-  engine->reset(w);
-  (void)engine->step(Eigen::Vector3d::Zero(), w);
+  auto [engine, w] = bench::holding_the_bottle(pour_like());
   const Eigen::Isometry3d H = engine->pose();
   std::size_t i = 0;
   for (auto _ : state) {

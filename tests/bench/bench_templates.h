@@ -3,8 +3,10 @@
 // controlled, x1 x2 rotate it about its tip, x3 lifts it; a max tilt, a cone above the
 // mug and a workspace box hold; it leaves to `next` once the bottle is tilted past 100 deg.
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
 
+#include "core/sct/sct_engine.h"
 #include "core/sct/sct_template.h"
 
 namespace scs::sct::bench {
@@ -62,6 +64,22 @@ inline Template pour_like(bool with_goal_state) {
     t.goal = done.name;
   }
   return t;
+}
+
+// An engine on `t` with the mug at (0.6, 0, 0) and the bottle 0.2 m above it in the hand,
+// after the step that fixes the grasp offset: where every pour benchmark starts.
+struct HeldBottle {
+  std::unique_ptr<SctEngine> engine;
+  WorldState world;
+};
+inline HeldBottle holding_the_bottle(const Template& t, const EngineOptions& options = {}) {
+  HeldBottle h{SctEngine::create(t, {"mug", "bottle"}, options).value(), {}};
+  h.world.X_WO = {at(0.6, 0, 0), at(0.6, 0, 0.2)};
+  h.world.X_WT = at(0.6, 0, 0.3);
+  h.world.grasped_object = "bottle";
+  h.engine->reset(h.world);
+  (void)h.engine->step(Eigen::Vector3d::Zero(), h.world);  // the grasp offset
+  return h;
 }
 
 }  // namespace scs::sct::bench
