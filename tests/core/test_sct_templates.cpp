@@ -59,13 +59,22 @@ TEST(SctTemplates, TheFourTemplatesOfThePaperAreShipped) {
               ::testing::IsSupersetOf({"grasp", "pour", "pick-and-place", "drawer-open"}));
 }
 
-TEST(SctTemplates, EveryStateKeepsRandomCommandsOnItsManifold) {
+// The table scene's objects by name and at their poses, as an engine's world sees them.
+struct TableWorld {
   std::vector<std::string> objects;
-  WorldState base_world;
+  WorldState world;
+};
+TableWorld table_world() {
+  TableWorld t;
   for (const SceneObject& o : table().objects) {
-    objects.push_back(o.name);
-    base_world.X_WO.push_back(o.X_WO);
+    t.objects.push_back(o.name);
+    t.world.X_WO.push_back(o.X_WO);
   }
+  return t;
+}
+
+TEST(SctTemplates, EveryStateKeepsRandomCommandsOnItsManifold) {
+  const auto [objects, base_world] = table_world();
   for (const std::string& name : shipped_template_names()) {
     Expected<Template> t = resolve_template(name);
     ASSERT_TRUE(t.ok()) << t.error().str();
@@ -116,12 +125,7 @@ TEST(SctTemplates, EveryStateKeepsRandomCommandsOnItsManifold) {
 // once): every shipped state and transition gives bit for bit what phi and loss give one
 // candidate at a time, with and without the object grasped, from poses on M(s).
 TEST(SctTemplates, CandidatesAtOnceAreBitForBitTheOneAtATimeResults) {
-  std::vector<std::string> objects;
-  WorldState base_world;
-  for (const SceneObject& o : table().objects) {
-    objects.push_back(o.name);
-    base_world.X_WO.push_back(o.X_WO);
-  }
+  const auto [objects, base_world] = table_world();
   const auto same = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
     return std::memcmp(a.data(), b.data(), sizeof(double) * 16) == 0;
   };
