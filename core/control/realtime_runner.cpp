@@ -180,6 +180,9 @@ void RealtimeRunner::reset() { enqueue({Action::Kind::kReset}); }
 void RealtimeRunner::reset(const ControlLoopOptions& loop) {
   enqueue({Action::Kind::kReset, 1.0, loop});
 }
+void RealtimeRunner::set_whole_body(bool on) {
+  enqueue({Action::Kind::kWholeBody, 1.0, std::nullopt, on});
+}
 
 void RealtimeRunner::set_command_source(std::shared_ptr<CommandSource> source) {
   const std::lock_guard lock(command_mutex_);
@@ -275,6 +278,10 @@ void RealtimeRunner::apply_actions(std::int64_t now_ns) {
       case Action::Kind::kSpeed:
         speed_ = a.speed;
         break;
+      case Action::Kind::kWholeBody:
+        loop_options_.whole_body = a.on;
+        loop_->set_whole_body(a.on);
+        break;
       case Action::Kind::kReset: {
         if (a.loop) loop_options_ = *a.loop;
         Expected<std::unique_ptr<ControlLoop>> loop =
@@ -369,6 +376,7 @@ void RealtimeRunner::update_status(std::int64_t now_ns, bool dropped) {
   status_.dropped_s = dropped_s_;
   status_.ticks = static_cast<std::uint64_t>(total_steps_);
   status_.loop_generation = generation_;
+  status_.whole_body = loop_->whole_body();
   status_.last_error = last_error_;
 }
 

@@ -119,6 +119,7 @@ struct RunnerStatus {
   // whatever the pacing clock: cpu_s / wall time is the share of a core it needs.
   double cpu_s = 0.0;
   std::uint64_t loop_generation = 0;
+  bool whole_body = true;  // the running loop resolves over base and torso (false: arm only)
   std::string last_error;  // a reset that failed (the old loop kept running)
 };
 
@@ -148,6 +149,8 @@ class RealtimeRunner {
   // The same, with `loop` as the options of this loop and of every later reset's (a study
   // trial's seeded IK).
   void reset(const ControlLoopOptions& loop);
+  // Whole-body control on or off in the running loop and in every later reset's.
+  void set_whole_body(bool on);
 
   // The latest command from the UI/input thread. Read once per wake, at the sync point,
   // and used by every tick of that wake and after, until replaced. Without one the
@@ -173,10 +176,11 @@ class RealtimeRunner {
 
  private:
   struct Action {
-    enum class Kind { kPause, kResume, kStep, kSpeed, kReset };
+    enum class Kind { kPause, kResume, kStep, kSpeed, kReset, kWholeBody };
     Kind kind;
     double speed = 1.0;
     std::optional<ControlLoopOptions> loop = std::nullopt;  // kReset: new loop options
+    bool on = false;                                        // kWholeBody
   };
   struct RtfSample {
     std::int64_t wall_ns;

@@ -194,6 +194,7 @@ class Session {
   void set_whole_body(bool on) {
     options_.loop.whole_body = on;
     if (loop_) loop_->set_whole_body(on);
+    if (runner_) runner_->set_whole_body(on);  // the running loop too, not only the next
   }
   [[nodiscard]] bool whole_body() const { return options_.loop.whole_body; }
 

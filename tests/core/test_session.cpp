@@ -297,5 +297,29 @@ TEST(SessionRealtime, PauseAndSpeedCarryOverToTheRunnerOfANewScene) {
   EXPECT_LE(steps, 100);
 }
 
+// Simulation > Whole-Body Control in the GUI: the running loop follows the toggle at once,
+// and a Reset keeps it (it used to reach only the runner of the next robot or scene).
+TEST(SessionRealtime, TheWholeBodyToggleReachesTheRunningLoopAndItsResets) {
+  auto clock = std::make_shared<ManualClock>();
+  Session session(std::make_shared<InputPipeline>());
+  session.set_clock(clock);
+  ASSERT_TRUE(session.load_scene("table").ok());
+  ASSERT_TRUE(session.load_robot("justin").ok());
+  RealtimeRunner* runner = session.runner();
+  ASSERT_NE(runner, nullptr);
+  ASSERT_TRUE(clock->advance_and_wait(1'000'000, 5));
+  EXPECT_TRUE(runner->status().whole_body);
+  session.set_whole_body(false);
+  ASSERT_TRUE(clock->advance_and_wait(1'000'000, 5));
+  EXPECT_FALSE(runner->status().whole_body) << "the running loop is still whole-body";
+  session.reset();
+  ASSERT_TRUE(clock->advance_and_wait(1'000'000, 5));
+  EXPECT_EQ(session.runner(), runner);
+  EXPECT_FALSE(runner->status().whole_body) << "the reset's loop went back to whole-body";
+  session.set_whole_body(true);
+  ASSERT_TRUE(clock->advance_and_wait(1'000'000, 5));
+  EXPECT_TRUE(runner->status().whole_body);
+}
+
 }  // namespace
 }  // namespace scs
