@@ -138,6 +138,24 @@ void WholeBodyIk::build_mode(bool whole_body, const RobotSpec& spec, Mode* mode)
       }
     }
   }
+  for (const ResolvedCoupling& rc : couplings_) {
+    CoupledRange r{rc.q_index, lower_[rc.q_index], upper_[rc.q_index], {}};
+    for (const Fold& f : mode->folds) {
+      if (chain_q_[static_cast<std::size_t>(f.chain_col)] == rc.q_index) r.terms.push_back(f);
+    }
+    if (!r.terms.empty() && std::isfinite(r.lower) && std::isfinite(r.upper) && r.upper > r.lower)
+      mode->ranges.push_back(std::move(r));
+  }
+}
+
+double WholeBodyIk::coupled_value(const CoupledRange& r, const Eigen::VectorXd& q) const {
+  for (const ResolvedCoupling& rc : couplings_) {
+    if (rc.q_index != r.q_index) continue;
+    double value = rc.offset;
+    for (const ResolvedCoupling::Term& t : rc.terms) value += t.gain * q[t.q_index];
+    return value;
+  }
+  return q[r.q_index];
 }
 
 std::vector<int> WholeBodyIk::moved_q_indices(bool whole_body) const {
@@ -154,6 +172,21 @@ std::vector<int> WholeBodyIk::moved_q_indices(bool whole_body) const {
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
+}
+
+void WholeBodyIk::keep_coupled_ranges(const Mode& mode, const Eigen::VectorXd& q,
+                                      Eigen::VectorXd& dq) const {
+  for (const CoupledRange& r : mode.ranges) {
+    const double c0 = coupled_value(r, q);
+    double dc = 0.0;
+    for (const Fold& t : r.terms)
+      dc += t.gain * dq[mode.vars[static_cast<std::size_t>(t.variable)].q_index];
+    double s = 1.0;  // a step that leads out of the range ends at its bound (or stays put)
+    if (dc > 0.0 && c0 + dc > r.upper) s = std::max(0.0, (r.upper - c0) / dc);
+    if (dc < 0.0 && c0 + dc < r.lower) s = std::max(0.0, (r.lower - c0) / dc);
+    if (s >= 1.0) continue;
+    for (const Fold& t : r.terms) dq[mode.vars[static_cast<std::size_t>(t.variable)].q_index] *= s;
+  }
 }
 
 void WholeBodyIk::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd& q,
@@ -219,6 +252,22 @@ void WholeBodyIk::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd
       if (const double d = hi - qv; d < band) z0[v] -= options.limit_gain_rad * (band - d) / band;
     }
   }
+  // The same push for a coupled joint's range, shared among its terms along the gradient
+  // of the coupled value (d q_c / d z_term = gain).
+  if (options.limit_gain_rad > 0.0) {
+    for (const CoupledRange& r : mode.ranges) {
+      const double qc = coupled_value(r, q);
+      const double band = options.limit_band * (r.upper - r.lower);
+      double push = 0.0;
+      if (const double d = qc - r.lower; d < band)
+        push += options.limit_gain_rad * (band - d) / band;
+      if (const double d = r.upper - qc; d < band)
+        push -= options.limit_gain_rad * (band - d) / band;
+      double g2 = 0.0;
+      for (const Fold& t : r.terms) g2 += t.gain * t.gain;
+      for (const Fold& t : r.terms) z0[t.variable] += t.gain * push / g2;
+    }
+  }
   if (!z0.isZero(0.0)) dz += z0 - JW.transpose() * ldlt.solve(J * z0);
 
   // Bounded step (direction kept): joints, and the base within its speed limits.
@@ -252,6 +301,7 @@ void WholeBodyIk::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd
       out->dq[var.q_index] = dz[v];
     }
   }
+  keep_coupled_ranges(mode, q, out->dq);
   if (mode.base_var >= 0) {
     const Eigen::Index b = mode.base_var;
     const int qx = chain_q_[static_cast<std::size_t>(col_x_)];

@@ -79,13 +79,24 @@ class WholeBodyIk {
     int variable;
     double gain;
   };
+  // A coupled joint's own range (Justin's q4 in [-135, 0] deg, which is q3 in
+  // [max(0, -q2), 135 deg - max(0, q2)]): limits on the sum of its moving terms.
+  struct CoupledRange {
+    int q_index;  // the coupled joint
+    double lower, upper;
+    std::vector<Fold> terms;  // chain_col unused: variable and gain of each moving term
+  };
   struct Mode {
     std::vector<Variable> vars;
     std::vector<Fold> folds;
+    std::vector<CoupledRange> ranges;
     int base_var = -1;  // first base variable, -1 without the base
   };
   WholeBodyIk() = default;
   void build_mode(bool whole_body, const RobotSpec& spec, Mode* mode) const;
+  [[nodiscard]] double coupled_value(const CoupledRange& r, const Eigen::VectorXd& q) const;
+  // Shortens the terms' steps (all by one factor) so each coupled joint stays in its range.
+  void keep_coupled_ranges(const Mode& mode, const Eigen::VectorXd& q, Eigen::VectorXd& dq) const;
 
   const IkSolver* ik_ = nullptr;
   std::vector<int> chain_q_;

@@ -3,6 +3,8 @@
 // orientation, and one grasp command closes every finger of the hands.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <random>
 
 #include "core/control/control_loop.h"
@@ -231,6 +233,60 @@ TEST(DlrRobots, JustinIdleArmNeckAndHandHoldTheirStartPoseExactly) {
   const int right_thumb =
       m.joints[static_cast<std::size_t>(m.joint_index("justin_right_thumb_joint1"))].q_index;
   EXPECT_GT(loop.sim().q()[right_thumb] - q0[right_thumb], 0.5);
+}
+
+// Whole-body reaching drives the torso across its coupled range (the hand pushed down in
+// front of the robot, then up and back to where q4's bound 0 stops it): q4 = -q2 - q3 never leaves
+// its URDF range, i.e. q3 stays in [max(0, -q2), 135 deg - max(0, q2)], in the command and in the
+// simulation.
+TEST(DlrRobots, JustinsTorsoStaysInsideItsCoupledRangeWhenTheHandAsksForMore) {
+  const RobotSpec* spec = RobotRegistry::builtin().find("justin");
+  ASSERT_NE(spec, nullptr);
+  Expected<Scene> floor = load_scene_string(
+      "name: floor\nrobot:\n  base: {xyz: [0, 0, 0]}\nobjects:\n  - {name: floor, shape: box, "
+      "size: [6, 6, 0.1], mass: 0, pose: {xyz: [0, 0, -0.05]}}\n",
+      "floor");
+  ASSERT_TRUE(floor.ok()) << floor.error().str();
+  // Without the limit push the hand's pull takes the torso to the end of its range.
+  ControlLoopOptions options;
+  options.limit_avoidance_rad_s = 0.0;
+  auto made = ControlLoop::create(*spec, floor.value(), options);
+  ASSERT_TRUE(made.ok()) << made.error().str();
+  ControlLoop& loop = *made.value();
+  const RobotModel& m = loop.sim().model();
+  const auto q_of = [&](const char* j) {
+    return m.joints[static_cast<std::size_t>(m.joint_index(j))].q_index;
+  };
+  const int q2 = q_of("justin_torso_joint2"), q3 = q_of("justin_torso_joint3");
+  const int q4 = q_of("justin_torso_joint4");
+  const double deg = M_PI / 180.0;
+  // How far q3 is outside [max(0, -q2), 135 deg - max(0, q2)] (0 inside).
+  const auto outside = [&](const Eigen::VectorXd& q) {
+    const double lo = std::max(0.0, -q[q2]), hi = 135.0 * deg - std::max(0.0, q[q2]);
+    return std::max({0.0, lo - q[q3], q[q3] - hi});
+  };
+  double worst_cmd = 0.0, worst_sim = 0.0, bend_min = 1e9, bend_max = -1e9;
+  const auto drive = [&](const Eigen::Vector3d& v_W, int ticks) {
+    Command c;
+    c.twist_W.head<3>() = v_W;
+    for (int i = 0; i < ticks; ++i) {
+      const SampleRecord r = loop.tick(c);
+      worst_cmd = std::max(worst_cmd, outside(r.q_target));
+      worst_sim = std::max(worst_sim, outside(r.q));
+      bend_min = std::min(bend_min, r.q_target[q4]);
+      bend_max = std::max(bend_max, r.q_target[q4]);
+    }
+  };
+  drive(Eigen::Vector3d(0.05, 0.0, -0.25), 6000);  // down to the floor in front
+  drive(Eigen::Vector3d(-0.1, 0.0, 0.25), 8000);   // then up and back, over the head
+  std::printf(
+      "q4 commanded in [%.1f, %.1f] deg; q3 outside its range by %.2e (command), "
+      "%.2e rad (simulation)\n",
+      bend_min / deg, bend_max / deg, worst_cmd, worst_sim);
+  EXPECT_GT(bend_max, -0.5 * deg) << "the torso straightened to its range's end (q4 = 0)";
+  EXPECT_LT(bend_min, -60.0 * deg) << "after bending well forward";
+  EXPECT_LE(worst_cmd, 1e-12) << "rad: the commanded q3 left its coupled range";
+  EXPECT_LT(worst_sim, 0.02) << "rad: the simulated torso left its coupled range";
 }
 
 }  // namespace
