@@ -61,6 +61,7 @@ constexpr double kMinBodyMass_kg = 1e-3;           // massless movable links wou
 constexpr double kMinInertia_kg_m2 = 1e-7;         // same for rotational inertia
 constexpr double kHullMargin_m = 0.001;            // hulls grow by their margin: keep it thin
 constexpr double kMaxObjectAngularSpeed = 1000.0;  // rad/s, beyond = exploded
+constexpr double kBaseTouchDistance_m = 0.005;     // the base's bumper reacts this close
 constexpr double kEndStopBandwidth = 300.0;        // rad/s; times dt stays well below 1
 
 btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
@@ -286,6 +287,15 @@ struct Simulation::Impl {
   std::vector<MimicServo> mimic_servos;
   std::vector<ResolvedCoupling> couplings;  // issue 19: servos follow their terms' goals
   std::optional<MobileBase> base;           // kinematic: imposed each step (mobile_base.h)
+  // The base's bumper: where the base body touched the scene in the last step, and the
+  // contact normal from the scene towards the base. The footprint rays see what is ahead
+  // at a few heights only (a table top between them is missed); a command that moves a
+  // touching point further into its surface stops the base instead.
+  struct BaseTouch {
+    Eigen::Vector3d p_W, n_W;
+  };
+  int base_body = -1;
+  std::vector<BaseTouch> base_touches;
   int hand_body = 0;
   int flange_link = 0;
   int finger_count = 0;
@@ -1197,8 +1207,37 @@ struct Simulation::Impl {
     return to_eigen(mb->getLink(body.mb_link).m_cachedWorldTransform);
   }
 
+  void note_base_touch(const btPersistentManifold& manifold, const RobotBody* ra,
+                       const RobotBody* rb, bool a_robot, bool b_robot) {
+    const RobotBody* base_b = &bodies[static_cast<std::size_t>(base_body)];
+    const bool a_base = ra == base_b, b_base = rb == base_b;
+    if (a_base == b_base || (a_base ? b_robot : a_robot)) return;  // the scene only
+    for (int c = 0; c < manifold.getNumContacts(); ++c) {
+      const btManifoldPoint& pt = manifold.getContactPoint(c);
+      if (pt.getDistance() > kBaseTouchDistance_m) continue;
+      const Eigen::Vector3d n_W = to_eigen(pt.m_normalWorldOnB);  // B towards A
+      base_touches.push_back(
+          {to_eigen(a_base ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB()),
+           a_base ? n_W : Eigen::Vector3d(-n_W)});
+    }
+  }
+
+  // Whether body velocity u_B would move a point where the base touches the scene into it.
+  [[nodiscard]] bool base_pushes_into_scene(const BaseVelocity& u_B) const {
+    if (base_touches.empty() || u_B.is_zero()) return false;
+    const Eigen::Isometry3d& X_WB = X_WL[static_cast<std::size_t>(base->base_link())];
+    const Eigen::Vector3d v_W = X_WB.linear() * Eigen::Vector3d(u_B.v_x_mps, u_B.v_y_mps, 0.0);
+    const Eigen::Vector3d w_W = u_B.omega_radps * X_WB.linear().col(2);  // yaw about B's z
+    for (const BaseTouch& t : base_touches) {
+      const Eigen::Vector3d v_p = v_W + w_W.cross(t.p_W - X_WB.translation());
+      if (v_p.dot(t.n_W) < -1e-9) return true;
+    }
+    return false;
+  }
+
   // Contact bookkeeping after a step: finger touches (grasp) and the hand wrench.
   void scan_contacts() {
+    base_touches.clear();
     const bool want_grasp =
         gripper_command == GripperCommand::kClose && grasped < 0 && finger_count >= 2;
     if (want_grasp) std::fill(finger_touch.begin(), finger_touch.end(), 0u);
@@ -1224,6 +1263,7 @@ struct Simulation::Impl {
       const bool a_hand = ra != nullptr && ra->in_hand;
       const bool b_hand = rb != nullptr && rb->in_hand;
       const int contacts = manifold->getNumContacts();
+      if (base_body >= 0) note_base_touch(*manifold, ra, rb, a_robot, b_robot);
 
       // The hand and what it holds are one body for the surroundings. Checked before the
       // robot-only filter below: a held bottle touching the cabinet is an object-object
@@ -1632,6 +1672,10 @@ Expected<std::unique_ptr<Simulation>> Simulation::create(const RobotModel& model
   if (Expected<bool> r = impl->build_robot(); !r.ok()) return r.error();
   if (impl->base) {  // the base's joints are imposed, never driven by torques
     for (int i : impl->base->q_indices()) impl->effort[static_cast<std::size_t>(i)] = 0.0;
+    for (std::size_t b = 0; b < impl->bodies.size(); ++b) {
+      if (impl->bodies[b].first_link == impl->base->base_link())
+        impl->base_body = static_cast<int>(b);
+    }
   }
   if (Expected<bool> r = impl->build_objects(); !r.ok()) return r.error();
   impl->read_robot_state();
@@ -1891,6 +1935,11 @@ void Simulation::set_base_velocity(const BaseVelocity& u_B) {
       !std::isfinite(u_B.omega_radps)) {
     s.add_event(SimEvent::Kind::kInputRejected, "base velocity",
                 "non-finite base velocity ignored");
+    return;
+  }
+  if (s.base_pushes_into_scene(u_B)) {  // the bumper: stop at once, not brake into it
+    s.base->stop();
+    s.base->set_command({});
     return;
   }
   s.base->set_command(u_B);

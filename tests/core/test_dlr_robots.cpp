@@ -12,6 +12,7 @@
 #include "core/robot/kinematics.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
+#include "support/test_paths.h"
 
 namespace scs {
 namespace {
@@ -287,6 +288,43 @@ TEST(DlrRobots, JustinsTorsoStaysInsideItsCoupledRangeWhenTheHandAsksForMore) {
   EXPECT_LT(bend_min, -60.0 * deg) << "after bending well forward";
   EXPECT_LE(worst_cmd, 1e-12) << "rad: the commanded q3 left its coupled range";
   EXPECT_LT(worst_sim, 0.02) << "rad: the simulated torso left its coupled range";
+}
+
+// EDAN at the table (the table scene: the wheelchair's front under the top), the hand
+// pushed forward beyond the arm's reach: whole-body control drives the chair on until it
+// touches the table, and there it stops. The footprint rays run at 0.11, 0.59 and 1.07 m
+// above the floor and miss the 0.71-0.75 m table top; the chair's backrest used to be
+// driven into it with up to 86 kN (and the arm's joint 1 torn off its servo).
+TEST(DlrRobots, EdansWheelchairStopsAtTheTableTopItTouches) {
+  const RobotSpec* spec = RobotRegistry::builtin().find("edan");
+  ASSERT_NE(spec, nullptr);
+  Expected<Scene> table = load_scene_file(test::assets_dir() + "/scenes/table.yaml");
+  ASSERT_TRUE(table.ok()) << table.error().str();
+  auto made = ControlLoop::create(*spec, table.value());
+  ASSERT_TRUE(made.ok()) << made.error().str();
+  ControlLoop& loop = *made.value();
+  const RobotModel& m = loop.sim().model();
+  const int chair = m.link_index("edan_base");
+  const int x = m.joints[static_cast<std::size_t>(m.joint_index("edan_base_x"))].q_index;
+  const double x0 = loop.sim().q()[x];
+  Command forward;
+  forward.twist_W[0] = 0.3;
+  double worst_N = 0.0, x_max = x0;
+  int restored = 0;
+  for (int i = 0; i < 8000; ++i) {
+    const SampleRecord r = loop.tick(forward);
+    for (const ContactPoint& c : loop.sim().contacts()) {
+      if (c.link_a == chair || c.link_b == chair) worst_N = std::max(worst_N, c.normal_force_N);
+    }
+    for (const SimEvent& e : loop.sim().events())
+      restored += e.kind == SimEvent::Kind::kStateRestored;
+    x_max = std::max(x_max, r.q[x]);
+  }
+  std::printf("chair drove %.3f m; peak contact on the chair %.1f N; %d restores\n", x_max - x0,
+              worst_N, restored);
+  EXPECT_GT(x_max - x0, 0.02) << "the chair drove towards the table";
+  EXPECT_LT(worst_N, 40.0) << "N on the table";
+  EXPECT_EQ(restored, 0) << "the physics stayed sane";
 }
 
 }  // namespace
