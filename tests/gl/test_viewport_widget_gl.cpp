@@ -7,11 +7,13 @@
 #include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QImage>
+#include <QKeyEvent>
 #include <QSettings>
 #include <QTemporaryDir>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gl/gl_test_support.h"
@@ -146,6 +148,69 @@ TEST_F(ViewportWidgetGl, ShowsTheRenderersFrameWithTheRobotWhereItsLinksProject)
     EXPECT_EQ(differing_around(shown, background, corner), 0)
         << "at (" << corner.x() << ", " << corner.y() << ")";
   }
+}
+
+// Rollin' Justin in front of the table, driven sideways from the keyboard (A is +y) past
+// his arm's reach: whole-body control moves the base, and the viewport shows it where it
+// now is, drawn as the renderer draws that frame.
+TEST_F(ViewportWidgetGl, TheMobileBaseMovesInTheViewport) {
+  ASSERT_TRUE(window_->load_robot(QStringLiteral("justin"))) << log();
+  ASSERT_TRUE(wait_for([&] { return viewport_->renderer_ready() && presented_ > 0; })) << log();
+  const Robot& robot = window_->runner()->robot();
+  const RobotModel& m = robot.model;
+  const int yaw = m.joint_index(robot.spec.mobile_base->joints[2]);
+  ASSERT_GE(yaw, 0);
+  const int base = m.joints[static_cast<std::size_t>(yaw)].child_link;
+  const auto shot = [&] {
+    window_->findChild<QAction*>(QStringLiteral("action.pause"))->setChecked(true);
+    EXPECT_TRUE(wait_for([&] { return window_->runner()->status().paused; }));
+    window_->display_tick();
+    const render::FrameState frame = ui::frame_from_snapshot(*window_->runner()->snapshot());
+    const QImage image = viewport_->grab_frame().convertToFormat(QImage::Format_RGB32);
+    const Eigen::Vector3d p_W = frame.X_WL[static_cast<std::size_t>(base)].translation();
+    return std::make_tuple(frame, image, p_W);
+  };
+  const auto [frame0, image0, p0_W] = shot();
+  const render::Camera camera = window_->camera_controller().camera();
+  window_->findChild<QAction*>(QStringLiteral("action.pause"))->setChecked(false);
+  const auto key = [&](QEvent::Type type) {
+    QKeyEvent e(type, Qt::Key_A, Qt::NoModifier);
+    QCoreApplication::sendEvent(viewport_, &e);
+  };
+  key(QEvent::KeyPress);
+  const bool moved = wait_for(
+      [&] {
+        const auto snap = window_->runner()->snapshot();
+        return snap &&
+               (ui::frame_from_snapshot(*snap).X_WL[static_cast<std::size_t>(base)].translation() -
+                p0_W)
+                       .norm() > 0.25;
+      },
+      60000);
+  key(QEvent::KeyRelease);
+  ASSERT_TRUE(moved) << "the base did not move 25 cm; log:\n" << log();
+  const auto [frame1, image1, p1_W] = shot();
+  EXPECT_GT(p1_W.y() - p0_W.y(), 0.1) << "to the left, where the hand went";
+  ASSERT_TRUE(window_->camera_controller().camera().eye_W().isApprox(camera.eye_W()))
+      << "the view stood still";
+  if (const char* dir = std::getenv("SCS_GL_TEST_OUT")) {
+    image0.save(QString::fromUtf8(dir) + QStringLiteral("/justin_base_before.png"));
+    image1.save(QString::fromUtf8(dir) + QStringLiteral("/justin_base_after.png"));
+  }
+  const auto px0 = pixel_of(camera, image0, p0_W);
+  const auto px1 = pixel_of(camera, image1, p1_W);
+  ASSERT_TRUE(px0 && px1);
+  EXPECT_GT((*px1 - *px0).manhattanLength(), 20) << "the base moved on screen";
+  // The window shows the frame the renderer draws for the base's new place.
+  const render::ViewQuality quality = render::view_quality_for(viewport_->gl_description(), 16);
+  auto offscreen = make_offscreen(image1.width(), image1.height(),
+                                  fixed_options(quality.shadows, quality.msaa_samples), &robot,
+                                  window_->scene_model());
+  ASSERT_TRUE(offscreen);
+  const ImageDiff diff =
+      compare_images(image1, offscreen->render(frame1, camera, window_->visual_aids()), 24);
+  EXPECT_LT(diff.fraction, 0.01) << diff.differing << " pixels differ";
+  EXPECT_GT(compare_images(image0, image1, 24).fraction, 0.01) << "the picture changed";
 }
 
 }  // namespace
