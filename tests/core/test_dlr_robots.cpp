@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <random>
 
 #include "core/control/control_loop.h"
@@ -24,6 +25,26 @@ Robot shipped(const char* id) {
   auto robot = load_robot(*spec);
   EXPECT_TRUE(robot.ok()) << robot.error().str();
   return robot.ok() ? std::move(robot.value()) : Robot{};
+}
+
+// The shipped robot `id` on a bare floor (or `scene`), as the GUI and the trials build it.
+std::unique_ptr<ControlLoop> shipped_loop(const char* id, const ControlLoopOptions& options = {},
+                                          const std::string& scene_file = "") {
+  const RobotSpec* spec = RobotRegistry::builtin().find(id);
+  EXPECT_NE(spec, nullptr) << id;
+  if (!spec) return nullptr;
+  Expected<Scene> scene =
+      scene_file.empty()
+          ? load_scene_string(
+                "name: floor\nrobot:\n  base: {xyz: [0, 0, 0]}\nobjects:\n  - {name: floor, "
+                "shape: box, size: [6, 6, 0.1], mass: 0, pose: {xyz: [0, 0, -0.05]}}\n",
+                "floor")
+          : load_scene_file(scene_file);
+  EXPECT_TRUE(scene.ok()) << scene.error().str();
+  if (!scene.ok()) return nullptr;
+  auto made = ControlLoop::create(*spec, scene.value(), options);
+  EXPECT_TRUE(made.ok()) << made.error().str();
+  return made.ok() ? std::move(made.value()) : nullptr;
 }
 
 int link(const Robot& r, const std::string& name) {
@@ -195,14 +216,9 @@ TEST(DlrRobots, HomeIsInsideTheLimitsAndHandsInFrontOfTheRobot) {
 TEST(DlrRobots, JustinIdleArmNeckAndHandHoldTheirStartPoseExactly) {
   const RobotSpec* spec = RobotRegistry::builtin().find("justin");
   ASSERT_NE(spec, nullptr);
-  Expected<Scene> floor = load_scene_string(
-      "name: floor\nrobot:\n  base: {xyz: [0, 0, 0]}\nobjects:\n  - {name: floor, shape: box, "
-      "size: [6, 6, 0.1], mass: 0, pose: {xyz: [0, 0, -0.05]}}\n",
-      "floor");
-  ASSERT_TRUE(floor.ok()) << floor.error().str();
-  auto made = ControlLoop::create(*spec, floor.value());
-  ASSERT_TRUE(made.ok()) << made.error().str();
-  ControlLoop& loop = *made.value();
+  const auto made = shipped_loop("justin");
+  ASSERT_TRUE(made);
+  ControlLoop& loop = *made;
   const RobotModel& m = loop.sim().model();
   std::vector<std::string> idle = {"justin_neck_pan", "justin_neck_tilt"};
   for (int k = 1; k <= 7; ++k) idle.push_back("justin_left_joint" + std::to_string(k));
@@ -241,19 +257,12 @@ TEST(DlrRobots, JustinIdleArmNeckAndHandHoldTheirStartPoseExactly) {
 // its URDF range, i.e. q3 stays in [max(0, -q2), 135 deg - max(0, q2)], in the command and in the
 // simulation.
 TEST(DlrRobots, JustinsTorsoStaysInsideItsCoupledRangeWhenTheHandAsksForMore) {
-  const RobotSpec* spec = RobotRegistry::builtin().find("justin");
-  ASSERT_NE(spec, nullptr);
-  Expected<Scene> floor = load_scene_string(
-      "name: floor\nrobot:\n  base: {xyz: [0, 0, 0]}\nobjects:\n  - {name: floor, shape: box, "
-      "size: [6, 6, 0.1], mass: 0, pose: {xyz: [0, 0, -0.05]}}\n",
-      "floor");
-  ASSERT_TRUE(floor.ok()) << floor.error().str();
   // Without the limit push the hand's pull takes the torso to the end of its range.
   ControlLoopOptions options;
   options.limit_avoidance_rad_s = 0.0;
-  auto made = ControlLoop::create(*spec, floor.value(), options);
-  ASSERT_TRUE(made.ok()) << made.error().str();
-  ControlLoop& loop = *made.value();
+  const auto made = shipped_loop("justin", options);
+  ASSERT_TRUE(made);
+  ControlLoop& loop = *made;
   const RobotModel& m = loop.sim().model();
   const auto q_of = [&](const char* j) {
     return m.joints[static_cast<std::size_t>(m.joint_index(j))].q_index;
@@ -296,13 +305,9 @@ TEST(DlrRobots, JustinsTorsoStaysInsideItsCoupledRangeWhenTheHandAsksForMore) {
 // above the floor and miss the 0.71-0.75 m table top; the chair's backrest used to be
 // driven into it with up to 86 kN (and the arm's joint 1 torn off its servo).
 TEST(DlrRobots, EdansWheelchairStopsAtTheTableTopItTouches) {
-  const RobotSpec* spec = RobotRegistry::builtin().find("edan");
-  ASSERT_NE(spec, nullptr);
-  Expected<Scene> table = load_scene_file(test::assets_dir() + "/scenes/table.yaml");
-  ASSERT_TRUE(table.ok()) << table.error().str();
-  auto made = ControlLoop::create(*spec, table.value());
-  ASSERT_TRUE(made.ok()) << made.error().str();
-  ControlLoop& loop = *made.value();
+  const auto made = shipped_loop("edan", {}, test::assets_dir() + "/scenes/table.yaml");
+  ASSERT_TRUE(made);
+  ControlLoop& loop = *made;
   const RobotModel& m = loop.sim().model();
   const int chair = m.link_index("edan_base");
   const int x = m.joints[static_cast<std::size_t>(m.joint_index("edan_base_x"))].q_index;
