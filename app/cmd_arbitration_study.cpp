@@ -29,7 +29,8 @@ constexpr const char* kUsage =
     "(--user-seed) runs under each method. Prints per method: steps, completion time and\n"
     "intervention two ways: robot authority (the mean of 1 - beta over the steps) and the\n"
     "intervention share (the steps with beta != 1).\n"
-    "  --user U      beginner (slow, often wrong) or expert (quick, mostly right)\n"
+    "  --user U      beginner (slow, often wrong) or expert (quick, mostly right), or a\n"
+    "                participant model file (docs/synthetic-participants.md)\n"
     "  --method L    direct, sa, discretized, adaptive, or all (default)\n"
     "  --goals N     reach the first N goals of the shuffled order (default 4)\n"
     "  --seed N      goal order and annealer seed (default: the settings file's, 1)\n"
@@ -136,10 +137,12 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
                 "\n" + kUsage);
   }
   const std::string user_name = args.value("--user").value_or("");
-  const std::optional<ScriptedUserProfile> user = scripted_profile_from_name(user_name);
+  const Expected<ParticipantModel> user = resolve_participant(user_name);
+  if (!user && names_participant_file(user_name)) return fail(user.error().str());
   if (!user) {
     return fail("--user must be beginner or expert" +
-                (user_name.empty() ? std::string() : " (got '" + user_name + "')"));
+                (user_name.empty() ? std::string() : " (got '" + user_name + "')") +
+                " or a participant model file");
   }
   std::vector<arb::ArbitrationMethod> methods;
   const std::string method_list = args.value("--method").value_or("all");

@@ -18,7 +18,7 @@ namespace scs::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: scstudio study run PROTOCOL --participant ID --db FILE [--user beginner|expert]\n"
+    "usage: scstudio study run PROTOCOL --participant ID --db FILE [--user beginner|expert|F]\n"
     "                          [--answers FILE] [--actions FILE] [--seed K] [--resume] [--json]\n"
     "       scstudio study summary FILE [--json]\n"
     "\n"
@@ -119,7 +119,7 @@ int cmd_study_summary(const std::vector<std::string>& argv) {
 }
 
 constexpr const char* kRunUsage =
-    "usage: scstudio study run PROTOCOL --participant ID --db FILE [--user beginner|expert]\n"
+    "usage: scstudio study run PROTOCOL --participant ID --db FILE [--user beginner|expert|F]\n"
     "                          [--answers FILE] [--actions FILE] [--seed K] [--resume] [--json]\n"
     "\n"
     "Runs participant ID (a pseudonym, never a name) through PROTOCOL (a file, or a shipped\n"
@@ -127,7 +127,8 @@ constexpr const char* kRunUsage =
     "every trial, event, sample and questionnaire answer to the study database FILE\n"
     "(created if absent; docs/study-data.md). The participant's number in the study chooses\n"
     "the order of the conditions.\n"
-    "  --user U     the scripted participant: beginner or expert (default expert)\n"
+    "  --user U     the synthetic participant: a preset (beginner or expert, default\n"
+    "               expert) or a participant model file (docs/synthetic-participants.md)\n"
     "  --answers F  questionnaire answers (YAML, docs/study-protocol.md); else missing\n"
     "  --actions F  a scripted experimenter (YAML, docs/study-sessions.md): at condition k\n"
     "               trial i, t_s (or end): pause (duration_s), abort, repeat, skip, note\n"
@@ -175,8 +176,8 @@ class ProgressLine {
 
 void print_report(const study::SessionReport& r, const study::SessionOptions& o) {
   std::cout << "participant " << o.participant_id << " (P" << r.participant_number << "), session "
-            << r.session_id << (r.resumed ? " resumed" : "") << ", user "
-            << study::user_name(o.user) << ", seed " << o.seed << "\norder:";
+            << r.session_id << (r.resumed ? " resumed" : "") << ", user " << o.user.name
+            << ", seed " << o.seed << "\norder:";
   for (const std::string& c : r.order) std::cout << " " << c;
   std::cout << "\n";
   for (const study::SessionTrial& t : r.trials) {
@@ -204,7 +205,7 @@ nlohmann::json report_json(const study::SessionReport& r, const study::SessionOp
                    {"participant_number", r.participant_number},
                    {"session_id", r.session_id},
                    {"resumed", r.resumed},
-                   {"user", study::user_name(o.user)},
+                   {"user", o.user.name},
                    {"seed", o.seed},
                    {"order", r.order},
                    {"answers", r.answers},
@@ -242,10 +243,12 @@ int cmd_study_run(const std::vector<std::string>& argv) {
   if (problem.empty() && args.positionals().size() != 1) problem = "expected one PROTOCOL";
   if (problem.empty() && !args.value("--participant")) problem = "--participant ID is required";
   if (problem.empty() && !args.value("--db")) problem = "--db FILE is required";
-  const std::optional<study::SyntheticUser> user =
-      study::synthetic_user_from_name(args.value("--user").value_or("expert"));
-  if (problem.empty() && !user) {
-    problem = "--user must be beginner or expert, not '" + *args.value("--user") + "'";
+  const std::string user_arg = args.value("--user").value_or("expert");
+  const bool user_file = names_participant_file(user_arg);
+  Expected<ParticipantModel> user = resolve_participant(user_arg);
+  if (problem.empty() && !user && !user_file) {
+    problem = "--user must be beginner or expert, not '" + user_arg +
+              "' (or a participant model file: a path ending in .yaml)";
   }
   if (problem.empty() && seed < 0) problem = "--seed must be >= 0";
   if (!problem.empty()) {
@@ -256,6 +259,7 @@ int cmd_study_run(const std::vector<std::string>& argv) {
     std::cerr << "scstudio study run: " << d.str() << "\n";
     return kExitBadInput;
   };
+  if (!user) return fail(user.error());  // a participant file that does not load
   const Expected<study::Protocol> protocol = study::resolve_protocol(args.positionals()[0]);
   if (!protocol) return fail(protocol.error());
   study::SessionOptions options;

@@ -76,7 +76,8 @@ Expected<study::TrialOutcome> run_one(const BatchSpec& spec, const BatchRun& run
       Diagnostic{"", 0, 0, "the runner threw an unknown exception", ""};
   try {
     out = study::run_condition_trial(spec.conditions[static_cast<std::size_t>(run.condition)],
-                                     run.user, run.seed, resources, sink);
+                                     spec.users[static_cast<std::size_t>(run.user)], run.seed,
+                                     resources, sink);
   } catch (const std::exception& e) {
     out = Diagnostic{"", 0, 0, std::string("the runner threw: ") + e.what(), ""};
   } catch (...) {
@@ -97,8 +98,9 @@ Expected<bool> record_run(const BatchSpec& spec, const BatchRun& run, StudyLog& 
                           study::TrialResources& resources, const BatchRunOptions& options,
                           BatchRunReport& report) {
   const study::Condition& c = spec.conditions[static_cast<std::size_t>(run.condition)];
+  const std::string& user = spec.users[static_cast<std::size_t>(run.user)].name;
   if (!log.participant_number(run.participant_id)) {
-    if (auto p = log.add_participant(run.participant_id, study::user_name(run.user)); !p) {
+    if (auto p = log.add_participant(run.participant_id, user); !p) {
       return p.error();
     }
   }
@@ -109,8 +111,7 @@ Expected<bool> record_run(const BatchSpec& spec, const BatchRun& run, StudyLog& 
       log.begin_trial(*session, {c.id, 1, 1, false}, study::trial_channels(c));
   if (!trial) return trial.error();
   // Who ran, with which seed (as a study's trial says it; `replay` reads it).
-  log.push_event(0.0, "synthetic_user",
-                 std::string(study::user_name(run.user)) + " seed " + std::to_string(run.seed));
+  log.push_event(0.0, "synthetic_user", user + " seed " + std::to_string(run.seed));
   constexpr std::size_t kQueue = 16384;  // StudyLogOptions' default
   BatchSink sink(log, spec.record, kQueue);
   const Expected<study::TrialOutcome> outcome = run_one(spec, run, resources, sink);

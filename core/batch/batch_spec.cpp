@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "core/robot/robot_registry.h"
 #include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
+#include "core/study/participant_model.h"
 #include "core/study/protocol_names.h"
 #include "core/study/study_log.h"
 
@@ -20,9 +22,6 @@ namespace {
 using Node = YAML::Node;
 using study::ControlScheme;
 using study::TaskKind;
-
-constexpr study::Named<study::SyntheticUser> kUsers[] = {
-    {"beginner", study::SyntheticUser::kBeginner}, {"expert", study::SyntheticUser::kExpert}};
 
 // Which runner measures which task (as a protocol's conditions pair them).
 bool task_fits(TaskKind task, ControlScheme scheme) {
@@ -68,10 +67,10 @@ class Parser {
     const std::vector<TaskEntry> tasks = read_tasks(r_.require(root, "tasks", ""));
     const std::vector<ControlEntry> controls =
         read_controls(r_.require(root, "controls", ""), tasks);
-    const std::vector<study::SyntheticUser> users = read_users(r_.require(root, "users", ""));
+    read_users(r_.require(root, "users", ""), s);
     const std::vector<std::uint64_t> seeds = read_seeds(r_.require(root, "seeds", ""));
     if (const Node n = root["record"]) s.record = read_record(n);
-    expand(s, robots, tasks, controls, users, seeds);
+    expand(s, robots, tasks, controls, seeds);
     return s;
   }
 
@@ -315,13 +314,51 @@ class Parser {
     return out;
   }
 
-  std::vector<study::SyntheticUser> read_users(const Node& n) const {
+  // Preset names (assets/participants) or participant files, relative to the spec's folder.
+  void read_users(const Node& n, BatchSpec& s) const {
     const std::vector<std::string> names = name_list(n, "users");
-    std::vector<study::SyntheticUser> out;
+    const std::vector<std::string> presets = participant_preset_names();
     for (std::size_t i = 0; i < names.size(); ++i) {
-      out.push_back(choose(n[i], YamlReader::index("users", i), kUsers));
+      const std::string path = YamlReader::index("users", i);
+      const bool file = names_participant_file(names[i]);
+      if (!file && std::find(presets.begin(), presets.end(), names[i]) == presets.end()) {
+        r_.fail(n[i],
+                "'" + names[i] + "' is not one of " + comma_list(presets) +
+                    did_you_mean(names[i], presets),
+                path);
+      }
+      std::filesystem::path at = names[i];
+      if (file && at.is_relative()) at = std::filesystem::path(r_.file()).parent_path() / at;
+      std::string text;
+      Expected<ParticipantModel> m =
+          file ? read_participant(at.string(), text)
+               : load_participant_file(participants_dir() + "/" + names[i] + ".yaml");
+      if (!m) {
+        r_.fail(n[i],
+                std::string(file ? "participant file '" : "participant preset '") + names[i] +
+                    "' does not load: " + m.error().str(),
+                path);
+      }
+      for (std::size_t k = 0; k < s.users.size(); ++k) {
+        if (s.users[k].name == m->name) {
+          r_.fail(n[i],
+                  "'" + names[i] + "' is participant '" + m->name + "', as users[" +
+                      std::to_string(k) + "] is: each user needs its own name",
+                  path);
+        }
+      }
+      s.users.push_back(std::move(m.value()));
+      if (file) s.participant_files.push_back(std::move(text));
     }
-    return out;
+  }
+
+  static Expected<ParticipantModel> read_participant(const std::string& path, std::string& text) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return Diagnostic{path, 0, 0, "cannot read the participant file", ""};
+    std::ostringstream t;
+    t << in.rdbuf();
+    text = t.str();
+    return load_participant_string(text, path);
   }
 
   // A list of seeds, or {first: F, count: K} for F, F+1, ..., F+K-1.
@@ -371,7 +408,6 @@ class Parser {
 
   static void expand(BatchSpec& s, const std::vector<std::string>& robots,
                      const std::vector<TaskEntry>& tasks, const std::vector<ControlEntry>& controls,
-                     const std::vector<study::SyntheticUser>& users,
                      const std::vector<std::uint64_t>& seeds) {
     for (const std::string& robot : robots) {
       for (const TaskEntry& t : tasks) {
@@ -392,15 +428,15 @@ class Parser {
       }
     }
     for (std::size_t ci = 0; ci < s.conditions.size(); ++ci) {
-      for (study::SyntheticUser u : users) {
+      for (std::size_t u = 0; u < s.users.size(); ++u) {
         for (std::uint64_t seed : seeds) {
           BatchRun r;
           r.index = static_cast<int>(s.runs.size());
           r.condition = static_cast<int>(ci);
-          r.user = u;
+          r.user = static_cast<int>(u);
           r.seed = seed;
           r.participant_id =
-              s.conditions[ci].id + "/" + study::user_name(u) + "/seed-" + std::to_string(seed);
+              s.conditions[ci].id + "/" + s.users[u].name + "/seed-" + std::to_string(seed);
           s.runs.push_back(std::move(r));
         }
       }
@@ -464,7 +500,12 @@ Expected<BatchSpec> load_batch_spec_string(const std::string& yaml,
   if (!s) return s;
   s->source = source_name;
   s->text = yaml;
-  s->sha256 = study::sha256_hex(yaml);
+  // The participant files are part of the spec: a changed one is another spec. (Without
+  // them the hash is the file's, as before they existed.)
+  std::string hashed = yaml;
+  for (const std::string& t : s->participant_files)
+    hashed += std::string("\0participant\0", 13) + t;
+  s->sha256 = study::sha256_hex(hashed);
   s->protocol_yaml = protocol_yaml(*s);
   // The study log's readers load the protocol: it must be one (the spec's checks are its).
   if (Expected<study::Protocol> p = study::load_protocol_string(s->protocol_yaml, source_name);

@@ -1,6 +1,7 @@
 #pragma once
 // A batch sweep spec (docs/batch.md): the axes of an experiment — robots, tasks, control
-// schemes with their settings, scripted-user presets, seeds — and what to record. Every
+// schemes with their settings, synthetic participants (presets or participant model files,
+// docs/synthetic-participants.md), seeds — and what to record. Every
 // combination of them is one run of the study engine's headless runner
 // (run_condition_trial). Read as strictly as the study protocols: every mistake is
 // `file:line:col: message (key.path)`, with a did-you-mean for names close to a known one.
@@ -13,6 +14,7 @@
 
 #include "core/common/diagnostic.h"
 #include "core/study/condition_trial.h"
+#include "core/study/participant_model.h"
 #include "core/study/protocol.h"
 
 namespace scs::batch {
@@ -26,7 +28,7 @@ struct RecordSpec {
 struct BatchRun {
   int index = 0;      // position in the spec's expansion (shards take index % N)
   int condition = 0;  // into BatchSpec::conditions
-  study::SyntheticUser user = study::SyntheticUser::kExpert;
+  int user = 0;       // into BatchSpec::users
   std::uint64_t seed = 1;
   std::string participant_id;  // "<condition>/<user>/seed-<seed>": the run's key
 };
@@ -41,6 +43,10 @@ struct BatchSpec {
   // One per robot x task x control that fits (a task is run by its schemes' runners only),
   // in the spec's order: robots, then tasks, then controls.
   std::vector<study::Condition> conditions;
+  // The participant models of `users:`, in the spec's order (names unique).
+  std::vector<ParticipantModel> users;
+  // The texts of the participant files among them, in order (part of the spec's hash).
+  std::vector<std::string> participant_files;
   std::vector<BatchRun> runs;  // conditions x users x seeds
   int unfit_combinations = 0;  // task x control pairs that are not runs
   // A protocol with one condition per entry of `conditions`: the study log stores it, so

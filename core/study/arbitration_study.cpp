@@ -8,55 +8,23 @@
 
 namespace scs {
 
-ScriptedUserProfile beginner_profile() {
-  ScriptedUserProfile p;
-  p.name = "beginner";
-  p.fast_probability = 0.3;
-  p.fast_min_s = 0.04;
-  p.fast_max_s = 0.09;
-  p.slow_min_s = 0.2;
-  p.slow_max_s = 0.9;
-  p.wrong_probability = 0.35;
-  p.best_axis = false;
-  return p;
-}
+ParticipantModel beginner_profile() { return builtin_participant(true); }
 
-ScriptedUserProfile expert_profile() {
-  ScriptedUserProfile p;
-  p.name = "expert";
-  p.fast_probability = 0.9;
-  p.fast_min_s = 0.02;
-  p.fast_max_s = 0.08;
-  p.slow_min_s = 0.12;
-  p.slow_max_s = 0.35;
-  p.wrong_probability = 0.05;
-  p.best_axis = true;
-  return p;
-}
+ParticipantModel expert_profile() { return builtin_participant(false); }
 
-std::optional<ScriptedUserProfile> scripted_profile_from_name(const std::string& n) {
-  if (n == "beginner") return beginner_profile();
-  if (n == "expert") return expert_profile();
-  return std::nullopt;
-}
-
-ScriptedUser::ScriptedUser(ScriptedUserProfile profile, const arb::ReachTask& task,
-                           std::uint64_t seed)
+ScriptedUser::ScriptedUser(ParticipantModel profile, const arb::ReachTask& task, std::uint64_t seed)
     : profile_(std::move(profile)), task_(task), best_(task), rng_(seed) {}
 
 ScriptedUser::Press ScriptedUser::next(const Eigen::Vector3d& p_WS, const Eigen::Vector3d& p_WG) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Press press;
-  const bool fast = unit(rng_) < profile_.fast_probability;
-  press.delay_s =
-      fast ? profile_.fast_min_s + unit(rng_) * (profile_.fast_max_s - profile_.fast_min_s)
-           : profile_.slow_min_s + unit(rng_) * (profile_.slow_max_s - profile_.slow_min_s);
-  const bool wrong = unit(rng_) < profile_.wrong_probability;
+  press.delay_s = profile_.reaction_time_s.draw(rng_);
+  const bool wrong = unit(rng_) < profile_.error_rate;
   std::vector<DiscreteAction> pool;
   for (DiscreteAction a : arb::kAllDiscreteActions) {
     if (task_.is_correct(p_WS, p_WG, a) != wrong) pool.push_back(a);
   }
-  if (!wrong && profile_.best_axis) {
+  if (!wrong && profile_.axis_preference == AxisPreference::kBest) {
     press.action = best_.act(p_WS, p_WG);
   } else if (!pool.empty()) {
     press.action = pool[static_cast<std::size_t>(rng_() % pool.size())];

@@ -27,37 +27,30 @@
 #include "core/robot/robot_registry.h"
 #include "core/session/session.h"
 #include "core/sim/scene.h"
+#include "core/study/participant_model.h"
 
 namespace scs {
 
-struct ScriptedUserProfile {
-  std::string name;
-  double fast_probability = 0.9;  // a press comes within the fast delays, else the slow ones
-  double fast_min_s = 0.02, fast_max_s = 0.08;
-  double slow_min_s = 0.15, slow_max_s = 0.6;
-  double wrong_probability = 0.05;
-  bool best_axis = true;  // correct presses: the best axis (else any that helps)
-};
-
+// The reach task's participant: its reaction times, error rate and axis preference
+// (core/study/participant_model.h): builtin_participant(true), builtin_participant(false).
 // Presses wrong and slow actions often, picks any axis that helps.
-[[nodiscard]] ScriptedUserProfile beginner_profile();
+[[nodiscard]] ParticipantModel beginner_profile();
 // Quick, mostly right, the best axis.
-[[nodiscard]] ScriptedUserProfile expert_profile();
-[[nodiscard]] std::optional<ScriptedUserProfile> scripted_profile_from_name(const std::string& n);
+[[nodiscard]] ParticipantModel expert_profile();
 
 class ScriptedUser {
  public:
-  ScriptedUser(ScriptedUserProfile profile, const arb::ReachTask& task, std::uint64_t seed);
+  ScriptedUser(ParticipantModel profile, const arb::ReachTask& task, std::uint64_t seed);
   struct Press {
     DiscreteAction action = DiscreteAction::kPlusX;
     double delay_s = 0.0;
   };
   // The next press for the hand at p_WS and the goal at p_WG.
   [[nodiscard]] Press next(const Eigen::Vector3d& p_WS, const Eigen::Vector3d& p_WG);
-  [[nodiscard]] const ScriptedUserProfile& profile() const { return profile_; }
+  [[nodiscard]] const ParticipantModel& profile() const { return profile_; }
 
  private:
-  ScriptedUserProfile profile_;
+  ParticipantModel profile_;
   arb::ReachTask task_;
   arb::GreedyReachAgent best_;
   std::mt19937_64 rng_;
@@ -65,7 +58,7 @@ class ScriptedUser {
 
 struct ArbitrationStudyOptions {
   arb::ArbitrationMethod method = arb::ArbitrationMethod::kAdaptive;
-  ScriptedUserProfile user = expert_profile();
+  ParticipantModel user = expert_profile();
   std::uint64_t user_seed = 1;
   arb::ArbitrationSettings settings;  // its seed shuffles the goals and seeds the annealer
   ArbitrationControllerOptions controller;

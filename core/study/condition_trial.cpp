@@ -19,18 +19,14 @@
 namespace scs::study {
 namespace {
 
-ScriptedUserProfile profile_of(SyntheticUser user) {
-  return user == SyntheticUser::kBeginner ? beginner_profile() : expert_profile();
-}
-
-Expected<TrialOutcome> run_dof(const Condition& c, SyntheticUser user, std::uint64_t seed,
+Expected<TrialOutcome> run_dof(const Condition& c, const ParticipantModel& user, std::uint64_t seed,
                                Session& session, TrialSink& sink, TrialRecorder& recorder) {
   DofStudyOptions options;
   options.scheme = c.control.scheme == ControlScheme::kAdaptiveDof ? adof::DofScheme::kAdaptive
                                                                    : adof::DofScheme::kClassic;
   if (!c.task.objects.empty()) options.objects = c.task.objects;
   options.user_seed = seed;
-  options.beginner = user == SyntheticUser::kBeginner;
+  options.participant = user.shelf;
   options.timeout_s = c.task.time_limit_s;
   options.on_user_command = [&](const adof::DofCommand* u) { recorder.dof(u); };
   options.on_arm_reset = [&] { recorder.arm_reset(); };
@@ -61,10 +57,11 @@ Expected<TrialOutcome> run_dof(const Condition& c, SyntheticUser user, std::uint
   return out;
 }
 
-Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, std::uint64_t seed,
-                                       Session& session, TrialSink& sink, TrialRecorder& recorder) {
+Expected<TrialOutcome> run_arbitration(const Condition& c, const ParticipantModel& user,
+                                       std::uint64_t seed, Session& session, TrialSink& sink,
+                                       TrialRecorder& recorder) {
   ArbitrationStudyOptions options;  // method, settings and goal order: the session's trial
-  options.user = profile_of(user);
+  options.user = user;
   options.user_seed = seed;
   options.timeout_s = c.task.time_limit_s;
   options.on_user_input = [&](const InputCommand& input) { recorder.arbitration(input); };
@@ -99,29 +96,30 @@ Expected<TrialOutcome> run_arbitration(const Condition& c, SyntheticUser user, s
   return out;
 }
 
-// How long after a template starts the participant presses the autonomy button: a
-// deliberate press (a decision, not a key held in a stream), so the slow range of its
-// profile's response times, uniform (core/study/arbitration_study.h).
-double autonomy_press_delay_s(const ScriptedUserProfile& p, std::uint64_t seed) {
+// How long after a template starts the participant presses the autonomy button: uniform
+// in the model's autonomy_press_delay_s (the presets: the slow range of their reaction
+// times, a decision rather than a key held in a stream; docs/synthetic-participants.md).
+double autonomy_press_delay_s(const ParticipantModel& p, std::uint64_t seed) {
   std::mt19937_64 rng(seed ^ 0xa5a5a5a5a5a5a5a5ULL);  // not the automaton's stream
-  return std::uniform_real_distribution<double>(p.slow_min_s, p.slow_max_s)(rng);
+  return std::uniform_real_distribution<double>(p.autonomy_press_delay_s.min,
+                                                p.autonomy_press_delay_s.max)(rng);
 }
 
 // One template to its goal (or the end of the trial); the hand user or the automaton
 // drives. The session's next template (Session::next_template() has started it); `ticks`
 // counts the trial's ticks.
-Expected<void> run_one_template(const Condition& c, SyntheticUser user, std::uint64_t seed,
-                                Session& session, TrialSink& sink, TrialRecorder& recorder,
-                                TemplateJudge& judge, long long& ticks) {
+Expected<void> run_one_template(const Condition& c, const ParticipantModel& user,
+                                std::uint64_t seed, Session& session, TrialSink& sink,
+                                TrialRecorder& recorder, TemplateJudge& judge, long long& ticks) {
   const ControlLoop& loop = *session.loop();
   SctController& sct = *session.trial().sct;
   const sct::Template& t = sct.engine().templ();
   std::optional<TemplateHandUser> hand;
   double press_at_s = -1.0;  // when the participant presses the autonomy button
   if (c.control.automaton) {
-    press_at_s = loop.sim().time_s() + autonomy_press_delay_s(profile_of(user), seed);
+    press_at_s = loop.sim().time_s() + autonomy_press_delay_s(user, seed);
   } else {
-    hand.emplace(profile_of(user), seed);
+    hand.emplace(user, seed);
   }
   recorder.template_start();
   const int stage = judge.stage();
@@ -157,8 +155,9 @@ Expected<void> run_one_template(const Condition& c, SyntheticUser user, std::uin
   return {};
 }
 
-Expected<TrialOutcome> run_template(const Condition& c, SyntheticUser user, std::uint64_t seed,
-                                    Session& session, TrialSink& sink, TrialRecorder& recorder) {
+Expected<TrialOutcome> run_template(const Condition& c, const ParticipantModel& user,
+                                    std::uint64_t seed, Session& session, TrialSink& sink,
+                                    TrialRecorder& recorder) {
   const ControlLoop& loop = *session.loop();
   TemplateJudge judge(c.task.time_limit_s, loop,
                       static_cast<int>(template_sequence(c.control.template_name).size()));
@@ -184,10 +183,11 @@ Expected<TrialOutcome> run_template(const Condition& c, SyntheticUser user, std:
 // The direct scheme on the reach-and-grasp task: the goal cubes in the trial's order (as
 // an arbitration trial shuffles them), each on a fresh scene, the scripted user steering
 // the TCP (core/study/direct_scripted_user.h) within the trial's time limit.
-Expected<TrialOutcome> run_direct(const Condition& c, SyntheticUser user, std::uint64_t seed,
-                                  Session& session, TrialSink& sink, TrialRecorder& recorder) {
+Expected<TrialOutcome> run_direct(const Condition& c, const ParticipantModel& user,
+                                  std::uint64_t seed, Session& session, TrialSink& sink,
+                                  TrialRecorder& recorder) {
   const std::vector<std::string> goals = reach_goal_order(ArbitrationControllerOptions{}, seed);
-  DirectScriptedUser hand(profile_of(user), seed);
+  DirectScriptedUser hand(user, seed);
   PeakForce peak;  // as the judges of the other schemes measure it
   double t_offset_s = 0.0;
   int grasped = 0;
@@ -397,7 +397,17 @@ Expected<std::shared_ptr<const arb::ReachAgent>> TrialResources::reach_agent() {
   return agent_;
 }
 
+ParticipantModel participant_of(SyntheticUser u) {
+  return builtin_participant(u == SyntheticUser::kBeginner);
+}
+
 Expected<TrialOutcome> run_condition_trial(const Condition& c, SyntheticUser user,
+                                           std::uint64_t trial_seed, TrialResources& resources,
+                                           TrialSink& sink) {
+  return run_condition_trial(c, participant_of(user), trial_seed, resources, sink);
+}
+
+Expected<TrialOutcome> run_condition_trial(const Condition& c, const ParticipantModel& user,
                                            std::uint64_t trial_seed, TrialResources& resources,
                                            TrialSink& sink) {
   if (c.control.scheme == ControlScheme::kDirect && c.task.kind != TaskKind::kReachGrasp) {

@@ -1,14 +1,16 @@
 #pragma once
 // One trial of a protocol's condition, run headless with a scripted user as the synthetic
-// participant, every tick shown to a TrialSink (the session engine's sampler):
+// participant, every tick shown to a TrialSink (the session engine's sampler). Every
+// scripted user takes its parameters from one participant model
+// (core/study/participant_model.h, docs/synthetic-participants.md):
 // - classic modes / adaptive DoF, shelf task: the Shelf task's scripted user
 //   (core/study/dof_study.h), practised (expert) or new to the control (beginner), one
 //   run of the task (all its objects) per trial;
 // - arbitration, reach and grasp: the reach task's scripted user with the beginner or
 //   expert profile (core/study/arbitration_study.h), every goal cube once per trial;
 // - a template with the automaton: the participant presses the autonomy button at the
-//   start of each template, after a deliberate reaction time of its profile (the robot
-//   stands still until then), and lets the automaton carry the task through;
+//   start of each template, after the model's autonomy_press_delay_s (the robot stands
+//   still until then), and lets the automaton carry the task through;
 // - a template driven by hand: core/study/template_hand_user.h;
 // - direct, reach and grasp: core/study/direct_scripted_user.h steers the TCP to every
 //   goal cube once per trial, in the order an arbitration trial takes them, each on a
@@ -31,6 +33,7 @@
 #include "core/robot/robot_registry.h"
 #include "core/session/session.h"
 #include "core/sim/scene.h"
+#include "core/study/participant_model.h"
 #include "core/study/protocol.h"
 
 namespace scs::arb {
@@ -39,9 +42,12 @@ class ReachAgent;
 
 namespace scs::study {
 
+// The two presets by name (participant models, core/study/participant_model.h).
 enum class SyntheticUser { kBeginner, kExpert };
 [[nodiscard]] const char* user_name(SyntheticUser u);
 [[nodiscard]] std::optional<SyntheticUser> synthetic_user_from_name(const std::string& name);
+// builtin_participant() of the preset.
+[[nodiscard]] ParticipantModel participant_of(SyntheticUser u);
 
 // Sees every control tick of a trial; `channel` holds the values of the condition's method
 // variables (trial_channels()) after the tick.
@@ -104,6 +110,12 @@ class TrialResources {
   std::shared_ptr<const arb::ReachAgent> agent_;
 };
 
+[[nodiscard]] Expected<TrialOutcome> run_condition_trial(const Condition& c,
+                                                         const ParticipantModel& user,
+                                                         std::uint64_t trial_seed,
+                                                         TrialResources& resources,
+                                                         TrialSink& sink);
+// The same with a built-in preset (participant_of).
 [[nodiscard]] Expected<TrialOutcome> run_condition_trial(const Condition& c, SyntheticUser user,
                                                          std::uint64_t trial_seed,
                                                          TrialResources& resources,

@@ -5,7 +5,7 @@
 
 namespace scs {
 
-DirectScriptedUser::DirectScriptedUser(ScriptedUserProfile profile, std::uint64_t seed,
+DirectScriptedUser::DirectScriptedUser(ParticipantModel profile, std::uint64_t seed,
                                        double grasp_wait_s)
     : profile_(std::move(profile)), grasp_wait_s_(grasp_wait_s), rng_(seed) {}
 
@@ -29,14 +29,11 @@ DirectScriptedUser::Look DirectScriptedUser::look(const Eigen::Vector3d& p_WT,
   if (!descending_ && p_WT.z() < p_above.z() - 0.01) e_W.head<2>().setZero();  // up first
   Eigen::Vector3d x = e_W / kFullDeflection_m;
   if (x.norm() > 1.0) x.normalize();
-  const bool fast = unit(rng_) < profile_.fast_probability;
-  const double delay_s =
-      fast ? profile_.fast_min_s + unit(rng_) * (profile_.fast_max_s - profile_.fast_min_s)
-           : profile_.slow_min_s + unit(rng_) * (profile_.slow_max_s - profile_.slow_min_s);
-  if (unit(rng_) < profile_.wrong_probability && x.norm() > 0.0) {
+  const double delay_s = profile_.reaction_time_s.draw(rng_);
+  if (unit(rng_) < profile_.error_rate && x.norm() > 0.0) {
     Eigen::Vector3d axis(unit(rng_) - 0.5, unit(rng_) - 0.5, unit(rng_) - 0.5);
     if (axis.norm() > 1e-6) {
-      x = Eigen::AngleAxisd(kMisjudge_rad * unit(rng_), axis.normalized()) * x;
+      x = Eigen::AngleAxisd(profile_.direct_misjudge_max_rad * unit(rng_), axis.normalized()) * x;
     }
   }
   return {x.cwiseMax(-1.0).cwiseMin(1.0), delay_s};

@@ -9,30 +9,26 @@ namespace scs {
 using adof::DofSet;
 using adof::Motion;
 
-DofUserProfile draw_dof_user(std::uint64_t seed, bool beginner) {
+DofUserProfile draw_dof_user(std::uint64_t seed, const ShelfParticipant& model) {
   // Its own stream (not the user's per-press one), so the profile does not shift the
-  // reaction times drawn later.
+  // reaction times drawn later. The draws in this order, whatever the ranges.
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
-  const auto uniform = [&rng](double lo, double hi) {
-    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  const auto uniform = [&rng](const UniformRange& r) {
+    return std::uniform_real_distribution<double>(r.min, r.max)(rng);
   };
   DofUserProfile p;
-  if (beginner) {
-    p.press_interval_s = uniform(0.35, 0.6);
-    p.press_extra_max_s = 0.6;
-    p.helps_cos = uniform(0.2, 0.4);
-    p.good_cos = uniform(0.75, 0.9);
-    p.accept_ratio = uniform(2.5, 3.5);
-    p.height_jitter_m = 0.03;
-    return p;
-  }
-  p.press_interval_s = uniform(0.25, 0.4);
-  p.press_extra_max_s = 0.3;
-  p.helps_cos = uniform(0.2, 0.4);
-  p.good_cos = uniform(0.6, 0.8);
-  p.accept_ratio = uniform(1.5, 2.5);
-  p.height_jitter_m = 0.02;
+  p.press_interval_s = uniform(model.press_interval_s);
+  p.press_extra_max_s = model.press_reaction_max_s;
+  p.helps_cos = uniform(model.helps_cos);
+  p.helps_min = model.helps_min_m;
+  p.good_cos = uniform(model.accept_cos);
+  p.accept_ratio = uniform(model.accept_ratio);
+  p.height_jitter_m = model.approach_height_jitter_m;
   return p;
+}
+
+DofUserProfile draw_dof_user(std::uint64_t seed, bool beginner) {
+  return draw_dof_user(seed, builtin_participant(beginner).shelf);
 }
 
 DofFit fit_dof(const DofSet& d, const Motion& u_wanted, const Motion& metric) {

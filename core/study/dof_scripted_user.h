@@ -25,6 +25,7 @@
 
 #include "core/adaptive_dof/dof_modes.h"
 #include "core/adaptive_dof/motion.h"
+#include "core/study/participant_model.h"
 
 namespace scs {
 
@@ -38,14 +39,11 @@ struct DofUserProfile {
   double height_jitter_m = 0.0;  // approach heights: ± this (uniform)
 };
 
-// The participant of user seed `seed`, practised (the paper's participants after their
-// familiarisation): press interval 0.25-0.4 s plus up to 0.3 s reaction per press,
-// helps_cos 0.2-0.4, good_cos 0.6-0.8, accept_ratio 1.5-2.5, heights ±2 cm.
-// A beginner (`beginner`: the paper's first object, "very little experience with the
-// control"): press interval 0.35-0.6 s plus up to 0.6 s reaction (slow responders by the
-// arbitration paper's 0.1 s threshold), hesitant over the unfamiliar suggested arrows
-// (good_cos 0.75-0.9, accept_ratio 2.5-3.5), lines up by eye less well (heights ±3 cm).
-// docs/study-sessions.md has where each number comes from.
+// The participant of user seed `seed`, drawn from a participant model's Shelf ranges
+// (core/study/participant_model.h; docs/synthetic-participants.md has each number's source).
+[[nodiscard]] DofUserProfile draw_dof_user(std::uint64_t seed, const ShelfParticipant& model);
+// The same from the built-in presets: practised (the paper's participants after their
+// familiarisation) or a beginner (`beginner`: "very little experience with the control").
 [[nodiscard]] DofUserProfile draw_dof_user(std::uint64_t seed, bool beginner = false);
 
 // What a DoF set can do for a wanted motion (see above).

@@ -295,7 +295,7 @@ Expected<DofStudyResult> run_dof_study(Session& session, const DofStudyOptions& 
   Motion metric;
   metric << 1, 1, 1, settings.metric.rotation_length_m, settings.metric.rotation_length_m,
       settings.metric.rotation_length_m, settings.metric.gripper_length_m;
-  DofScriptedUser user(draw_dof_user(options.user_seed, options.beginner), metric,
+  DofScriptedUser user(draw_dof_user(options.user_seed, options.participant), metric,
                        options.user_seed);
   study::ShelfJudge judge(loop.sim(), options.objects, options.basket, options.timeout_s);
   ShelfSession shelf(session, controller, user, options, judge);

@@ -29,6 +29,7 @@
 #include "core/robot/robot_registry.h"
 #include "core/session/session.h"
 #include "core/sim/scene.h"
+#include "core/study/participant_model.h"
 
 namespace scs {
 
@@ -37,9 +38,10 @@ struct DofStudyOptions {
   std::vector<std::string> objects = {"shelf_can", "shelf_box"};  // retrieved in this order
   std::string basket = "basket";
   std::uint64_t user_seed = 1;  // which participant, and their reactions (dof_scripted_user.h)
-  bool beginner = false;        // the participant's experience (draw_dof_user)
-  double timeout_s = 240.0;     // simulated, for the whole task
-  double reached_m = 0.012;     // a position subgoal is reached within this
+  // The ranges the seed draws the participant from (draw_dof_user): the expert preset's.
+  ShelfParticipant participant = builtin_participant(false).shelf;
+  double timeout_s = 240.0;  // simulated, for the whole task
+  double reached_m = 0.012;  // a position subgoal is reached within this
   // Called after every control tick (a study log samples the run through it); it only
   // looks, so the run is the same with or without it.
   std::function<void(const SampleRecord&, const ControlLoop&, const AdaptiveDofController&)>

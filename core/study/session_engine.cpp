@@ -359,8 +359,7 @@ class SessionRun {
     if (o_.driver != nullptr) {
       log_.push_event(0.0, "participant", o_.driver->who() + " seed " + std::to_string(seed));
     } else {
-      log_.push_event(0.0, "synthetic_user",
-                      std::string(user_name(o_.user)) + " seed " + std::to_string(seed));
+      log_.push_event(0.0, "synthetic_user", o_.user.name + " seed " + std::to_string(seed));
     }
     LogSink sink(log_, p_.sample_rate_hz, progress, o_.progress, experimenter_, key, attempt);
     const Expected<TrialOutcome> outcome =

@@ -53,8 +53,8 @@ struct SessionProgress {
 
 struct SessionOptions {
   std::string participant_id;
-  std::string group;  // recorded with a new participant
-  SyntheticUser user = SyntheticUser::kExpert;
+  std::string group;                                   // recorded with a new participant
+  ParticipantModel user = builtin_participant(false);  // the synthetic participant
   std::uint64_t seed = 1;
   bool resume = false;
   std::optional<Answers> answers;

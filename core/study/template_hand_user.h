@@ -4,25 +4,25 @@
 // current state's next transition (SctController::ghost_x(), Fig. 5's grey arrow), which
 // is the motion of the template's input mappings that makes progress — and pushes the
 // stick that way as a person does: it looks again only after a reaction time drawn from
-// its profile (beginner or expert, core/study/arbitration_study.h), holds what it chose
-// in between, and with its profile's probability pushes a wrong direction for that while.
+// its participant model (core/study/participant_model.h: reaction_time_s), holds what it
+// chose in between, and with the model's error_rate pushes a wrong direction for that while.
 // It never presses the autonomy button. Deterministic for a seed.
 #include <Eigen/Core>
 #include <cstdint>
 #include <random>
 
-#include "core/study/arbitration_study.h"
+#include "core/study/participant_model.h"
 
 namespace scs::study {
 
 class TemplateHandUser {
  public:
-  TemplateHandUser(ScriptedUserProfile profile, std::uint64_t seed);
+  TemplateHandUser(ParticipantModel profile, std::uint64_t seed);
   // The stick's x for this tick, from the direction the task needs as last seen.
   [[nodiscard]] Eigen::Vector3d x(double t_s, const Eigen::Vector3d& wanted_x);
 
  private:
-  ScriptedUserProfile profile_;
+  ParticipantModel profile_;
   std::mt19937_64 rng_;
   double look_again_s_ = 0.0;
   Eigen::Vector3d held_ = Eigen::Vector3d::Zero();
