@@ -6,6 +6,7 @@
 
 #include "core/batch/batch_spec.h"
 #include "core/study/protocol.h"
+#include "core/study/study_log.h"
 #include "support/test_paths.h"
 
 namespace scs::batch {
@@ -162,6 +163,60 @@ TEST(BatchSpec, EveryMistakeNamesItsLineColumnAndKey) {
   // 16. a time limit that is not positive
   EXPECT_EQ(error_of(with("time_limit_s: 1}\n  shelf", "time_limit_s: 0}\n  shelf")),
             "s.yaml:4:58: time_limit_s must be > 0, got 0 (tasks.reach.time_limit_s)");
+}
+
+// users: takes participant model files beside the presets, relative to the spec's folder;
+// the model's name is the run's user, and the file is part of the spec's hash.
+TEST(BatchSpec, UsersArePresetsOrParticipantFilesBesideTheSpec) {
+  const std::string dir = test::make_temp_dir("batch-users");
+  const std::string preset = test::read_file(test::assets_dir() + "/participants/beginner.yaml");
+  const std::string sloppy = [&] {
+    std::string t = preset;
+    t.replace(t.find("name: beginner"), 14, "name: sloppy");
+    t.replace(t.find("error_rate: 0.35"), 16, "error_rate: 0.5");
+    return t;
+  }();
+  test::write_file(dir + "/people/sloppy.yaml", sloppy);
+  const std::string spec = dir + "/spec.yaml";
+  test::write_file(spec, with("users: [expert]", "users: [expert, people/sloppy.yaml]"));
+  const Expected<BatchSpec> s = load_batch_spec_file(spec);
+  ASSERT_TRUE(s.ok()) << s.error().str();
+  ASSERT_EQ(s->users.size(), 2u);
+  EXPECT_EQ(s->users[0].name, "expert");
+  EXPECT_EQ(s->users[1].name, "sloppy");
+  EXPECT_EQ(s->users[1].error_rate, 0.5);
+  ASSERT_EQ(s->runs.size(), 16u);  // 4 conditions x 2 users x 2 seeds
+  EXPECT_EQ(s->runs[2].participant_id, "panda.reach.direct/sloppy/seed-1");
+  EXPECT_EQ(s->runs[2].user, 1);
+
+  // Another participant file is another spec, though the spec's text is the same.
+  test::write_file(dir + "/people/sloppy.yaml", sloppy + "# edited\n");
+  const Expected<BatchSpec> edited = load_batch_spec_file(spec);
+  ASSERT_TRUE(edited.ok()) << edited.error().str();
+  EXPECT_EQ(edited->text, s->text);
+  EXPECT_NE(edited->sha256, s->sha256);
+  // Without participant files the hash is the file's, as before.
+  EXPECT_EQ(load_batch_spec_string(kSpec, "s.yaml")->sha256, study::sha256_hex(kSpec));
+
+  const auto error = [&](const std::string& users) {
+    test::write_file(spec, with("users: [expert]", users));
+    const Expected<BatchSpec> b = load_batch_spec_file(spec);
+    return b.ok() ? "loaded" : b.error().str();
+  };
+  EXPECT_EQ(error("users: [expert, people/nobody.yaml]"),
+            spec + ":9:17: participant file 'people/nobody.yaml' does not load: " + dir +
+                "/people/nobody.yaml: cannot read the participant file (users[1])");
+  test::write_file(dir + "/bad.yaml", "name: bad\nerror_rat: 0.1\n");
+  EXPECT_EQ(error("users: [bad.yaml]"),
+            spec + ":9:9: participant file 'bad.yaml' does not load: " + dir +
+                "/bad.yaml:2:1: unknown key 'error_rat'; did you mean 'error_rate'? (error_rat) "
+                "(users[0])");
+  test::write_file(dir + "/expert2.yaml",
+                   test::read_file(test::assets_dir() + "/participants/expert.yaml"));
+  EXPECT_EQ(error("users: [expert, expert2.yaml]"),
+            spec +
+                ":9:17: 'expert2.yaml' is participant 'expert', as users[0] is: each user "
+                "needs its own name (users[1])");
 }
 
 TEST(BatchSpec, AShardIsIOfNAndABadOneSaysWhatItShouldBe) {
