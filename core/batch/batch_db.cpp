@@ -102,6 +102,8 @@ Expected<BatchDbInfo> batch_db_info(const std::string& path) {
   }
   info.spec_id = study::study_value(r.db(), "protocol_id");
   info.spec_yaml = study::study_value(r.db(), "batch_spec_yaml");
+  info.participant_files =
+      participant_files_from_json(study::study_value(r.db(), "batch_participants_json"));
   return info;
 }
 
@@ -131,9 +133,14 @@ Expected<std::unique_ptr<study::StudyLog>> open_batch_log(const std::string& pat
   sqlite3_stmt* s = nullptr;
   sqlite3_prepare_v2(db, "INSERT OR IGNORE INTO study (key, value) VALUES (?, ?)", -1, &s, nullptr);
   bool ok = s != nullptr;
+  // The participant files with the spec (none: no key, as before they existed).
+  const std::string participants =
+      spec.participant_files.empty() ? "" : participant_files_json(spec.participant_files);
   for (const auto& [k, v] :
        {std::pair<const char*, const std::string&>{"batch_spec_sha256", spec.sha256},
-        {"batch_spec_yaml", spec.text}}) {
+        {"batch_spec_yaml", spec.text},
+        {"batch_participants_json", participants}}) {
+    if (v.empty()) continue;
     sqlite3_bind_text(s, 1, k, -1, SQLITE_STATIC);
     sqlite3_bind_text(s, 2, v.data(), static_cast<int>(v.size()), SQLITE_STATIC);
     ok = ok && sqlite3_step(s) == SQLITE_DONE;

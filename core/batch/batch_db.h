@@ -27,6 +27,7 @@ struct BatchDbInfo {
   std::string spec_id;
   std::string spec_sha256;
   std::string spec_yaml;
+  ParticipantFiles participant_files;  // the spec's participant files, as they were
 };
 // What a batch database says about its spec (read-only). Errors: "PATH: no such batch
 // database", "PATH: not a batch database (...)".

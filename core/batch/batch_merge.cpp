@@ -214,8 +214,8 @@ Expected<MergeReport> merge_batches(const std::string& out,
                                     const std::vector<std::string>& inputs) {
   Expected<BatchDbInfo> info = common_spec(out, inputs);
   if (!info) return info.error();
-  Expected<BatchSpec> spec =
-      load_batch_spec_string(info->spec_yaml, inputs.front() + " (its spec)");
+  Expected<BatchSpec> spec = load_batch_spec_string(info->spec_yaml, inputs.front() + " (its spec)",
+                                                    &info->participant_files);
   if (!spec) return spec.error();
   spec->source = out;
   {  // creates OUT with the schema and the spec, or checks it is the spec's

@@ -134,6 +134,22 @@ Expected<SlurmFiles> write_slurm_job(const BatchSpec& spec, const SlurmOptions& 
       "echo \"array job $array (" +
       std::to_string(f.array_size) + " tasks), merge job $merge after it: results in " +
       f.results_db + "\"\n";
+  // The copy of the spec finds its participant files beside it, as the original did.
+  for (const auto& [entry, text] : spec.participant_files) {
+    const fs::path p = entry;
+    if (p.is_absolute()) continue;  // the cluster reads it where it is
+    const bool outside =
+        std::any_of(p.begin(), p.end(), [](const fs::path& part) { return part == ".."; });
+    if (outside) {
+      return fail("participant file '" + entry +
+                  "' lies outside the spec's folder, where the job's copy of the spec would not "
+                  "find it: give a path inside the folder or an absolute one");
+    }
+    fs::create_directories((fs::path(o.dir) / p).parent_path(), ec);
+    if (!write_text((fs::path(o.dir) / p).string(), text, false)) {
+      return fail("cannot write the participant file " + entry);
+    }
+  }
   if (!write_text(f.spec, spec.text, false) || !write_text(f.array_script, array, true) ||
       !write_text(f.merge_script, merge, true) || !write_text(f.submit_script, submit, true)) {
     return fail("cannot write the job scripts");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -54,7 +55,7 @@ struct ControlEntry {
 
 class Parser {
  public:
-  explicit Parser(const std::string& file) : r_(file) {}
+  Parser(const std::string& file, const ParticipantFiles* stored) : r_(file), stored_(stored) {}
 
   BatchSpec parse(const Node& root) {
     BatchSpec s;
@@ -331,7 +332,7 @@ class Parser {
       if (file && at.is_relative()) at = std::filesystem::path(r_.file()).parent_path() / at;
       std::string text;
       Expected<ParticipantModel> m =
-          file ? read_participant(at.string(), text)
+          file ? read_participant(names[i], at.string(), text)
                : load_participant_file(participants_dir() + "/" + names[i] + ".yaml");
       if (!m) {
         r_.fail(n[i],
@@ -348,11 +349,21 @@ class Parser {
         }
       }
       s.users.push_back(std::move(m.value()));
-      if (file) s.participant_files.push_back(std::move(text));
+      if (file) s.participant_files.emplace_back(names[i], std::move(text));
     }
   }
 
-  static Expected<ParticipantModel> read_participant(const std::string& path, std::string& text) {
+  Expected<ParticipantModel> read_participant(const std::string& entry, const std::string& path,
+                                              std::string& text) const {
+    if (stored_ != nullptr) {
+      for (const auto& [e, t] : *stored_) {
+        if (e == entry) {
+          text = t;
+          return load_participant_string(text, entry);
+        }
+      }
+      return Diagnostic{entry, 0, 0, "not stored with the spec", ""};
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) return Diagnostic{path, 0, 0, "cannot read the participant file", ""};
     std::ostringstream t;
@@ -444,6 +455,7 @@ class Parser {
   }
 
   YamlReader r_;
+  const ParticipantFiles* stored_;
 };
 
 // The study log's protocol for the batch: one condition per robot x task x control. Its
@@ -491,20 +503,20 @@ std::string protocol_yaml(const BatchSpec& s) {
 
 }  // namespace
 
-Expected<BatchSpec> load_batch_spec_string(const std::string& yaml,
-                                           const std::string& source_name) {
+Expected<BatchSpec> load_batch_spec_string(const std::string& yaml, const std::string& source_name,
+                                           const ParticipantFiles* stored) {
   Expected<YAML::Node> root = load_yaml_string(yaml, source_name);
   if (!root) return root.error();
   Expected<BatchSpec> s =
-      parse_yaml(source_name, [&] { return Parser(source_name).parse(root.value()); });
+      parse_yaml(source_name, [&] { return Parser(source_name, stored).parse(root.value()); });
   if (!s) return s;
   s->source = source_name;
   s->text = yaml;
   // The participant files are part of the spec: a changed one is another spec. (Without
   // them the hash is the file's, as before they existed.)
   std::string hashed = yaml;
-  for (const std::string& t : s->participant_files)
-    hashed += std::string("\0participant\0", 13) + t;
+  for (const auto& file : s->participant_files)
+    hashed += std::string("\0participant\0", 13) + file.second;
   s->sha256 = study::sha256_hex(hashed);
   s->protocol_yaml = protocol_yaml(*s);
   // The study log's readers load the protocol: it must be one (the spec's checks are its).
@@ -523,6 +535,24 @@ Expected<BatchSpec> load_batch_spec_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return load_batch_spec_string(text.str(), path);
+}
+
+std::string participant_files_json(const ParticipantFiles& files) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& [entry, text] : files) j.push_back({entry, text});
+  return j.dump();
+}
+
+ParticipantFiles participant_files_from_json(const std::string& json) {
+  ParticipantFiles out;
+  const nlohmann::json j = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_array()) return out;
+  for (const nlohmann::json& f : j) {
+    if (f.is_array() && f.size() == 2 && f[0].is_string() && f[1].is_string()) {
+      out.emplace_back(f[0].get<std::string>(), f[1].get<std::string>());
+    }
+  }
+  return out;
 }
 
 std::string Shard::str() const { return std::to_string(index) + "/" + std::to_string(count); }

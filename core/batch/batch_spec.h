@@ -10,6 +10,7 @@
 // deterministic from them: it runs the same in any shard, order or process.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/diagnostic.h"
@@ -33,6 +34,8 @@ struct BatchRun {
   std::string participant_id;  // "<condition>/<user>/seed-<seed>": the run's key
 };
 
+using ParticipantFiles = std::vector<std::pair<std::string, std::string>>;
+
 struct BatchSpec {
   std::string id;
   std::string title;
@@ -45,8 +48,9 @@ struct BatchSpec {
   std::vector<study::Condition> conditions;
   // The participant models of `users:`, in the spec's order (names unique).
   std::vector<ParticipantModel> users;
-  // The texts of the participant files among them, in order (part of the spec's hash).
-  std::vector<std::string> participant_files;
+  // The participant files among them, in order: (the entry as the spec has it, the file's
+  // text). Part of the spec's hash, and stored with it in a batch database.
+  ParticipantFiles participant_files;
   std::vector<BatchRun> runs;  // conditions x users x seeds
   int unfit_combinations = 0;  // task x control pairs that are not runs
   // A protocol with one condition per entry of `conditions`: the study log stores it, so
@@ -55,8 +59,14 @@ struct BatchSpec {
   std::string protocol_yaml;
 };
 
+// Participant files are read relative to source_name's folder, or, with `stored`, taken
+// from it (a spec read back from a batch database: its files as they were).
 [[nodiscard]] Expected<BatchSpec> load_batch_spec_string(const std::string& yaml,
-                                                         const std::string& source_name);
+                                                         const std::string& source_name,
+                                                         const ParticipantFiles* stored = nullptr);
+// participant_files as JSON and back (a batch database's `batch_participants_json`).
+[[nodiscard]] std::string participant_files_json(const ParticipantFiles& files);
+[[nodiscard]] ParticipantFiles participant_files_from_json(const std::string& json);
 [[nodiscard]] Expected<BatchSpec> load_batch_spec_file(const std::string& path);
 
 // The I-th of N disjoint parts of a sweep: the runs whose index % N == I.

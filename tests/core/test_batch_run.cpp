@@ -11,6 +11,7 @@
 #include "core/batch/batch_db.h"
 #include "core/batch/batch_merge.h"
 #include "core/batch/batch_run.h"
+#include "core/batch/batch_slurm.h"
 #include "core/batch/batch_spec.h"
 #include "core/study/results_query.h"
 #include "core/study/study_summary.h"
@@ -196,6 +197,54 @@ TEST(BatchRun, AMergeOfTheShardsHoldsTheRowsOfOneUnshardedRun) {
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << a[i].participant_id;
   EXPECT_FALSE(a[0].samples.empty());
   EXPECT_FALSE(a[0].events.empty());
+}
+
+// A spec with a participant file: its shards, written anywhere, merge without the file
+// (the databases hold it), and `batch slurm`'s copy of the spec finds it beside the copy.
+TEST(BatchRun, AParticipantFileTravelsWithTheSpecToShardsMergesAndSlurm) {
+  const std::string dir = test::make_temp_dir("batch-participant");
+  std::string sloppy = test::read_file(test::assets_dir() + "/participants/beginner.yaml");
+  sloppy.replace(sloppy.find("name: beginner"), 14, "name: sloppy");
+  test::write_file(dir + "/spec/people/sloppy.yaml", sloppy);
+  std::string text = kSpec;
+  text.replace(text.find("users: [beginner, expert]"), 25, "users: [expert, people/sloppy.yaml]");
+  test::write_file(dir + "/spec/small.yaml", text);
+  const Expected<BatchSpec> spec = load_batch_spec_file(dir + "/spec/small.yaml");
+  ASSERT_TRUE(spec.ok()) << spec.error().str();
+  ASSERT_TRUE(run_batch(*spec, dir + "/all.db", {}).ok());
+  std::vector<std::string> shards;
+  for (int i = 0; i < 2; ++i) {
+    BatchRunOptions o;
+    o.shard = {i, 2};
+    shards.push_back(dir + "/out/shard-" + std::to_string(i) + ".db");
+    std::filesystem::create_directories(dir + "/out");
+    ASSERT_TRUE(run_batch(*spec, shards.back(), o).ok());
+  }
+  const Expected<MergeReport> m = merge_batches(dir + "/out/merged.db", shards);
+  ASSERT_TRUE(m.ok()) << m.error().str();
+  EXPECT_EQ(m->copied, 8);
+  const Expected<std::vector<RunRecord>> all = read_run_records(dir + "/all.db");
+  const Expected<std::vector<RunRecord>> merged = read_run_records(dir + "/out/merged.db");
+  ASSERT_TRUE(all.ok() && merged.ok());
+  ASSERT_EQ(all->size(), 8u);
+  std::vector<RunRecord> a = *all, b = *merged;
+  const auto by_id = [](const RunRecord& x, const RunRecord& y) {
+    return x.participant_id < y.participant_id;
+  };
+  std::sort(a.begin(), a.end(), by_id);
+  std::sort(b.begin(), b.end(), by_id);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(rows(dir + "/all.db",
+                 "SELECT COUNT(*) FROM participants WHERE group_name = 'sloppy' AND "
+                 "participant_id LIKE '%/sloppy/seed-%'")[0][0],
+            "4");
+
+  const Expected<SlurmFiles> job = write_slurm_job(*spec, {"/usr/bin/true", dir + "/job", 2, ""});
+  ASSERT_TRUE(job.ok()) << job.error().str();
+  EXPECT_EQ(test::read_file(dir + "/job/people/sloppy.yaml"), sloppy);
+  const Expected<BatchSpec> copy = load_batch_spec_file(job->spec);
+  ASSERT_TRUE(copy.ok()) << copy.error().str();
+  EXPECT_EQ(copy->sha256, spec->sha256);
 }
 
 // `--jobs` children share one claims folder: a run another child claimed is not run again,
