@@ -17,6 +17,22 @@
 #include "support/test_paths.h"
 
 namespace scs {
+
+// Readable failures: the model's numbers, not its bytes.
+void PrintTo(const ParticipantModel& m, std::ostream* os) {
+  const auto r = [](const UniformRange& x) {
+    return "[" + std::to_string(x.min) + ", " + std::to_string(x.max) + "]";
+  };
+  const ShelfParticipant& s = m.shelf;
+  *os << m.name << ": fast " << m.reaction_time_s.fast_probability << " "
+      << r(m.reaction_time_s.fast_s) << ", slow " << r(m.reaction_time_s.slow_s) << ", error "
+      << m.error_rate << ", axis " << axis_preference_name(m.axis_preference) << ", autonomy "
+      << r(m.autonomy_press_delay_s) << ", misjudge " << m.direct_misjudge_max_rad
+      << ", shelf interval " << r(s.press_interval_s) << " reaction " << s.press_reaction_max_s
+      << " jitter " << s.approach_height_jitter_m << " helps " << r(s.helps_cos) << " "
+      << s.helps_min_m << " accept " << r(s.accept_cos) << " " << r(s.accept_ratio);
+}
+
 namespace {
 
 // A valid model; each case below changes one line of it.
@@ -149,8 +165,7 @@ TEST(ParticipantModel, TheShippedPresetsAreTheBuiltInOnes) {
 TEST(ParticipantModel, ATrialWithTheShippedPresetEqualsTheBuiltInOneBitForBit) {
   const Expected<study::Protocol> p = study::resolve_protocol("arbitration-reach");
   ASSERT_TRUE(p) << p.error().str();
-  study::Condition c = *p->condition("sa");
-  c.task.time_limit_s = 6.0;  // a few goals' worth of presses is enough to compare
+  const study::Condition c = *p->condition("sa");  // every goal: some hundred presses
   struct Sink final : study::TrialSink {
     void tick(const SampleRecord&, const ControlLoop&, const std::vector<double>&) override {}
     void event(double, const std::string&, const std::string&) override {}
