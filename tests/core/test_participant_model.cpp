@@ -223,13 +223,13 @@ TEST(ParticipantModel, AHigherErrorRateNeedsMoreStepsToTheGoals) {
 }
 
 // The Shelf task's classic modes: a participant who presses "next mode" at most every
-// 1.2 s instead of the expert's 0.25-0.4 s gets through fewer mode switches in the same
-// 20 s of the task.
-TEST(ParticipantModel, ASlowerPressIntervalSwitchesModesLessOftenOnTheShelf) {
+// 1.2 s instead of the expert's 0.25-0.4 s takes longer to retrieve the can, the same
+// number of mode switches or so each waiting longer.
+TEST(ParticipantModel, ASlowerPressIntervalTakesLongerOnTheShelf) {
   const Expected<study::Protocol> p = study::resolve_protocol("dof-shelf-jaco");
   ASSERT_TRUE(p) << p.error().str();
   study::Condition c = *p->condition("classic");
-  c.task.time_limit_s = 20.0;
+  c.task.objects = {"shelf_can"};
   struct Sink final : study::TrialSink {
     void tick(const SampleRecord&, const ControlLoop&, const std::vector<double>&) override {}
     void event(double, const std::string& kind, const std::string&) override {
@@ -238,19 +238,25 @@ TEST(ParticipantModel, ASlowerPressIntervalSwitchesModesLessOftenOnTheShelf) {
     int switches = 0;
   };
   study::TrialResources resources;
-  const auto switches = [&](const ParticipantModel& m) {
+  struct Run {
+    double duration_s = 0.0;
+    int switches = 0;
+  };
+  const auto run = [&](const ParticipantModel& m) {
     Sink sink;
     const Expected<study::TrialOutcome> out =
         study::run_condition_trial(c, m, 4242, resources, sink);
     EXPECT_TRUE(out.ok()) << out.error().str();
-    return sink.switches;
+    EXPECT_TRUE(out.ok() && out->success) << (out.ok() ? out->failure : "");
+    return Run{out.ok() ? out->duration_s : 0.0, sink.switches};
   };
   ParticipantModel slow = builtin_participant(false);
   slow.shelf.press_interval_s = {1.2, 1.2};
-  const int quick_switches = switches(builtin_participant(false));
-  const int slow_switches = switches(slow);
-  EXPECT_LT(slow_switches, quick_switches)
-      << "expert " << quick_switches << " mode switches in 20 s, slow " << slow_switches;
+  const Run quick = run(builtin_participant(false));
+  const Run slower = run(slow);
+  EXPECT_GT(slower.duration_s, quick.duration_s + 3.0)
+      << "expert " << quick.duration_s << " s (" << quick.switches << " mode switches), slow "
+      << slower.duration_s << " s (" << slower.switches << ")";
 }
 
 // With the automaton, the participant's part is the autonomy button: the model says when.
