@@ -4,10 +4,11 @@
 // scripted user takes its parameters from one participant model
 // (core/study/participant_model.h, docs/synthetic-participants.md):
 // - classic modes / adaptive DoF, shelf task: the Shelf task's scripted user
-//   (core/study/dof_study.h), practised (expert) or new to the control (beginner), one
-//   run of the task (all its objects) per trial;
-// - arbitration, reach and grasp: the reach task's scripted user with the beginner or
-//   expert profile (core/study/arbitration_study.h), every goal cube once per trial;
+//   (core/study/dof_study.h), drawn from the model's Shelf ranges, one run of the task
+//   (all its objects) per trial;
+// - arbitration, reach and grasp: the reach task's scripted user with the model's
+//   reaction times, error rate and axis (core/study/arbitration_study.h), every goal cube
+//   once per trial;
 // - a template with the automaton: the participant presses the autonomy button at the
 //   start of each template, after the model's autonomy_press_delay_s (the robot stands
 //   still until then), and lets the automaton carry the task through;
