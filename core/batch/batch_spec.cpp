@@ -12,6 +12,7 @@
 #include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
 #include "core/study/protocol_names.h"
+#include "core/study/sct_trials.h"
 #include "core/study/study_log.h"
 
 namespace scs::batch {
@@ -28,6 +29,7 @@ constexpr study::Named<study::SyntheticUser> kUsers[] = {
 bool task_fits(TaskKind task, ControlScheme scheme) {
   switch (task) {
     case TaskKind::kTemplateGoal:
+    case TaskKind::kSctTrial:
       return scheme == ControlScheme::kTemplate;
     case TaskKind::kShelf:
       return scheme == ControlScheme::kClassicModes || scheme == ControlScheme::kAdaptiveDof ||
@@ -39,7 +41,7 @@ bool task_fits(TaskKind task, ControlScheme scheme) {
 }
 constexpr const char* kFits =
     "template_goal: template; shelf: direct, classic_modes, adaptive_dof; reach_grasp: "
-    "arbitration, direct";
+    "arbitration, direct; sct_trial: template";
 
 struct TaskEntry {
   std::string id, scene;
@@ -369,6 +371,13 @@ class Parser {
     return r;
   }
 
+  // sct_trial runs `scstudio trials`: the automaton on, one of its tasks' templates.
+  static bool control_fits(const TaskEntry& t, const ControlEntry& c) {
+    if (!task_fits(t.spec.kind, c.spec.scheme)) return false;
+    return t.spec.kind != TaskKind::kSctTrial ||
+           (c.spec.automaton && trial_task_for_template(c.spec.template_name, t.scene));
+  }
+
   static void expand(BatchSpec& s, const std::vector<std::string>& robots,
                      const std::vector<TaskEntry>& tasks, const std::vector<ControlEntry>& controls,
                      const std::vector<study::SyntheticUser>& users,
@@ -376,7 +385,7 @@ class Parser {
     for (const std::string& robot : robots) {
       for (const TaskEntry& t : tasks) {
         for (const ControlEntry& c : controls) {
-          if (!task_fits(t.spec.kind, c.spec.scheme)) {
+          if (!control_fits(t, c)) {
             ++s.unfit_combinations;
             continue;
           }

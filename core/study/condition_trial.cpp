@@ -12,6 +12,7 @@
 #include "core/study/arbitration_study.h"
 #include "core/study/direct_scripted_user.h"
 #include "core/study/dof_study.h"
+#include "core/study/sct_trials.h"
 #include "core/study/task_judge.h"
 #include "core/study/template_hand_user.h"
 #include "core/study/trial_recording.h"
@@ -397,9 +398,60 @@ Expected<std::shared_ptr<const arb::ReachAgent>> TrialResources::reach_agent() {
   return agent_;
 }
 
+namespace {
+
+nlohmann::json xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+
+// The sct_trial task: trial `seed - 1` of `scstudio trials --seed 1` (its default), so a
+// sweep over seeds 1..K is `trials --trials K` row for row. The automaton drives from the
+// start: there is no participant, and no input to record.
+Expected<TrialOutcome> run_sct_trial(const Condition& c, std::uint64_t seed,
+                                     TrialResources& resources, TrialSink& sink) {
+  const std::optional<TrialTask> task = trial_task_for_template(c.control.template_name, c.scene);
+  if (!task)
+    return Diagnostic{"", c.line, 0, "no trials task runs '" + c.control.template_name + "'", ""};
+  if (seed < 1)
+    return Diagnostic{"", c.line, 0,
+                      "an sct_trial run's seed is its trial number + 1: seeds start at 1", ""};
+  Expected<std::shared_ptr<const Robot>> robot = resources.robot(c.robot);
+  if (!robot) return robot.error();
+  Expected<std::shared_ptr<const Scene>> scene = resources.scene(c.scene);
+  if (!scene) return scene.error();
+  TrialOptions options;
+  options.task = *task;
+  options.trials = 1;
+  options.first_trial = static_cast<int>(seed - 1);
+  options.seed = 1;
+  options.timeout_s = c.task.time_limit_s;
+  const TrialTickObserver observer = [&](int, const ControlLoop&, const SampleRecord& sample) {
+    log_sim_events(sample, sink);
+  };
+  Expected<TrialsReport> report = run_trials(**robot, **scene, options, {}, observer);
+  if (!report) return report.error();
+  const TrialResult& row = report->rows.front();
+  TrialOutcome out;
+  out.success = row.success;
+  out.failure = row.failure;
+  out.duration_s = row.time_s;
+  out.metrics_json = nlohmann::json{{"trial", row.index},
+                                    {"start_xyz", xyz(row.p_WT_start)},
+                                    {"start_draws", row.start_draws},
+                                    {"object_xyz", xyz(row.p_WO_target)},
+                                    {"object_final_xyz", xyz(row.p_WO_final)},
+                                    {"object_final_tilt_rad", row.object_tilt_final_rad},
+                                    {"final_state", row.final_state},
+                                    {"max_contact_force_N", row.max_contact_force_N},
+                                    {"max_grip_force_N", row.max_grip_force_N}}
+                         .dump();
+  return out;
+}
+
+}  // namespace
+
 Expected<TrialOutcome> run_condition_trial(const Condition& c, SyntheticUser user,
                                            std::uint64_t trial_seed, TrialResources& resources,
                                            TrialSink& sink) {
+  if (c.task.kind == TaskKind::kSctTrial) return run_sct_trial(c, trial_seed, resources, sink);
   if (c.control.scheme == ControlScheme::kDirect && c.task.kind != TaskKind::kReachGrasp) {
     return no_scripted_user(c);
   }

@@ -13,6 +13,7 @@
 #include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
 #include "core/study/protocol_names.h"
+#include "core/study/sct_trials.h"
 
 namespace scs::study {
 namespace {
@@ -250,6 +251,7 @@ class Parser {
     const Node kind = r_.require(n, "kind", path);
     t.kind = choose(kind, path + ".kind", kTaskNames);
     check_task_fits(kind, t.kind, control.scheme, path + ".kind");
+    if (t.kind == TaskKind::kSctTrial) check_sct_trial(kind, control, scene, path + ".kind");
     t.time_limit_s =
         r_.positive(r_.require(n, "time_limit_s", path), path + ".time_limit_s", "time_limit_s");
     if (const Node o = n["objects"]) {
@@ -276,7 +278,8 @@ class Parser {
   // A task is measured by the scheme's own runner: say which pairs exist.
   void check_task_fits(const Node& at, TaskKind task, ControlScheme scheme,
                        const std::string& path) const {
-    const bool fits = (task == TaskKind::kTemplateGoal && scheme == ControlScheme::kTemplate) ||
+    const bool fits = ((task == TaskKind::kTemplateGoal || task == TaskKind::kSctTrial) &&
+                       scheme == ControlScheme::kTemplate) ||
                       (task == TaskKind::kShelf && (scheme == ControlScheme::kClassicModes ||
                                                     scheme == ControlScheme::kAdaptiveDof ||
                                                     scheme == ControlScheme::kDirect)) ||
@@ -287,7 +290,22 @@ class Parser {
               std::string("task '") + task_name(task) + "' cannot be run with control scheme '" +
                   scheme_name(scheme) +
                   "' (template_goal: template; shelf: direct, classic_modes, adaptive_dof; "
-                  "reach_grasp: arbitration, direct)",
+                  "reach_grasp: arbitration, direct; sct_trial: template)",
+              path);
+    }
+  }
+
+  // `scstudio trials` runs the automaton on one of its tasks' templates.
+  void check_sct_trial(const Node& at, const ControlSpec& control, const Scene& scene,
+                       const std::string& path) const {
+    if (!control.automaton) {
+      r_.fail(at, "task 'sct_trial' runs the automaton: its control needs automaton: true", path);
+    }
+    if (!trial_task_for_template(control.template_name, scene.name)) {
+      r_.fail(at,
+              "task 'sct_trial' runs the templates of `scstudio trials` (pour, pick-and-place, "
+              "drawer-open), not '" +
+                  control.template_name + "'",
               path);
     }
   }

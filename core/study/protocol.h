@@ -31,6 +31,10 @@ enum class TaskKind {
   kTemplateGoal,  // the template reaches its goal state (with the trial judge of the task)
   kShelf,         // every object of `objects` is in the basket (adaptive DoF study task)
   kReachGrasp,    // the goal cubes are grasped in turn (arbitration study task)
+  // One trial of `scstudio trials` (core/study/sct_trials.h): the automaton on from a
+  // random hand start and object placement, judged by the sct paper's Table II criteria.
+  // Headless only (batch sweeps); the template picks the task (trial_task_for_template).
+  kSctTrial,
 };
 [[nodiscard]] const char* task_name(TaskKind t);
 

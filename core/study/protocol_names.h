@@ -24,7 +24,8 @@ inline constexpr Named<ControlScheme> kSchemeNames[] = {
     {"arbitration", ControlScheme::kArbitration}};
 inline constexpr Named<TaskKind> kTaskNames[] = {{"template_goal", TaskKind::kTemplateGoal},
                                                  {"shelf", TaskKind::kShelf},
-                                                 {"reach_grasp", TaskKind::kReachGrasp}};
+                                                 {"reach_grasp", TaskKind::kReachGrasp},
+                                                 {"sct_trial", TaskKind::kSctTrial}};
 inline constexpr const char* kArbitrationMethodNames[] = {"adaptive", "sa", "discretized",
                                                           "direct"};
 

@@ -209,6 +209,16 @@ std::optional<TrialTask> trial_task_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<TrialTask> trial_task_for_template(std::string_view template_name,
+                                                 std::string_view scene) {
+  if (template_name == "pour") return TrialTask::kPour;
+  if (template_name == "pick-and-place") return TrialTask::kGraspRelease;
+  if (template_name == "drawer-open") {
+    return scene == "kitchen" ? TrialTask::kFarDrawer : TrialTask::kDrawer;
+  }
+  return std::nullopt;
+}
+
 int TrialsReport::successes() const {
   return static_cast<int>(
       std::count_if(rows.begin(), rows.end(), [](const TrialResult& r) { return r.success; }));

@@ -32,6 +32,11 @@ enum class TrialTask {
 [[nodiscard]] std::optional<TrialTask> trial_task_from_name(std::string_view name);
 // The scene a task runs in unless one is given: "kitchen" for far-drawer, else "table".
 [[nodiscard]] const char* default_scene(TrialTask task);
+// The task whose trial runs `template_name` with the automaton (a batch sweep's sct_trial
+// task): pour -> pour, pick-and-place -> grasp-release (the bottle placed at random, Table
+// II's row), drawer-open -> drawer (far-drawer in the kitchen scene); else none.
+[[nodiscard]] std::optional<TrialTask> trial_task_for_template(std::string_view template_name,
+                                                               std::string_view scene);
 // Simulated seconds a trial gets unless told: 60, and 120 for far-drawer, whose hand first
 // travels about 1.1 m at the automaton's ~5 cm/s (docs/sct-yaml.md: gamma 0.5).
 [[nodiscard]] double default_timeout_s(TrialTask task);

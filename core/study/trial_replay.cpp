@@ -207,6 +207,12 @@ Expected<ReplayResult> replay_trial(const std::string& db_path, const std::strin
   const std::string which = "trial " + std::to_string(n) + " (" + r.key.condition_id +
                             (r.key.practice ? " practice trial " : " trial ") +
                             std::to_string(r.key.trial_index) + ")";
+  if (const Condition* c = protocol->condition(r.key.condition_id);
+      c != nullptr && c->task.kind == TaskKind::kSctTrial) {
+    return fail(which +
+                " is an sct_trial run: the automaton drove it from the start, there is no "
+                "input to replay; `scstudio trials --first <seed - 1> --trials 1` runs it again");
+  }
   if (t[6].empty()) {
     return fail(which +
                 " has no input recording (it was logged before the study log stored them), so "

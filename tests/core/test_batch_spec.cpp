@@ -116,7 +116,8 @@ TEST(BatchSpec, EveryMistakeNamesItsLineColumnAndKey) {
             "(tasks.reach.scene)");
   // 4. a task kind that does not exist
   EXPECT_EQ(error_of(with("reach_grasp", "reach_grab")),
-            "s.yaml:4:31: 'reach_grab' is not one of template_goal, shelf, reach_grasp; did you "
+            "s.yaml:4:31: 'reach_grab' is not one of template_goal, shelf, reach_grasp, "
+            "sct_trial; did you "
             "mean 'reach_grasp'? (tasks.reach.kind)");
   // 5. a shelf task without its objects
   EXPECT_EQ(error_of(with("objects: [shelf_can], ", "")),
@@ -176,6 +177,29 @@ TEST(BatchSpec, AShardIsIOfNAndABadOneSaysWhatItShouldBe) {
     EXPECT_EQ(b.error().message,
               std::string("--shard: '") + bad + "' is not a shard I/N (0 <= I < N, e.g. 0/4)");
   }
+}
+
+// sct_trial is `scstudio trials`: the automaton on, one of its tasks' templates; a
+// template control without the automaton is no run of it.
+TEST(BatchSpec, AnSctTrialTaskRunsOnlyTheAutomatonOnTheTrialsTemplates) {
+  const Expected<BatchSpec> s = load_batch_spec_string(
+      "id: t2\n"
+      "robots: [panda]\n"
+      "tasks:\n"
+      "  adl: {scene: table, kind: sct_trial, time_limit_s: 60}\n"
+      "controls:\n"
+      "  a: {scheme: template, template: [pour, drawer-open], automaton: [true, false]}\n"
+      "  g: {scheme: template, template: grasp, automaton: true}\n"
+      "users: [expert]\n"
+      "seeds: {first: 1, count: 3}\n",
+      "s.yaml");
+  ASSERT_TRUE(s.ok()) << s.error().str();
+  std::vector<std::string> ids;
+  for (const study::Condition& c : s->conditions) ids.push_back(c.id);
+  EXPECT_THAT(ids, ElementsAre("panda.adl.a-pour-auto", "panda.adl.a-drawer-open-auto"));
+  EXPECT_EQ(s->unfit_combinations, 3);  // by hand twice, and the grasp template
+  EXPECT_EQ(s->runs.size(), 6u);
+  EXPECT_EQ(s->conditions[0].task.kind, study::TaskKind::kSctTrial);
 }
 
 TEST(BatchSpec, TheShippedExampleLoads) {

@@ -181,7 +181,19 @@ TEST(StudyProtocol, EachMistakeGetsItsExactMessageLineColumnAndKey) {
                 "    task: {kind: reach_grasp, time_limit_s: 60}\n"),
        "p.yaml:8:18: task 'reach_grasp' cannot be run with control scheme 'classic_modes' "
        "(template_goal: template; shelf: direct, classic_modes, adaptive_dof; reach_grasp: "
-       "arbitration, direct) (conditions[0].task.kind)"},
+       "arbitration, direct; sct_trial: template) (conditions[0].task.kind)"},
+      {"an sct_trial without the automaton",
+       protocol("",
+                "    control: {scheme: template, template: pour}\n"
+                "    task: {kind: sct_trial, time_limit_s: 60}\n"),
+       "p.yaml:8:18: task 'sct_trial' runs the automaton: its control needs automaton: true "
+       "(conditions[0].task.kind)"},
+      {"an sct_trial of a template `trials` does not run",
+       protocol("",
+                "    control: {scheme: template, template: grasp, automaton: true}\n"
+                "    task: {kind: sct_trial, time_limit_s: 60}\n"),
+       "p.yaml:8:18: task 'sct_trial' runs the templates of `scstudio trials` (pour, "
+       "pick-and-place, drawer-open), not 'grasp' (conditions[0].task.kind)"},
       {"no time limit",
        protocol("",
                 "    control: {scheme: classic_modes}\n"
