@@ -11,5 +11,6 @@ install(TARGETS scstudio RUNTIME DESTINATION bin)
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE SCS_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cmd_study.cpp
-                            ${CMAKE_CURRENT_SOURCE_DIR}/cmd_batch.cpp PROPERTIES
+                            ${CMAKE_CURRENT_SOURCE_DIR}/cmd_batch.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/cmd_reproduce.cpp PROPERTIES
   COMPILE_DEFINITIONS "SCS_VERSION=\"${PROJECT_VERSION}\";SCS_GIT_COMMIT=\"${SCS_GIT_COMMIT}\"")

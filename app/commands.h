@@ -24,5 +24,6 @@ int cmd_study_run(const std::vector<std::string>& args);
 int cmd_export(const std::vector<std::string>& args);
 int cmd_replay(const std::vector<std::string>& args);
 int cmd_batch(const std::vector<std::string>& args);
+int cmd_reproduce(const std::vector<std::string>& args);
 
 }  // namespace scs::app

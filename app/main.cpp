@@ -32,7 +32,8 @@ constexpr const char* kUsage =
     "  study       run a study session headless (study run), summarise a study (study summary)\n"
     "  export      a study database as tidy CSV files with a datapackage.json\n"
     "  replay      run a logged study trial again and compare its final state bit for bit\n"
-    "  batch       sweeps of headless runs (batch run), shard merges, SLURM job arrays\n";
+    "  batch       sweeps of headless runs (batch run), shard merges, SLURM job arrays\n"
+    "  reproduce   the papers' experiments as batch sweeps, into a report with figures\n";
 
 }  // namespace
 
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
     if (cmd == "export") return scs::app::cmd_export(rest);
     if (cmd == "replay") return scs::app::cmd_replay(rest);
     if (cmd == "batch") return scs::app::cmd_batch(rest);
+    if (cmd == "reproduce") return scs::app::cmd_reproduce(rest);
     std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
     return scs::app::kExitBadInput;
   }

@@ -29,6 +29,9 @@ if(NOT SCS_OPENCV_INCLUDE_DIR OR NOT SCS_OPENCV_CORE_LIBRARY OR NOT SCS_OPENCV_I
                       "${SCS_OPENCV_IMGPROC_LIBRARY}). Install the Debian package "
                       "libopencv-imgproc-dev (bash tools/setup-debian.sh).")
 endif()
+# The reproduction report's PNG figures (core/batch/report_figure.cpp): Debian's OpenCV
+# imgproc draws them, but its image codecs are another package; libpng encodes them.
+find_package(PNG REQUIRED)
 if(NOT TARGET scs::opencv)
   add_library(scs::opencv INTERFACE IMPORTED)
   set_target_properties(scs::opencv PROPERTIES

@@ -7,6 +7,6 @@ target_link_libraries(scstudio_core
   PUBLIC Eigen3::Eigen PkgConfig::BULLET
   PRIVATE scs_options urdfdom::urdfdom_model console_bridge::console_bridge tinyxml2::tinyxml2
           yaml-cpp SDL2::SDL2 nlohmann_json::nlohmann_json assimp::assimp meshoptimizer::meshoptimizer Threads::Threads
-          scs::opencv SQLite::SQLite3 OpenSSL::Crypto)
+          scs::opencv PNG::PNG SQLite::SQLite3 OpenSSL::Crypto)
 target_precompile_headers(scstudio_core PRIVATE <Eigen/Dense> <Eigen/Geometry> <string> <vector>
                                                 <map> <memory>)

@@ -30,7 +30,8 @@ if(SCS_INTEGRATION_TEST_SOURCES)
     SCS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
   target_link_libraries(scstudio_integration_tests PRIVATE scstudio_core scs_options GTest::gtest_main
                                                            GTest::gmock nlohmann_json::nlohmann_json
-                                                           SQLite::SQLite3)
+                                                           SQLite::SQLite3 PNG::PNG
+                                                           tinyxml2::tinyxml2)
   add_dependencies(scstudio_integration_tests scstudio)
   gtest_discover_tests(scstudio_integration_tests PROPERTIES LABELS integration
                        DISCOVERY_TIMEOUT 60)

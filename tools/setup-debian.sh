@@ -9,7 +9,7 @@ PACKAGES=(
   # core libraries
   libeigen3-dev libbullet-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   libtinyxml-dev libtinyxml2-dev libassimp-dev libyaml-cpp-dev libsdl2-dev libsqlite3-dev
-  libmeshoptimizer-dev libspdlog-dev nlohmann-json3-dev libopencv-imgproc-dev libssl-dev
+  libmeshoptimizer-dev libspdlog-dev nlohmann-json3-dev libopencv-imgproc-dev libpng-dev libssl-dev
   # GUI and rendering
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-qpa-plugins libgl-dev libgl1-mesa-dri
   qt6-charts-dev qt6-svg-dev
