@@ -16,7 +16,7 @@ namespace scs::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: scstudio reproduce [--quick] --out DIR [--jobs J] [--no-progress]\n"
+    "usage: scstudio reproduce [--quick] --out DIR [--jobs J] [--report-only] [--no-progress]\n"
     "\n"
     "Runs the experiments behind the papers' results as batch sweeps (docs/reproduction.md):\n"
     "the sct paper's Table II (automaton success per task and robot) and Table I (automaton\n"
@@ -26,6 +26,7 @@ constexpr const char* kUsage =
     "per sweep (DIR/<sweep>.db). Runs done in DIR already are skipped.\n"
     "  --quick        a few seeds of each experiment (CI), not the papers' trial counts\n"
     "  --jobs J       J processes on this machine (batch run --jobs)\n"
+    "  --report-only  run nothing: the report from the runs DIR has (a run stopped early)\n"
     "  --no-progress  no progress line on stderr\n"
     "Exit code 0 when every run ran (some may fail their task: see the report), 1 when\n"
     "a run could not run, 2 on bad input.\n";
@@ -49,7 +50,7 @@ int bad_input(const std::string& message) {
 }  // namespace
 
 int cmd_reproduce(const std::vector<std::string>& argv) {
-  Args args(argv, {"--out", "--jobs"}, {"--quick", "--no-progress", "--help"});
+  Args args(argv, {"--out", "--jobs"}, {"--quick", "--report-only", "--no-progress", "--help"});
   if (args.has("--help")) {
     std::cout << kUsage;
     return kExitOk;
@@ -65,6 +66,7 @@ int cmd_reproduce(const std::vector<std::string>& argv) {
   batch::ReproduceOptions o;
   o.out_dir = *out;
   o.quick = args.has("--quick");
+  o.report_only = args.has("--report-only");
   o.jobs = static_cast<int>(jobs);
   o.executable = self_executable();
   o.app_version = SCS_VERSION;

@@ -45,6 +45,7 @@ struct Layout {
 
 // The top of the value axis: a round number above every value drawn.
 double axis_top(const Figure& f) {
+  if (f.y_max) return *f.y_max;
   double top = 0.0;
   for (const FigureSeries& s : f.series) {
     for (const FigureCell& c : s.cells) {
@@ -99,7 +100,7 @@ void draw_cell(Layout& l, const FigureCell& c, double x, double w, Rgb color,
 
 Layout layout(const Figure& f) {
   Layout l;
-  l.width = std::max(800, 100 * static_cast<int>(f.categories.size()) + 90);
+  l.width = std::max(800, 125 * static_cast<int>(f.categories.size()) + 90);
   const double left = 70, right = l.width - 20.0, top = 50, bottom = l.height - 80.0;
   const double y_max = axis_top(f);
   const auto y_of = [&](double v) {

@@ -28,6 +28,7 @@ struct Figure {
   std::string y_label;
   std::vector<std::string> categories;  // along x
   std::vector<FigureSeries> series;     // side by side within a category
+  std::optional<double> y_max;          // the axis' top (100 for a percentage), else fitted
 };
 
 // The figure as an SVG document.

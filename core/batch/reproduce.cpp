@@ -126,10 +126,13 @@ Expected<void> write_text(const std::string& path, const std::string& text) {
 Expected<ReproduceSweep> run_sweep(const ReproduceSpec& s, int number, int count,
                                    const ReproduceOptions& o) {
   const std::string spec_path = o.out_dir + "/specs/" + s.id + ".yaml";
-  if (Expected<void> w = write_text(spec_path, s.yaml); !w) return w.error();
-  Expected<BatchSpec> spec = load_batch_spec_file(spec_path);
+  if (!o.report_only) {
+    if (Expected<void> w = write_text(spec_path, s.yaml); !w) return w.error();
+  }
+  Expected<BatchSpec> spec = load_batch_spec_string(s.yaml, spec_path);
   if (!spec) return spec.error();
   ReproduceSweep sweep{s.id, o.out_dir + "/" + s.id + ".db", static_cast<int>(spec->runs.size())};
+  if (o.report_only) return sweep;
   const auto progress = [&](const BatchProgress& p) {
     if (o.progress) o.progress(s.id, number, count, p);
   };
@@ -179,6 +182,8 @@ Expected<ReproduceReport> reproduce(const ReproduceOptions& o) {
     Expected<ReproduceSweep> s =
         run_sweep(specs[i], static_cast<int>(i) + 1, static_cast<int>(specs.size()), o);
     if (!s) return s.error();
+    std::error_code exists;
+    if (o.report_only && !std::filesystem::exists(s->db, exists)) continue;
     report.sweeps.push_back(*s);
   }
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -29,6 +29,9 @@ struct ReproduceSpec {
 struct ReproduceOptions {
   std::string out_dir;
   bool quick = false;
+  // Only the report, from the databases DIR has (runs there are the tables' n): for a
+  // run stopped before its end.
+  bool report_only = false;
   int jobs = 1;            // > 1: `batch run --jobs` children of `executable`
   std::string executable;  // scstudio itself (/proc/self/exe)
   // After each run: the sweep's id, its number (1-based) of `sweeps`, its progress.

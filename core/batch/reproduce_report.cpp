@@ -133,14 +133,23 @@ std::vector<RateRow> table_ii_rows(const ReproduceReport& r) {
 
 std::string percent(int k, int n) { return n > 0 ? fmt("%.0f %%", 100.0 * k / n) : "—"; }
 
-std::string paper_rate(const std::string& task, const std::string& robot) {
+// The paper's row of the task on this robot, else its EDAN row (the robot named).
+const PaperRate* paper_row(const std::string& task, const std::string& robot) {
   for (const PaperRate& p : kTableII) {
-    if (task == p.task && robot == p.robot) {
-      return std::to_string(p.successes) + "/" + std::to_string(p.n) + " (" +
-             percent(p.successes, p.n) + ")";
-    }
+    if (task == p.task && robot == p.robot) return &p;
   }
-  return "—";
+  for (const PaperRate& p : kTableII) {
+    if (task == p.task && std::string(p.robot) == "edan") return &p;
+  }
+  return nullptr;
+}
+
+std::string paper_rate(const std::string& task, const std::string& robot) {
+  const PaperRate* p = paper_row(task, robot);
+  if (p == nullptr) return "—";
+  return std::string(p->robot == robot ? "" : std::string(p->robot) + ": ") +
+         std::to_string(p->successes) + "/" + std::to_string(p->n) + " (" +
+         percent(p->successes, p->n) + ")";
 }
 
 std::string table_ii(const ReproduceReport& r, Figures& figures) {
@@ -149,10 +158,12 @@ std::string table_ii(const ReproduceReport& r, Figures& figures) {
      << "Each run is one `scstudio trials` trial (batch task `sct_trial`, seed N = trial N − 1 "
         "of `trials --seed 1`): the automaton on from the start, the hand at random in the "
         "box around the robot's home, the mug (pour) or bottle (grasp and release) at "
-        "random. The paper ran EDAN (and Justin for one pour row).\n\n"
-     << "| task | robot | n | successes | paper (EDAN unless said) | failures |\n"
+        "random. The paper ran EDAN (and Justin for one pour row); `--quick` leaves EDAN "
+        "out (its trials run to the 60 s timeout, about 20 s wall each).\n\n"
+     << "| task | robot | n | successes | paper (its robot) | failures |\n"
      << "|---|---|---|---|---|---|\n";
-  Figure f{"Table II: automaton success rate", "success (%)", {}, {{"ours", {}}, {"paper", {}}}};
+  Figure f{
+      "Table II: automaton success rate", "success (%)", {}, {{"ours", {}}, {"paper", {}}}, 100.0};
   for (const RateRow& row : table_ii_rows(r)) {
     md << "| " << row.task << " | " << row.robot << " | " << row.n << " | " << row.successes << "/"
        << row.n << " (" << percent(row.successes, row.n) << ")"
@@ -162,8 +173,8 @@ std::string table_ii(const ReproduceReport& r, Figures& figures) {
     f.categories.push_back(row.task.substr(0, row.task.find(' ')) + " " + row.robot);
     f.series[0].cells.push_back({std::nullopt, row.n > 0 ? 100.0 * row.successes / row.n : 0.0});
     FigureCell paper;
-    for (const PaperRate& p : kTableII) {
-      if (row.task == p.task && row.robot == p.robot) paper.bar = 100.0 * p.successes / p.n;
+    if (const PaperRate* p = paper_row(row.task, row.robot)) {
+      paper.bar = 100.0 * p->successes / p->n;
     }
     f.series[1].cells.push_back(paper);
   }
@@ -246,7 +257,8 @@ std::string table_i(const ReproduceReport& r, Figures& figures) {
       "Table I: phase times",
       "time (s)",
       {},
-      {{"paper expert", {}}, {"paper automaton", {}}, {"ours expert", {}}, {"ours automaton", {}}}};
+      {{"paper expert", {}}, {"paper automaton", {}}, {"ours expert", {}}, {"ours automaton", {}}},
+      std::nullopt};
   for (const PaperPhase& p : kTableI) {
     const std::string phase = p.phase;
     const auto pick = [&](const Phases& x) {
@@ -318,7 +330,8 @@ Figure grouped_figure(const study::StudyResults& res, const std::string& key,
                       const std::vector<std::pair<std::string, std::string>>& conditions,
                       bool bars) {
   const study::ResultsMetric* m = res.metric(key);
-  Figure f{title, m != nullptr ? m->title : key, {}, {}};
+  Figure f{title, m != nullptr ? m->title : key, {}, {}, std::nullopt};
+  if (key == "intervention_share") f.y_max = 100.0;  // a percentage
   for (const std::string& g : res.groups) f.series.push_back({g.empty() ? "all" : g, {}});
   for (const auto& [id, label] : conditions) {
     f.categories.push_back(label);
@@ -434,12 +447,15 @@ std::string dof(const ReproduceReport& r, Figures& figures) {
 
 std::string runs_table(const ReproduceOptions& o, const ReproduceReport& r) {
   std::ostringstream md;
-  md << "## Runs\n\n| sweep | runs | ran now | could not run | wall (s) |\n|---|---|---|---|---|\n";
+  md << "## Runs\n\n| sweep | runs in the spec | done in its database | ran now | could not "
+        "run (now) | wall now (s) |\n|---|---|---|---|---|---|\n";
   for (const ReproduceSweep& s : r.sweeps) {
-    md << "| " << s.id << " | " << s.runs << " | " << s.ran << " | " << s.failed << " | "
-       << fmt("%.1f", s.wall_s) << " |\n";
+    const auto done =
+        rows(s.db, "SELECT COUNT(*) FROM trials WHERE status IN ('completed', 'aborted')");
+    md << "| " << s.id << " | " << s.runs << " | " << (done.empty() ? "0" : done[0][0]) << " | "
+       << s.ran << " | " << s.failed << " | " << fmt("%.1f", s.wall_s) << " |\n";
   }
-  md << "\nTotal wall time " << fmt("%.1f", r.wall_s) << " s with --jobs " << o.jobs
+  md << "\nTotal wall time now " << fmt("%.1f", r.wall_s) << " s with --jobs " << o.jobs
      << " (runs done before were skipped). Specs: `specs/`, databases: `<sweep>.db` (`scstudio "
         "study summary`, `export` and the Results view read them).\n";
   return md.str();
@@ -477,8 +493,8 @@ Expected<std::vector<std::string>> write_reproduction_report(const ReproduceOpti
   Figures figures;
   std::ostringstream md;
   md << "# Reproduction of the papers' results\n\n"
-     << "`scstudio reproduce" << (o.quick ? " --quick" : "") << " --out DIR --jobs " << o.jobs
-     << "` ("
+     << "`scstudio reproduce" << (o.quick ? " --quick" : "")
+     << (o.report_only ? " --report-only" : "") << " --out DIR --jobs " << o.jobs << "` ("
      << (o.quick ? "quick: a few seeds each, not the papers' counts" : "the papers' trial counts")
      << "), scstudio " << o.app_version << " " << o.git_commit << ". Simulated robots and "
      << "scripted users, not the papers' people and hardware: docs/reproduction.md says "

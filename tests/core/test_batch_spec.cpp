@@ -141,7 +141,7 @@ TEST(BatchSpec, EveryMistakeNamesItsLineColumnAndKey) {
                           "  auto: {scheme: template, template: pour, automaton: true}\n")),
             "s.yaml:8:18: control 'auto' (template) runs none of the tasks (template_goal: "
             "template; shelf: direct, classic_modes, adaptive_dof; reach_grasp: arbitration, "
-            "direct) (controls.auto.scheme)");
+            "direct; sct_trial: template) (controls.auto.scheme)");
   // 10. a user preset that does not exist
   EXPECT_EQ(error_of(with("[expert]", "[novice]")),
             "s.yaml:9:9: 'novice' is not one of beginner, expert (users[0])");

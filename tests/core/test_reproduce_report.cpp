@@ -26,7 +26,11 @@ TEST(ReproduceReport, MannWhitneyGivesTheNormalApproximationsTwoSidedP) {
 
 TEST(ReproduceReport, AFigureDrawsEachBoxAndBarWithItsLabels) {
   study::BoxStats box = study::box_stats({1, 2, 3, 4, 100});
-  Figure f{"Fig. 5 <time>", "time (s)", {"direct", "ours"}, {{"beginner", {}}, {"expert", {}}}};
+  Figure f{"Fig. 5 <time>",
+           "time (s)",
+           {"direct", "ours"},
+           {{"beginner", {}}, {"expert", {}}},
+           std::nullopt};
   f.series[0].cells = {{box, std::nullopt}, {std::nullopt, 5.0, 1.0}};
   f.series[1].cells = {{}, {std::nullopt, 3.0}};
   const std::string svg = figure_svg(f);
