@@ -192,7 +192,8 @@ struct Phases {
 // Per successful trial, the three phases' times from its events. The wait before the
 // autonomy button is pressed is left out, as the paper leaves out the states where the
 // experimenter pressed it: the automaton's phase starts at its press, the hand user's at
-// the template's start (the trial's start, or the grasp's goal for the pour).
+// the template's start (the trial's start, or the grasp's goal for the pour). The pour
+// template has no state that moves the robot by itself; the grasp's `close` has.
 std::map<std::string, Phases> table_i_phases(const std::string& db) {
   std::map<std::string, Phases> out;
   std::map<std::string, std::map<std::string, double>> at;  // trial -> mark -> t_s
@@ -217,8 +218,14 @@ std::map<std::string, Phases> table_i_phases(const std::string& db) {
     const double lifted = m["state_transition:grasp/lifted"];
     const double grasp_start = automaton ? m["autonomy_on:grasp"] : 0.0;
     const double pour_start = automaton ? m["autonomy_on:pour"] : lifted;
+    // The grasp's `close` state silences the user while the hand closes and moves by
+    // itself (auto_motion): left out, as the paper leaves out such states.
+    const double closing =
+        has("state_transition:grasp/close") && has("state_transition:grasp/lift")
+            ? m["state_transition:grasp/lift"] - m["state_transition:grasp/close"]
+            : 0.0;
     Phases& p = out[automaton ? "automaton" : "expert"];
-    p.grasp.push_back(lifted - grasp_start);
+    p.grasp.push_back(lifted - grasp_start - closing);
     p.approach.push_back(m["state_transition:pour/retreat"] - pour_start);
     p.retreat.push_back(m["state_transition:pour/done"] - m["state_transition:pour/retreat"]);
   }
