@@ -117,7 +117,8 @@ TEST(BatchSpec, EveryMistakeNamesItsLineColumnAndKey) {
             "(tasks.reach.scene)");
   // 4. a task kind that does not exist
   EXPECT_EQ(error_of(with("reach_grasp", "reach_grab")),
-            "s.yaml:4:31: 'reach_grab' is not one of template_goal, shelf, reach_grasp; did you "
+            "s.yaml:4:31: 'reach_grab' is not one of template_goal, shelf, reach_grasp, "
+            "sct_trial; did you "
             "mean 'reach_grasp'? (tasks.reach.kind)");
   // 5. a shelf task without its objects
   EXPECT_EQ(error_of(with("objects: [shelf_can], ", "")),
@@ -141,7 +142,7 @@ TEST(BatchSpec, EveryMistakeNamesItsLineColumnAndKey) {
                           "  auto: {scheme: template, template: pour, automaton: true}\n")),
             "s.yaml:8:18: control 'auto' (template) runs none of the tasks (template_goal: "
             "template; shelf: direct, classic_modes, adaptive_dof; reach_grasp: arbitration, "
-            "direct) (controls.auto.scheme)");
+            "direct; sct_trial: template) (controls.auto.scheme)");
   // 10. a user preset that does not exist
   EXPECT_EQ(error_of(with("[expert]", "[novice]")),
             "s.yaml:9:9: 'novice' is not one of beginner, expert (users[0])");
@@ -231,6 +232,29 @@ TEST(BatchSpec, AShardIsIOfNAndABadOneSaysWhatItShouldBe) {
     EXPECT_EQ(b.error().message,
               std::string("--shard: '") + bad + "' is not a shard I/N (0 <= I < N, e.g. 0/4)");
   }
+}
+
+// sct_trial is `scstudio trials`: the automaton on, one of its tasks' templates; a
+// template control without the automaton is no run of it.
+TEST(BatchSpec, AnSctTrialTaskRunsOnlyTheAutomatonOnTheTrialsTemplates) {
+  const Expected<BatchSpec> s = load_batch_spec_string(
+      "id: t2\n"
+      "robots: [panda]\n"
+      "tasks:\n"
+      "  adl: {scene: table, kind: sct_trial, time_limit_s: 60}\n"
+      "controls:\n"
+      "  a: {scheme: template, template: [pour, drawer-open], automaton: [true, false]}\n"
+      "  g: {scheme: template, template: grasp, automaton: true}\n"
+      "users: [expert]\n"
+      "seeds: {first: 1, count: 3}\n",
+      "s.yaml");
+  ASSERT_TRUE(s.ok()) << s.error().str();
+  std::vector<std::string> ids;
+  for (const study::Condition& c : s->conditions) ids.push_back(c.id);
+  EXPECT_THAT(ids, ElementsAre("panda.adl.a-pour-auto", "panda.adl.a-drawer-open-auto"));
+  EXPECT_EQ(s->unfit_combinations, 3);  // by hand twice, and the grasp template
+  EXPECT_EQ(s->runs.size(), 6u);
+  EXPECT_EQ(s->conditions[0].task.kind, study::TaskKind::kSctTrial);
 }
 
 TEST(BatchSpec, TheShippedExampleLoads) {
