@@ -34,8 +34,12 @@ case "$mode" in
     exec "$here/build-release/tests/scstudio_bench" "$@"
     ;;
   sanitize)
-    build "$here/build-asan" -DCMAKE_BUILD_TYPE=Debug -DSCS_ASAN=ON -DSCS_UBSAN=ON
+    # -O1 as sanitizer CI usually builds (a Debug -O0 child ran past the harness's limits),
+    # and the harness's child timeouts stretched by one factor for the slower binaries.
+    build "$here/build-asan" -DCMAKE_BUILD_TYPE=Debug -DSCS_ASAN=ON -DSCS_UBSAN=ON \
+      "-DCMAKE_CXX_FLAGS=-O1 -fno-omit-frame-pointer" "-DCMAKE_C_FLAGS=-O1 -fno-omit-frame-pointer"
     cd "$here/build-asan"
+    export SCS_TEST_TIMEOUT_SCALE=${SCS_TEST_TIMEOUT_SCALE:-4}
     export LSAN_OPTIONS="suppressions=$here/tools/lsan.supp:print_suppressions=0"
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
     exec ctest --output-on-failure -j "$jobs" "$@"

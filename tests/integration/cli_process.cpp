@@ -7,9 +7,19 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <stdexcept>
+#include <string>
 
 namespace scs::test {
+
+double child_timeout_scale() {
+  const char* text = std::getenv("SCS_TEST_TIMEOUT_SCALE");
+  if (text == nullptr) return 1.0;
+  char* end = nullptr;
+  const double scale = std::strtod(text, &end);
+  return end != text && scale > 0.0 ? scale : 1.0;
+}
 
 ProcessResult run_scstudio(const std::vector<std::string>& args, int timeout_s) {
   int out_pipe[2], err_pipe[2];
@@ -33,7 +43,8 @@ ProcessResult run_scstudio(const std::vector<std::string>& args, int timeout_s) 
   close(err_pipe[1]);
   ProcessResult r;
   pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double>(timeout_s * child_timeout_scale());
   int open_fds = 2;
   while (open_fds > 0 && std::chrono::steady_clock::now() < deadline) {
     if (poll(fds, 2, 200) <= 0) continue;
