@@ -63,8 +63,6 @@ std::optional<Eigen::AlignedBox3d> parse_box(const std::string& text) {
   return Eigen::AlignedBox3d(a, b);
 }
 
-nlohmann::json xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
-
 }  // namespace
 
 int cmd_trials(const std::vector<std::string>& argv) {
@@ -145,18 +143,11 @@ int cmd_trials(const std::vector<std::string>& argv) {
   if (json) {
     nlohmann::json rows = nlohmann::json::array();
     for (const TrialResult& row : r.rows) {
-      rows.push_back({{"trial", row.index},
-                      {"start_xyz", xyz(row.p_WT_start)},
-                      {"start_draws", row.start_draws},
-                      {"object_xyz", xyz(row.p_WO_target)},
-                      {"object_final_xyz", xyz(row.p_WO_final)},
-                      {"object_final_tilt_rad", row.object_tilt_final_rad},
-                      {"success", row.success},
-                      {"time_s", row.time_s},
-                      {"failure", row.failure},
-                      {"final_state", row.final_state},
-                      {"max_contact_force_N", row.max_contact_force_N},
-                      {"max_grip_force_N", row.max_grip_force_N}});
+      nlohmann::json j = trial_row_json(row);
+      j["success"] = row.success;
+      j["time_s"] = row.time_s;
+      j["failure"] = row.failure;
+      rows.push_back(std::move(j));
     }
     nlohmann::json j{{"task", to_string(r.task)},
                      {"robot", robot.spec.id},

@@ -400,8 +400,6 @@ Expected<std::shared_ptr<const arb::ReachAgent>> TrialResources::reach_agent() {
 
 namespace {
 
-nlohmann::json xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
-
 // The sct_trial task: trial `seed - 1` of `scstudio trials --seed 1` (its default), so a
 // sweep over seeds 1..K is `trials --trials K` row for row. The automaton drives from the
 // start: there is no participant, and no input to record.
@@ -433,16 +431,7 @@ Expected<TrialOutcome> run_sct_trial(const Condition& c, std::uint64_t seed,
   out.success = row.success;
   out.failure = row.failure;
   out.duration_s = row.time_s;
-  out.metrics_json = nlohmann::json{{"trial", row.index},
-                                    {"start_xyz", xyz(row.p_WT_start)},
-                                    {"start_draws", row.start_draws},
-                                    {"object_xyz", xyz(row.p_WO_target)},
-                                    {"object_final_xyz", xyz(row.p_WO_final)},
-                                    {"object_final_tilt_rad", row.object_tilt_final_rad},
-                                    {"final_state", row.final_state},
-                                    {"max_contact_force_N", row.max_contact_force_N},
-                                    {"max_grip_force_N", row.max_grip_force_N}}
-                         .dump();
+  out.metrics_json = trial_row_json(row).dump();
   return out;
 }
 

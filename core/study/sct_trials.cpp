@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
@@ -374,6 +375,19 @@ Expected<TrialsReport> run_trials(const Robot& robot, const Scene& scene,
     if (progress) progress(n + 1, options.trials);
   }
   return report;
+}
+
+nlohmann::json trial_row_json(const TrialResult& row) {
+  const auto xyz = [](const Eigen::Vector3d& p) { return nlohmann::json{p.x(), p.y(), p.z()}; };
+  return {{"trial", row.index},
+          {"start_xyz", xyz(row.p_WT_start)},
+          {"start_draws", row.start_draws},
+          {"object_xyz", xyz(row.p_WO_target)},
+          {"object_final_xyz", xyz(row.p_WO_final)},
+          {"object_final_tilt_rad", row.object_tilt_final_rad},
+          {"final_state", row.final_state},
+          {"max_contact_force_N", row.max_contact_force_N},
+          {"max_grip_force_N", row.max_grip_force_N}};
 }
 
 }  // namespace scs

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -92,6 +93,10 @@ struct TrialResult {
   double max_grip_force_N = 0.0;
   int start_draws = 0;  // hand starts drawn until one was clear of the objects
 };
+
+// A row's numbers as `trials --json` prints them and a batch `sct_trial` run stores them
+// (its metrics): everything but success, time and failure, which each states its own way.
+[[nodiscard]] nlohmann::json trial_row_json(const TrialResult& row);
 
 struct TrialsReport {
   TrialTask task = TrialTask::kPour;
