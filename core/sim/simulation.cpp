@@ -51,14 +51,14 @@ Expected<std::unique_ptr<Simulation>> Simulation::create(const RobotModel& model
   impl->robot = robot;
   impl->scene = scene;
   impl->options = options;
-  if (Expected<bool> r = impl->build_world(); !r.ok()) return r.error();
+  if (Expected<void> r = impl->build_world(); !r.ok()) return r.error();
   impl->couplings = resolve_couplings(robot.couplings, model);
   if (robot.mobile_base) {
     Expected<MobileBase> base = MobileBase::create(*robot.mobile_base, model, model.source_file);
     if (!base.ok()) return base.error();
     impl->base = std::move(base.value());
   }
-  if (Expected<bool> r = impl->build_robot(); !r.ok()) return r.error();
+  if (Expected<void> r = impl->build_robot(); !r.ok()) return r.error();
   if (impl->base) {  // the base's joints are imposed, never driven by torques
     for (int i : impl->base->q_indices()) impl->effort[static_cast<std::size_t>(i)] = 0.0;
     for (std::size_t b = 0; b < impl->bodies.size(); ++b) {
@@ -66,7 +66,7 @@ Expected<std::unique_ptr<Simulation>> Simulation::create(const RobotModel& model
         impl->base_body = static_cast<int>(b);
     }
   }
-  if (Expected<bool> r = impl->build_objects(); !r.ok()) return r.error();
+  if (Expected<void> r = impl->build_objects(); !r.ok()) return r.error();
   impl->read_robot_state();
   impl->take_snapshot();
   return std::unique_ptr<Simulation>(new Simulation(std::move(impl)));

@@ -79,7 +79,7 @@ Expected<btCollisionShape*> Simulation::Impl::make_compound(
   return shapes.back().get();
 }
 
-Expected<bool> Simulation::Impl::build_world() {
+Expected<void> Simulation::Impl::build_world() {
   collision_config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
@@ -92,23 +92,23 @@ Expected<bool> Simulation::Impl::build_world() {
   world->getPairCache()->setOverlapFilterCallback(&filter);
   // Only moving things need new bounding boxes each step (sleeping objects cost nothing).
   world->setForceUpdateAllAabbs(false);
-  return true;
+  return {};
 }
 
-Expected<bool> Simulation::Impl::build_robot() {
+Expected<void> Simulation::Impl::build_robot() {
   if (model.links.empty()) return error(model.source_file, "robot model has no links");
-  if (Expected<bool> r = group_links_into_bodies(); !r.ok()) return r;
+  if (Expected<void> r = group_links_into_bodies(); !r.ok()) return r;
   compute_body_inertias();
-  if (Expected<bool> r = create_multibody(); !r.ok()) return r;
-  if (Expected<bool> r = assign_robot_roles(); !r.ok()) return r;
+  if (Expected<void> r = create_multibody(); !r.ok()) return r;
+  if (Expected<void> r = assign_robot_roles(); !r.ok()) return r;
   choose_self_collision_pairs();
   set_initial_configuration();
-  if (Expected<bool> r = create_robot_colliders(); !r.ok()) return r;
+  if (Expected<void> r = create_robot_colliders(); !r.ok()) return r;
   set_up_servos();
-  return true;
+  return {};
 }
 
-Expected<bool> Simulation::Impl::find_welded_joints() {
+Expected<void> Simulation::Impl::find_welded_joints() {
   welded_joint.assign(model.joints.size(), 0);
   for (const std::string& name : robot.welded_joints) {
     const int j = model.joint_index(name);
@@ -127,7 +127,7 @@ Expected<bool> Simulation::Impl::find_welded_joints() {
     if (mimic && welded_joint[static_cast<std::size_t>(mimic->master_joint)]) welded_joint[j] = 1;
   }
   q = initial_q();
-  return true;
+  return {};
 }
 
 Eigen::Isometry3d Simulation::Impl::joint_motion(const Joint& joint) const {
@@ -141,9 +141,9 @@ Eigen::Isometry3d Simulation::Impl::joint_motion(const Joint& joint) const {
   return X;
 }
 
-Expected<bool> Simulation::Impl::group_links_into_bodies() {
+Expected<void> Simulation::Impl::group_links_into_bodies() {
   const std::string& file = model.source_file;
-  if (Expected<bool> r = find_welded_joints(); !r.ok()) return r;
+  if (Expected<void> r = find_welded_joints(); !r.ok()) return r;
   const int n_links = static_cast<int>(model.links.size());
   link_body.assign(static_cast<std::size_t>(n_links), -1);
   X_BL.assign(static_cast<std::size_t>(n_links), Eigen::Isometry3d::Identity());
@@ -179,7 +179,7 @@ Expected<bool> Simulation::Impl::group_links_into_bodies() {
     bodies[static_cast<std::size_t>(link_body[static_cast<std::size_t>(l)])].links.emplace_back(
         l, X_BL[static_cast<std::size_t>(l)]);
   }
-  return true;
+  return {};
 }
 
 void Simulation::Impl::compute_body_inertias() {
@@ -226,7 +226,7 @@ void Simulation::Impl::compute_body_inertias() {
   }
 }
 
-Expected<bool> Simulation::Impl::create_multibody() {
+Expected<void> Simulation::Impl::create_multibody() {
   const std::string& file = model.source_file;
   const int n_mb_links = static_cast<int>(bodies.size()) - 1;
   mb = std::make_unique<btMultiBody>(n_mb_links, bodies[0].mass_kg, to_bt(bodies[0].inertia_C),
@@ -291,10 +291,10 @@ Expected<bool> Simulation::Impl::create_multibody() {
       return error(file, "configuration index " + std::to_string(i) + " has no movable joint");
     }
   }
-  return true;
+  return {};
 }
 
-Expected<bool> Simulation::Impl::assign_robot_roles() {
+Expected<void> Simulation::Impl::assign_robot_roles() {
   const std::string& file = model.source_file;
   flange_link = 0;
   if (!robot.flange_link.empty()) {
@@ -323,7 +323,7 @@ Expected<bool> Simulation::Impl::assign_robot_roles() {
     if (!body.finger) ++finger_count;
     body.finger = true;
   }
-  return true;
+  return {};
 }
 
 void Simulation::Impl::choose_self_collision_pairs() {
@@ -377,7 +377,7 @@ void Simulation::Impl::set_initial_configuration() {
   mb->forwardKinematics(scratch_rot, scratch_pos);
 }
 
-Expected<bool> Simulation::Impl::create_robot_colliders() {
+Expected<void> Simulation::Impl::create_robot_colliders() {
   const std::string& file = model.source_file;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     RobotBody& body = bodies[b];
@@ -416,7 +416,7 @@ Expected<bool> Simulation::Impl::create_robot_colliders() {
     colliders.push_back(std::move(collider));
   }
   mb->updateCollisionObjectWorldTransforms(scratch_rot, scratch_pos);
-  return true;
+  return {};
 }
 
 void Simulation::Impl::set_up_servos() {
@@ -481,7 +481,7 @@ void Simulation::Impl::set_up_servos() {
   update_goals();
 }
 
-Expected<bool> Simulation::Impl::build_objects() {
+Expected<void> Simulation::Impl::build_objects() {
   objects.resize(scene.objects.size());
   finger_touch.assign(scene.objects.size(), 0);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -583,7 +583,7 @@ Expected<bool> Simulation::Impl::build_objects() {
     ob.axis_W = (so.X_WO.linear() * so.joint->axis_O).normalized();
     ob.damping = so.joint->damping_N_s_per_m;
   }
-  return true;
+  return {};
 }
 
 }  // namespace scs

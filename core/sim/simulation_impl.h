@@ -328,27 +328,27 @@ struct Simulation::Impl {
       const std::vector<std::pair<const Geometry*, Eigen::Isometry3d>>& parts,
       const std::string& owner);
 
-  Expected<bool> build_world();
+  Expected<void> build_world();
 
-  Expected<bool> build_robot();
+  Expected<void> build_robot();
 
   // Welded joints (SimRobotConfig::welded_joints) and the mimic joints of welded masters.
-  Expected<bool> find_welded_joints();
+  Expected<void> find_welded_joints();
 
   // A movable joint's motion at its initial position.
   Eigen::Isometry3d joint_motion(const Joint& joint) const;
 
   // Bodies: a fixed (or welded) joint merges the child link into its parent's body.
-  Expected<bool> group_links_into_bodies();
+  Expected<void> group_links_into_bodies();
 
   // Mass, centre of mass and principal inertia of each body (parallel-axis theorem).
   void compute_body_inertias();
 
   // The multibody: Bullet's link frames are the bodies' principal frames C.
-  Expected<bool> create_multibody();
+  Expected<void> create_multibody();
 
   // Roles: the flange (wrench frame), the hand (grasp attachment), the fingers.
-  Expected<bool> assign_robot_roles();
+  Expected<void> assign_robot_roles();
 
   // Self-collision pairs. Bodies one joint apart (adjacent) never collide; nor do
   // bodies two joints apart: convex hulls of a link and its grandparent overlap
@@ -362,13 +362,13 @@ struct Simulation::Impl {
   void set_initial_configuration();
 
   // Colliders, in each body's C frame.
-  Expected<bool> create_robot_colliders();
+  Expected<void> create_robot_colliders();
 
   // Joint servo data: limits, efforts, bandwidths, the tree structure the
   // computed-torque servo walks.
   void set_up_servos();
 
-  Expected<bool> build_objects();
+  Expected<void> build_objects();
 
   // ----------------------------------------------------------------------------------
   // Stepping
