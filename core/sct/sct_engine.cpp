@@ -100,6 +100,19 @@ struct SctEngine::Impl {
   Vector6 wrench_W = Vector6::Zero();
   std::string grasped_object;
 
+  // Compiling a template (SctEngine::create): the frames, with the robot's override, and
+  // each state's mapping, constraints and metric frames. `file` names the template in the
+  // diagnostics.
+  std::optional<Diagnostic> compile_frames(const Template& t,
+                                           const std::vector<std::string>& object_names,
+                                           const RobotOverride* over, const std::string& file);
+  [[nodiscard]] Expected<CompiledState> compile_state(const Template& t, const State& s,
+                                                      double gain_scale,
+                                                      const std::string& file) const;
+  [[nodiscard]] std::optional<Diagnostic> compile_mapping(const State& s, double gain_scale,
+                                                          const std::string& file,
+                                                          CompiledState& cs) const;
+
   [[nodiscard]] int find(const std::string& name) const {
     const auto it = std::find(frame_names.begin(), frame_names.end(), name);
     return it == frame_names.end() ? -1 : static_cast<int>(it - frame_names.begin());
@@ -150,6 +163,162 @@ struct SctEngine::Impl {
     return Eigen::Isometry3d::Identity();
   }
 };
+
+std::optional<Diagnostic> SctEngine::Impl::compile_frames(
+    const Template& t, const std::vector<std::string>& object_names, const RobotOverride* over,
+    const std::string& file) {
+  // Roots, scene objects, then the template's frames (parents resolved in any order).
+  frame_names = {kWorldFrame, kBaseFrame, kTcpFrame};
+  // (Not `{root, {}}`: that would default-construct the Isometry, which Eigen leaves
+  // uninitialised.)
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  frames = {{kRootWorld, I}, {kRootBase, I}, {kRootTcp, I}};
+  object_count = static_cast<int>(object_names.size());
+  for (std::size_t i = 0; i < object_names.size(); ++i) {
+    frame_names.push_back(object_names[i]);
+    frames.push_back({kFirstObject + static_cast<int>(i), I});
+  }
+  std::vector<const FrameDef*> pending;
+  for (const FrameDef& f : t.frames) pending.push_back(&f);
+  while (!pending.empty()) {
+    bool progress = false;
+    for (auto it = pending.begin(); it != pending.end();) {
+      const int parent = find((*it)->parent);
+      if (parent < 0) {
+        ++it;
+        continue;
+      }
+      Eigen::Isometry3d X_PF = (*it)->X_PF;
+      if (over != nullptr) {
+        if (const auto o = over->frame_offsets.find((*it)->name); o != over->frame_offsets.end()) {
+          X_PF = o->second;
+        }
+      }
+      const CompiledFrame& p = frames[static_cast<std::size_t>(parent)];
+      frame_names.push_back((*it)->name);
+      frames.push_back({p.root, p.X_RF * X_PF});
+      it = pending.erase(it);
+      progress = true;
+    }
+    if (!progress) {
+      return Diagnostic{file, pending.front()->line, 0,
+                        "frame '" + pending.front()->name + "' has an unknown parent '" +
+                            pending.front()->parent + "' (or its parents form a cycle)",
+                        ""};
+    }
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// The index of frame `name`, or the diagnostic at `line` of `file`.
+std::optional<Diagnostic> frame_id(const SctEngine::Impl& im, const std::string& file,
+                                   const std::string& name, int line, int& out) {
+  out = im.find(name);
+  if (out < 0) return Diagnostic{file, line, 0, "unknown frame '" + name + "'", ""};
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Diagnostic> SctEngine::Impl::compile_mapping(const State& s, double gain_scale,
+                                                           const std::string& file,
+                                                           CompiledState& cs) const {
+  const auto frame = [&](const std::string& name, int& out) {
+    return frame_id(*this, file, name, s.line, out);
+  };
+  if (auto err = frame(s.mapping.controlled, cs.controlled)) return err;
+  for (const AxisMapping& a : s.mapping.axes) {
+    CompiledAxis ca;
+    ca.input = a.input;
+    ca.kind = a.kind;
+    ca.axis_F = a.axis.normalized();
+    ca.gain = a.gain * gain_scale;
+    if (auto err = frame(a.frame, ca.frame)) return err;
+    if (!a.pivot.empty()) {
+      if (auto err = frame(a.pivot, ca.pivot)) return err;
+    }
+    cs.axes.push_back(ca);
+  }
+  if (s.mapping.orient) {
+    CompiledOrient co;
+    if (auto err = frame(s.mapping.orient->target, co.target)) return err;
+    co.axis_C = s.mapping.orient->axis.normalized();
+    co.up_W = s.mapping.orient->up.normalized();
+    // q3: the local axis least aligned with q1, made perpendicular (a fixed convention,
+    // so the orientation is a function of the position alone).
+    Eigen::Index least = 0;
+    co.axis_C.cwiseAbs().minCoeff(&least);
+    Eigen::Vector3d q3 = Eigen::Vector3d::Unit(least);
+    q3 = (q3 - q3.dot(co.axis_C) * co.axis_C).normalized();
+    co.Q.col(0) = co.axis_C;
+    co.Q.col(2) = q3;
+    co.Q.col(1) = q3.cross(co.axis_C);
+    cs.orient = co;
+  }
+  if (s.mapping.path) {
+    CompiledPath cp;
+    cp.input = s.mapping.path->input;
+    cp.points_F = s.mapping.path->points;
+    cp.gain = s.mapping.path->gain * gain_scale;
+    if (auto err = frame(s.mapping.path->frame, cp.frame)) return err;
+    if (cp.points_F.size() < 2) {
+      return Diagnostic{file, s.line, 0, "a path needs at least 2 points", ""};
+    }
+    cs.path = cp;
+  }
+  return std::nullopt;
+}
+
+Expected<CompiledState> SctEngine::Impl::compile_state(const Template& t, const State& s,
+                                                       double gain_scale,
+                                                       const std::string& file) const {
+  CompiledState cs;
+  if (auto err = compile_mapping(s, gain_scale, file, cs)) return *err;
+  for (const ActiveConstraint& c : s.constraints) {
+    CompiledConstraint cc;
+    cc.source = &c;
+    const std::string* frame = std::visit(
+        [](const auto& shape) -> const std::string* {
+          using T = std::decay_t<decltype(shape)>;
+          if constexpr (std::is_same_v<T, MaxTilt>) {
+            return nullptr;
+          } else {
+            return &shape.frame;
+          }
+        },
+        c.shape);
+    if (frame != nullptr) {
+      if (auto err = frame_id(*this, file, *frame, c.line, cc.frame)) return *err;
+    }
+    cs.constraints.push_back(cc);
+  }
+  cs.locked_R_FC.assign(s.constraints.size(), Eigen::Matrix3d::Identity());
+  for (const Transition& tr : s.transitions) {
+    int a = kRootTcp, b = kRootWorld, axis_frame = kRootWorld;
+    if (!tr.metric.a.empty()) {
+      if (auto err = frame_id(*this, file, tr.metric.a, tr.line, a)) return *err;
+    }
+    if (!tr.metric.b.empty()) {
+      if (auto err = frame_id(*this, file, tr.metric.b, tr.line, b)) return *err;
+    }
+    if (!tr.metric.frame.empty()) {
+      if (auto err = frame_id(*this, file, tr.metric.frame, tr.line, axis_frame)) return *err;
+    }
+    if (t.state_index(tr.to) < 0) {
+      return Diagnostic{file, tr.line, 0, "transition to unknown state '" + tr.to + "'", ""};
+    }
+    cs.metric_frames.emplace_back(a, b);
+    cs.metric_axis_frame.push_back(axis_frame);
+  }
+  if (s.auto_motion) {
+    if (auto err = frame_id(*this, file, s.auto_motion->target, s.line, cs.auto_target)) {
+      return *err;
+    }
+  }
+  return cs;
+}
 
 namespace {
 
@@ -207,131 +376,12 @@ Expected<std::unique_ptr<SctEngine>> SctEngine::create(Template t,
     over = &it->second;
   }
 
-  // Roots, scene objects, then the template's frames (parents resolved in any order).
-  im.frame_names = {kWorldFrame, kBaseFrame, kTcpFrame};
-  // (Not `{root, {}}`: that would default-construct the Isometry, which Eigen leaves
-  // uninitialised.)
-  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
-  im.frames = {{kRootWorld, I}, {kRootBase, I}, {kRootTcp, I}};
-  im.object_count = static_cast<int>(object_names.size());
-  for (std::size_t i = 0; i < object_names.size(); ++i) {
-    im.frame_names.push_back(object_names[i]);
-    im.frames.push_back({kFirstObject + static_cast<int>(i), I});
-  }
-  std::vector<const FrameDef*> pending;
-  for (const FrameDef& f : t.frames) pending.push_back(&f);
-  while (!pending.empty()) {
-    bool progress = false;
-    for (auto it = pending.begin(); it != pending.end();) {
-      const int parent = im.find((*it)->parent);
-      if (parent < 0) {
-        ++it;
-        continue;
-      }
-      Eigen::Isometry3d X_PF = (*it)->X_PF;
-      if (over != nullptr) {
-        if (const auto o = over->frame_offsets.find((*it)->name); o != over->frame_offsets.end()) {
-          X_PF = o->second;
-        }
-      }
-      const CompiledFrame& p = im.frames[static_cast<std::size_t>(parent)];
-      im.frame_names.push_back((*it)->name);
-      im.frames.push_back({p.root, p.X_RF * X_PF});
-      it = pending.erase(it);
-      progress = true;
-    }
-    if (!progress) {
-      return fail(pending.front()->line, "frame '" + pending.front()->name +
-                                             "' has an unknown parent '" + pending.front()->parent +
-                                             "' (or its parents form a cycle)");
-    }
-  }
-  auto frame_id = [&](const std::string& name, int line, int& out) -> std::optional<Diagnostic> {
-    out = im.find(name);
-    if (out < 0) return fail(line, "unknown frame '" + name + "'");
-    return std::nullopt;
-  };
-
+  if (auto err = im.compile_frames(t, object_names, over, file)) return *err;
   const double gain_scale = over != nullptr ? over->gain_scale : 1.0;
   for (const State& s : t.states) {
-    CompiledState cs;
-    if (auto err = frame_id(s.mapping.controlled, s.line, cs.controlled)) return *err;
-    for (const AxisMapping& a : s.mapping.axes) {
-      CompiledAxis ca;
-      ca.input = a.input;
-      ca.kind = a.kind;
-      ca.axis_F = a.axis.normalized();
-      ca.gain = a.gain * gain_scale;
-      if (auto err = frame_id(a.frame, s.line, ca.frame)) return *err;
-      if (!a.pivot.empty()) {
-        if (auto err = frame_id(a.pivot, s.line, ca.pivot)) return *err;
-      }
-      cs.axes.push_back(ca);
-    }
-    if (s.mapping.orient) {
-      CompiledOrient co;
-      if (auto err = frame_id(s.mapping.orient->target, s.line, co.target)) return *err;
-      co.axis_C = s.mapping.orient->axis.normalized();
-      co.up_W = s.mapping.orient->up.normalized();
-      // q3: the local axis least aligned with q1, made perpendicular (a fixed convention,
-      // so the orientation is a function of the position alone).
-      Eigen::Index least = 0;
-      co.axis_C.cwiseAbs().minCoeff(&least);
-      Eigen::Vector3d q3 = Eigen::Vector3d::Unit(least);
-      q3 = (q3 - q3.dot(co.axis_C) * co.axis_C).normalized();
-      co.Q.col(0) = co.axis_C;
-      co.Q.col(2) = q3;
-      co.Q.col(1) = q3.cross(co.axis_C);
-      cs.orient = co;
-    }
-    if (s.mapping.path) {
-      CompiledPath cp;
-      cp.input = s.mapping.path->input;
-      cp.points_F = s.mapping.path->points;
-      cp.gain = s.mapping.path->gain * gain_scale;
-      if (auto err = frame_id(s.mapping.path->frame, s.line, cp.frame)) return *err;
-      if (cp.points_F.size() < 2) return fail(s.line, "a path needs at least 2 points");
-      cs.path = cp;
-    }
-    for (const ActiveConstraint& c : s.constraints) {
-      CompiledConstraint cc;
-      cc.source = &c;
-      const std::string* frame = std::visit(
-          [](const auto& shape) -> const std::string* {
-            using T = std::decay_t<decltype(shape)>;
-            if constexpr (std::is_same_v<T, MaxTilt>) {
-              return nullptr;
-            } else {
-              return &shape.frame;
-            }
-          },
-          c.shape);
-      if (frame != nullptr) {
-        if (auto err = frame_id(*frame, c.line, cc.frame)) return *err;
-      }
-      cs.constraints.push_back(cc);
-    }
-    cs.locked_R_FC.assign(s.constraints.size(), Eigen::Matrix3d::Identity());
-    for (const Transition& tr : s.transitions) {
-      int a = kRootTcp, b = kRootWorld, axis_frame = kRootWorld;
-      if (!tr.metric.a.empty()) {
-        if (auto err = frame_id(tr.metric.a, tr.line, a)) return *err;
-      }
-      if (!tr.metric.b.empty()) {
-        if (auto err = frame_id(tr.metric.b, tr.line, b)) return *err;
-      }
-      if (!tr.metric.frame.empty()) {
-        if (auto err = frame_id(tr.metric.frame, tr.line, axis_frame)) return *err;
-      }
-      if (t.state_index(tr.to) < 0)
-        return fail(tr.line, "transition to unknown state '" + tr.to + "'");
-      cs.metric_frames.emplace_back(a, b);
-      cs.metric_axis_frame.push_back(axis_frame);
-    }
-    if (s.auto_motion) {
-      if (auto err = frame_id(s.auto_motion->target, s.line, cs.auto_target)) return *err;
-    }
-    im.states.push_back(std::move(cs));
+    Expected<CompiledState> cs = im.compile_state(t, s, gain_scale, file);
+    if (!cs) return cs.error();
+    im.states.push_back(std::move(*cs));
   }
   if (t.states.empty()) return fail(0, "a template needs at least one state");
   const int initial = t.state_index(t.initial);
