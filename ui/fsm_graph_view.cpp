@@ -217,25 +217,67 @@ const FsmEdge* FsmLayout::edge(const QString& from, const QString& to) const {
   return nullptr;
 }
 
-FsmLayout compute_fsm_layout(const sct::Template& t, const TaskStatus& status, const QRectF& area,
-                             const QFontMetricsF& metrics) {
-  FsmLayout out;
-  const int n = static_cast<int>(t.states.size());
-  if (n == 0) return out;
-  const int initial = std::max(0, t.state_index(t.initial));
-  const std::vector<std::vector<int>> layers = bfs_layers(t, initial);
-  std::vector<int> layer_of(static_cast<std::size_t>(n), 0);
-  std::vector<int> slot_of(static_cast<std::size_t>(n), 0);
-  std::size_t widest = 1;
-  for (std::size_t l = 0; l < layers.size(); ++l) {
-    widest = std::max(widest, layers[l].size());
-    for (std::size_t i = 0; i < layers[l].size(); ++i) {
-      layer_of[static_cast<std::size_t>(layers[l][i])] = static_cast<int>(l);
-      slot_of[static_cast<std::size_t>(layers[l][i])] = static_cast<int>(i);
+namespace {
+
+// The states on a grid of layers (breadth-first depth) and slots, each in a box of its own
+// cell, in flow coordinates.
+struct Grid {
+  std::vector<std::vector<int>> layers;
+  std::vector<int> layer_of, slot_of;  // per state
+  std::vector<FlowBox> boxes;          // per state
+  double band = 0;                     // a layer's length along the flow
+  double size_m = 0;                   // a box's length along the flow
+  double gap = 0;                      // free space between two layers' boxes
+  double cross_len = 0;
+
+  [[nodiscard]] int layer(int s) const { return layer_of[static_cast<std::size_t>(s)]; }
+  [[nodiscard]] int slot(int s) const { return slot_of[static_cast<std::size_t>(s)]; }
+  [[nodiscard]] const FlowBox& box(int s) const { return boxes[static_cast<std::size_t>(s)]; }
+  [[nodiscard]] bool last_in_layer(int s) const {
+    return static_cast<std::size_t>(slot(s)) + 1 ==
+           layers[static_cast<std::size_t>(layer(s))].size();
+  }
+  // Free space before layer l's boxes.
+  [[nodiscard]] double gap_before(int l) const { return l == 0 ? kMainStartMargin + gap / 2 : gap; }
+  // Lanes beside the boxes of layers l0..l1, for the arcs that span them.
+  [[nodiscard]] double lane_before(int l0, int l1) const {
+    double c = cross_len;
+    for (std::size_t s = 0; s < boxes.size(); ++s) {
+      if (layer_of[s] >= l0 && layer_of[s] <= l1) c = std::min(c, boxes[s].c0);
+    }
+    return c;
+  }
+  [[nodiscard]] double lane_after(int l0, int l1) const {
+    double c = 0.0;
+    for (std::size_t s = 0; s < boxes.size(); ++s) {
+      if (layer_of[s] >= l0 && layer_of[s] <= l1) c = std::max(c, boxes[s].c1);
+    }
+    return c;
+  }
+};
+
+Grid layered(const sct::Template& t, int initial) {
+  Grid g;
+  const std::size_t n = t.states.size();
+  g.layers = bfs_layers(t, initial);
+  g.layer_of.assign(n, 0);
+  g.slot_of.assign(n, 0);
+  for (std::size_t l = 0; l < g.layers.size(); ++l) {
+    for (std::size_t i = 0; i < g.layers[l].size(); ++i) {
+      g.layer_of[static_cast<std::size_t>(g.layers[l][i])] = static_cast<int>(l);
+      g.slot_of[static_cast<std::size_t>(g.layers[l][i])] = static_cast<int>(i);
     }
   }
+  return g;
+}
 
-  // Box sizes the names want; labels need a gap between layers about one line high.
+// Each node gets a cell (its layer's band x its slot); the box stays strictly inside it,
+// so boxes never overlap. Box sizes the names want; labels need a gap between layers
+// about one line high. Returns the flow direction that fits best.
+Qt::Orientation place_boxes(const sct::Template& t, const QRectF& area,
+                            const QFontMetricsF& metrics, Grid& g) {
+  std::size_t widest = 1;
+  for (const auto& layer : g.layers) widest = std::max(widest, layer.size());
   double text_w = 0;
   for (const sct::State& s : t.states) {
     text_w = std::max(text_w, metrics.horizontalAdvance(QString::fromStdString(s.name)));
@@ -243,7 +285,7 @@ FsmLayout compute_fsm_layout(const sct::Template& t, const TaskStatus& status, c
   const double box_w = text_w + 2 * kPadH;
   const double box_h = metrics.height() + 2 * kPadV;
   const double label_h = metrics.height() + kLabelPad;
-  const auto layer_count = static_cast<double>(layers.size());
+  const auto layer_count = static_cast<double>(g.layers.size());
   const auto slot_count = static_cast<double>(widest);
   const double main_margins = kMainStartMargin + kMainEndMargin;
   // How well each direction fits (>= 1: names and labels fit without squeezing).
@@ -253,38 +295,185 @@ FsmLayout compute_fsm_layout(const sct::Template& t, const TaskStatus& status, c
   const double fit_lr =
       std::min((area.width() - main_margins) / layer_count / (box_w + 3 * kArrowLength),
                (area.height() - 2 * kCrossMargin) / slot_count / (box_h + label_h));
-  out.flow = fit_tb >= 1.0 || fit_tb >= fit_lr ? Qt::Vertical : Qt::Horizontal;
-  const bool vertical = out.flow == Qt::Vertical;
-  const FlowFrame frame{out.flow, area.topLeft()};
+  const Qt::Orientation flow = fit_tb >= 1.0 || fit_tb >= fit_lr ? Qt::Vertical : Qt::Horizontal;
+  const bool vertical = flow == Qt::Vertical;
   const double main_len = vertical ? area.height() : area.width();
-  const double cross_len = vertical ? area.width() : area.height();
-
-  // Each node gets a cell (its layer's band x its slot); the box stays strictly inside
-  // it, so boxes never overlap.
-  const double band = std::max(1.0, (main_len - main_margins) / layer_count);
-  const double size_m = vertical ? std::min(box_h, 0.6 * band) : std::min(box_w, 0.7 * band);
-  std::vector<FlowBox> boxes(static_cast<std::size_t>(n));
-  for (int s = 0; s < n; ++s) {
-    const auto si = static_cast<std::size_t>(s);
+  g.cross_len = vertical ? area.width() : area.height();
+  g.band = std::max(1.0, (main_len - main_margins) / layer_count);
+  g.size_m = vertical ? std::min(box_h, 0.6 * g.band) : std::min(box_w, 0.7 * g.band);
+  g.gap = g.band - g.size_m;
+  g.boxes.assign(t.states.size(), FlowBox{});
+  for (std::size_t si = 0; si < t.states.size(); ++si) {
     const double in_layer =
-        static_cast<double>(layers[static_cast<std::size_t>(layer_of[si])].size());
-    const double cell = std::max(1.0, (cross_len - 2 * kCrossMargin) / in_layer);
+        static_cast<double>(g.layers[static_cast<std::size_t>(g.layer_of[si])].size());
+    const double cell = std::max(1.0, (g.cross_len - 2 * kCrossMargin) / in_layer);
     const double size_c = vertical ? std::min(box_w, 0.85 * cell) : std::min(box_h, 0.6 * cell);
-    const double mid_m = kMainStartMargin + band * (layer_of[si] + 0.5);
-    const double mid_c = kCrossMargin + cell * (slot_of[si] + 0.5);
-    boxes[si] = {mid_m - size_m / 2, mid_m + size_m / 2, mid_c - size_c / 2, mid_c + size_c / 2};
+    const double mid_m = kMainStartMargin + g.band * (g.layer_of[si] + 0.5);
+    const double mid_c = kCrossMargin + cell * (g.slot_of[si] + 0.5);
+    g.boxes[si] = {mid_m - g.size_m / 2, mid_m + g.size_m / 2, mid_c - size_c / 2,
+                   mid_c + size_c / 2};
   }
+  return flow;
+}
 
+// A self-loop: out of the box's far side into the margin, or, with a neighbour beside it,
+// over the box's far end in the gap before its layer. Sets the path; returns the
+// direction away from the box, where the label goes.
+QPointF self_loop(const Grid& g, const FlowFrame& frame, int s, double spread, FsmEdge& e) {
+  const FlowBox& a = g.box(s);
+  const double w_a = a.c1 - a.c0;
+  QPointF p0, p1, p2, p3, outward;
+  if (g.last_in_layer(s)) {
+    const double reach = std::min(kLoopReach + spread, g.cross_len - a.c1 - 2);
+    const double q = (a.m1 - a.m0) / 4;
+    p0 = {a.mid_m() - q, a.c1};
+    p1 = {a.mid_m() - 2 * q, a.c1 + reach};
+    p2 = {a.mid_m() + 2 * q, a.c1 + reach};
+    p3 = {a.mid_m() + q, a.c1};
+    outward = frame.at(0, 1) - frame.at(0, 0);
+  } else {
+    const double reach = std::min(kLoopReach + spread, 0.8 * g.gap_before(g.layer(s)));
+    p0 = {a.m0, a.c1 - 0.35 * w_a};
+    p1 = {a.m0 - reach, a.c1 - 0.45 * w_a};
+    p2 = {a.m0 - reach, a.c1 - 0.05 * w_a};
+    p3 = {a.m0, a.c1 - 0.15 * w_a};
+    outward = frame.at(-1, 0) - frame.at(0, 0);
+  }
+  const auto at = [&frame](const QPointF& f) { return frame.at(f.x(), f.y()); };
+  e.path.moveTo(at(p0));
+  e.path.cubicTo(at(p1), at(p2), at(p3));
+  e.arrow_head = arrow_head(at(p3), at(p2));
+  e.shape = FsmEdgeShape::kSelfLoop;
+  return outward;
+}
+
+// An arc back along a lane before every box of the layers it spans, so it crosses none;
+// a box with a neighbour before it is left through the gap before its layer.
+std::vector<QPointF> back_arc(const Grid& g, int s, int to, double spread) {
+  const FlowBox& a = g.box(s);
+  const FlowBox& b = g.box(to);
+  const int la = g.layer(s), lb = g.layer(to);
+  const double lane =
+      std::max(2.0, g.lane_before(lb, la) - kArcBulge - spread - 4.0 * (la - lb - 1));
+  std::vector<QPointF> route;
+  if (g.slot(s) == 0) {
+    route = {{a.mid_m(), a.c0}, {a.mid_m(), lane}};
+  } else {
+    const double exit = a.m0 - 0.3 * g.gap_before(la);
+    const double c = a.mid_c() - 0.25 * (a.c1 - a.c0);
+    route = {{a.m0, c}, {exit, c}, {exit, lane}};
+  }
+  if (g.slot(to) == 0) {
+    route.insert(route.end(), {{b.mid_m(), lane}, {b.mid_m(), b.c0}});
+  } else {
+    const double entry = b.m1 + 0.3 * g.gap;
+    const double c = b.mid_c() - 0.25 * (b.c1 - b.c0);
+    route.insert(route.end(), {{entry, lane}, {entry, c}, {b.m1, c}});
+  }
+  return route;
+}
+
+// Forward past a layer: the same as back_arc on the far side.
+std::vector<QPointF> forward_arc(const Grid& g, int s, int to, double spread) {
+  const FlowBox& a = g.box(s);
+  const FlowBox& b = g.box(to);
+  const int la = g.layer(s), lb = g.layer(to);
+  const double lane =
+      std::min(g.cross_len - 2.0, g.lane_after(la, lb) + kArcBulge + spread + 4.0 * (lb - la - 1));
+  std::vector<QPointF> route;
+  if (g.last_in_layer(s)) {
+    route = {{a.mid_m(), a.c1}, {a.mid_m(), lane}};
+  } else {
+    const double exit = a.m1 + 0.3 * g.gap;
+    const double c = a.mid_c() + 0.25 * (a.c1 - a.c0);
+    route = {{a.m1, c}, {exit, c}, {exit, lane}};
+  }
+  if (g.last_in_layer(to)) {
+    route.insert(route.end(), {{b.mid_m(), lane}, {b.mid_m(), b.c1}});
+  } else {
+    const double entry = b.m0 - 0.3 * g.gap_before(lb);
+    const double c = b.mid_c() + 0.25 * (b.c1 - b.c0);
+    route.insert(route.end(), {{entry, lane}, {entry, c}, {b.m0, c}});
+  }
+  return route;
+}
+
+// The edge's shape and path from s to `to` (the nth such transition, spread apart).
+// Returns the direction where a self-loop's label goes (zero for the others).
+QPointF route_edge(const Grid& g, const FlowFrame& frame, int s, int to, int nth, FsmEdge& e) {
+  const double spread = kParallelGap * nth;
+  if (to == s) return self_loop(g, frame, s, spread, e);
+  const FlowBox& a = g.box(s);
+  const FlowBox& b = g.box(to);
+  const int la = g.layer(s), lb = g.layer(to);
+  const double w_a = a.c1 - a.c0;
+  const double w_b = b.c1 - b.c0;
+  std::vector<QPointF> route;  // flow coordinates: (m, c) as (x, y)
+  if (lb == la + 1) {
+    e.shape = FsmEdgeShape::kStraight;
+    // Side by side, but on both boxes' borders still.
+    const double shift = std::min(spread, std::max(0.0, 0.5 * std::min(w_a, w_b) - 2.0));
+    route = {{a.m1, a.mid_c() + shift}, {b.m0, b.mid_c() + shift}};
+  } else if (lb < la) {
+    e.shape = FsmEdgeShape::kBackArc;
+    route = back_arc(g, s, to, spread);
+  } else if (lb > la) {
+    e.shape = FsmEdgeShape::kForwardArc;
+    route = forward_arc(g, s, to, spread);
+  } else {
+    // Within one layer: through the gap before it; the two ways at different depths.
+    e.shape = FsmEdgeShape::kBackArc;
+    const double dir = g.slot(to) > g.slot(s) ? 1.0 : -1.0;
+    const double depth =
+        std::min(0.9, (s < to ? 0.35 : 0.6) + spread / std::max(1.0, g.gap)) * g.gap_before(la);
+    const double ca = a.mid_c() + dir * 0.25 * w_a;
+    const double cb = b.mid_c() - dir * 0.25 * w_b;
+    route = {{a.m0, ca}, {a.m0 - depth, ca}, {b.m0 - depth, cb}, {b.m0, cb}};
+  }
+  std::vector<QPointF> pixels;
+  for (const QPointF& f : route) pixels.push_back(frame.at(f.x(), f.y()));
+  e.path = rounded_path(pixels, kCornerRadius);
+  e.arrow_head = arrow_head(pixels.back(), pixels[pixels.size() - 2]);
+  return QPointF();
+}
+
+// A live label at the middle of the arrow (a loop's: beside it, along `outward`), or
+// shifted across where that covers a box or another label.
+QRectF place_label(const FsmEdge& e, const QPointF& outward, const QSizeF& size, bool vertical,
+                   const QRectF& area, const std::vector<FsmNode>& nodes,
+                   const std::vector<QRectF>& placed) {
+  const QPointF mid = e.path.pointAtPercent(0.5) + QPointF(outward.x() * (size.width() / 2 + 2),
+                                                           outward.y() * (size.height() / 2 + 2));
+  const double step = vertical ? size.width() / 2 : size.height();
+  QRectF best = clamped(QRectF(mid - QPointF(size.width(), size.height()) / 2, size), area);
+  for (const double shift : {0.0, step, -step, 2 * step, -2 * step}) {
+    const QPointF centre = mid + (vertical ? QPointF(shift, 0) : QPointF(0, shift));
+    const QRectF r(centre - QPointF(size.width(), size.height()) / 2, size);
+    if (!area.contains(r)) continue;
+    const auto hits = [&r](const QRectF& o) { return o.intersects(r); };
+    if (std::any_of(nodes.begin(), nodes.end(),
+                    [&hits](const FsmNode& nd) { return hits(nd.rect); }) ||
+        std::any_of(placed.begin(), placed.end(), hits)) {
+      continue;
+    }
+    best = r;
+    break;
+  }
+  return best;
+}
+
+void add_nodes(const sct::Template& t, const TaskStatus& status, const Grid& g,
+               const FlowFrame& frame, int initial, FsmLayout& out) {
+  const int n = static_cast<int>(t.states.size());
   const int goal = t.state_index(t.goal);
   const bool running = status.current >= 0 && status.current < n;
   out.highlighted = running ? status.current : -1;
   for (int s = 0; s < n; ++s) {
-    const auto si = static_cast<std::size_t>(s);
     FsmNode node;
-    node.name = QString::fromStdString(t.states[si].name);
+    node.name = QString::fromStdString(t.states[static_cast<std::size_t>(s)].name);
     node.state = s;
-    node.layer = layer_of[si];
-    node.rect = frame.rect(boxes[si]);
+    node.layer = g.layer(s);
+    node.rect = frame.rect(g.box(s));
     node.initial = s == initial;
     node.goal = s == goal;
     node.current = s == out.highlighted;
@@ -292,150 +481,39 @@ FsmLayout compute_fsm_layout(const sct::Template& t, const TaskStatus& status, c
     node.tooltip = node_tooltip(t, s);
     out.nodes.push_back(std::move(node));
   }
-  {
-    const FlowBox& b = boxes[static_cast<std::size_t>(initial)];
-    const QPointF tip = frame.at(b.m0, b.mid_c());
-    const QPointF tail = frame.at(b.m0 - kMainStartMargin + 3, b.mid_c());
-    out.entry = QLineF(tail, tip);
-    out.entry_head = arrow_head(tip, tail);
-  }
+  const FlowBox& b = g.box(initial);
+  const QPointF tip = frame.at(b.m0, b.mid_c());
+  const QPointF tail = frame.at(b.m0 - kMainStartMargin + 3, b.mid_c());
+  out.entry = QLineF(tail, tip);
+  out.entry_head = arrow_head(tip, tail);
+}
 
-  // Lanes beside the boxes of layers l0..l1, for the arcs that span them.
-  const auto lane_before = [&](int l0, int l1) {
-    double c = cross_len;
-    for (int s = 0; s < n; ++s) {
-      const int l = layer_of[static_cast<std::size_t>(s)];
-      if (l >= l0 && l <= l1) c = std::min(c, boxes[static_cast<std::size_t>(s)].c0);
-    }
-    return c;
-  };
-  const auto lane_after = [&](int l0, int l1) {
-    double c = 0.0;
-    for (int s = 0; s < n; ++s) {
-      const int l = layer_of[static_cast<std::size_t>(s)];
-      if (l >= l0 && l <= l1) c = std::max(c, boxes[static_cast<std::size_t>(s)].c1);
-    }
-    return c;
-  };
-  const auto last_in_layer = [&](int s) {
-    const auto si = static_cast<std::size_t>(s);
-    return static_cast<std::size_t>(slot_of[si]) + 1 ==
-           layers[static_cast<std::size_t>(layer_of[si])].size();
-  };
-  // Free space between two layers' boxes, and before the first layer's.
-  const double gap = band - size_m;
-  const auto gap_before = [&](int l) { return l == 0 ? kMainStartMargin + gap / 2 : gap; };
+}  // namespace
 
-  // Transitions from one state to the same target spread apart.
-  std::map<std::pair<int, int>, int> seen;
+FsmLayout compute_fsm_layout(const sct::Template& t, const TaskStatus& status, const QRectF& area,
+                             const QFontMetricsF& metrics) {
+  FsmLayout out;
+  const int n = static_cast<int>(t.states.size());
+  if (n == 0) return out;
+  const int initial = std::max(0, t.state_index(t.initial));
+  Grid g = layered(t, initial);
+  out.flow = place_boxes(t, area, metrics, g);
+  const FlowFrame frame{out.flow, area.topLeft()};
+  add_nodes(t, status, g, frame, initial, out);
+
+  const double label_h = metrics.height() + kLabelPad;
+  std::map<std::pair<int, int>, int> seen;  // transitions from one state to the same target
   std::vector<QRectF> placed_labels;
   for (int s = 0; s < n; ++s) {
     const sct::State& st = t.states[static_cast<std::size_t>(s)];
     for (std::size_t k = 0; k < st.transitions.size(); ++k) {
       const int to = t.state_index(st.transitions[k].to);
       if (to < 0) continue;  // the loader refuses these; nothing to draw to
-      const FlowBox& a = boxes[static_cast<std::size_t>(s)];
-      const FlowBox& b = boxes[static_cast<std::size_t>(to)];
-      const int nth = seen[{s, to}]++;
-      const double spread = kParallelGap * nth;
-      const int la = layer_of[static_cast<std::size_t>(s)];
-      const int lb = layer_of[static_cast<std::size_t>(to)];
       FsmEdge e;
-      QPointF outward;  // self-loops: away from the box, where their label goes
       e.from = s;
       e.to = to;
       e.transition = static_cast<int>(k);
-      const double w_a = a.c1 - a.c0;
-      const double w_b = b.c1 - b.c0;
-      std::vector<QPointF> route;  // flow coordinates: (m, c) as (x, y)
-      if (to == s) {
-        e.shape = FsmEdgeShape::kSelfLoop;
-        QPointF p0, p1, p2, p3;
-        if (last_in_layer(s)) {
-          // Out of the box's far side, into the margin.
-          const double reach = std::min(kLoopReach + spread, cross_len - a.c1 - 2);
-          const double q = (a.m1 - a.m0) / 4;
-          p0 = {a.mid_m() - q, a.c1};
-          p1 = {a.mid_m() - 2 * q, a.c1 + reach};
-          p2 = {a.mid_m() + 2 * q, a.c1 + reach};
-          p3 = {a.mid_m() + q, a.c1};
-          outward = frame.at(0, 1) - frame.at(0, 0);
-        } else {
-          // A neighbour is beside it: over the box's far end, in the gap before its layer.
-          const double reach = std::min(kLoopReach + spread, 0.8 * gap_before(la));
-          p0 = {a.m0, a.c1 - 0.35 * w_a};
-          p1 = {a.m0 - reach, a.c1 - 0.45 * w_a};
-          p2 = {a.m0 - reach, a.c1 - 0.05 * w_a};
-          p3 = {a.m0, a.c1 - 0.15 * w_a};
-          outward = frame.at(-1, 0) - frame.at(0, 0);
-        }
-        const auto at = [&frame](const QPointF& f) { return frame.at(f.x(), f.y()); };
-        e.path.moveTo(at(p0));
-        e.path.cubicTo(at(p1), at(p2), at(p3));
-        e.arrow_head = arrow_head(at(p3), at(p2));
-      } else if (lb == la + 1) {
-        e.shape = FsmEdgeShape::kStraight;
-        // Side by side, but on both boxes' borders still.
-        const double shift = std::min(spread, std::max(0.0, 0.5 * std::min(w_a, w_b) - 2.0));
-        route = {{a.m1, a.mid_c() + shift}, {b.m0, b.mid_c() + shift}};
-      } else if (lb < la) {
-        // Back: along a lane before every box of the layers it spans, so it crosses none;
-        // a box with a neighbour before it is left through the gap before its layer.
-        e.shape = FsmEdgeShape::kBackArc;
-        const double lane =
-            std::max(2.0, lane_before(lb, la) - kArcBulge - spread - 4.0 * (la - lb - 1));
-        if (slot_of[static_cast<std::size_t>(s)] == 0) {
-          route = {{a.mid_m(), a.c0}, {a.mid_m(), lane}};
-        } else {
-          const double exit = a.m0 - 0.3 * gap_before(la);
-          const double c = a.mid_c() - 0.25 * w_a;
-          route = {{a.m0, c}, {exit, c}, {exit, lane}};
-        }
-        if (slot_of[static_cast<std::size_t>(to)] == 0) {
-          route.insert(route.end(), {{b.mid_m(), lane}, {b.mid_m(), b.c0}});
-        } else {
-          const double entry = b.m1 + 0.3 * gap;
-          const double c = b.mid_c() - 0.25 * w_b;
-          route.insert(route.end(), {{entry, lane}, {entry, c}, {b.m1, c}});
-        }
-      } else if (lb > la) {
-        // Forward past a layer: the same on the far side.
-        e.shape = FsmEdgeShape::kForwardArc;
-        const double lane = std::min(cross_len - 2.0,
-                                     lane_after(la, lb) + kArcBulge + spread + 4.0 * (lb - la - 1));
-        if (last_in_layer(s)) {
-          route = {{a.mid_m(), a.c1}, {a.mid_m(), lane}};
-        } else {
-          const double exit = a.m1 + 0.3 * gap;
-          const double c = a.mid_c() + 0.25 * w_a;
-          route = {{a.m1, c}, {exit, c}, {exit, lane}};
-        }
-        if (last_in_layer(to)) {
-          route.insert(route.end(), {{b.mid_m(), lane}, {b.mid_m(), b.c1}});
-        } else {
-          const double entry = b.m0 - 0.3 * gap_before(lb);
-          const double c = b.mid_c() + 0.25 * w_b;
-          route.insert(route.end(), {{entry, lane}, {entry, c}, {b.m0, c}});
-        }
-      } else {
-        // Within one layer: through the gap before it; the two ways at different depths.
-        e.shape = FsmEdgeShape::kBackArc;
-        const double dir =
-            slot_of[static_cast<std::size_t>(to)] > slot_of[static_cast<std::size_t>(s)] ? 1.0
-                                                                                         : -1.0;
-        const double depth =
-            std::min(0.9, (s < to ? 0.35 : 0.6) + spread / std::max(1.0, gap)) * gap_before(la);
-        const double ca = a.mid_c() + dir * 0.25 * w_a;
-        const double cb = b.mid_c() - dir * 0.25 * w_b;
-        route = {{a.m0, ca}, {a.m0 - depth, ca}, {b.m0 - depth, cb}, {b.m0, cb}};
-      }
-      if (!route.empty()) {
-        std::vector<QPointF> pixels;
-        for (const QPointF& f : route) pixels.push_back(frame.at(f.x(), f.y()));
-        e.path = rounded_path(pixels, kCornerRadius);
-        e.arrow_head = arrow_head(pixels.back(), pixels[pixels.size() - 2]);
-      }
-
+      const QPointF outward = route_edge(g, frame, s, to, seen[{s, to}]++, e);
       // The current state's transitions carry their live metric; the status lists them
       // in template order (TransitionStatus k = transition k).
       if (s == out.highlighted && k < status.transitions.size() &&
@@ -445,28 +523,9 @@ FsmLayout compute_fsm_layout(const sct::Template& t, const TaskStatus& status, c
         e.fires = ts.fires;
         e.label = transition_label(st.transitions[k], ts);
         const QSizeF size(metrics.horizontalAdvance(e.label) + 2 * kLabelPad, label_h);
-        // At the middle of the arrow (a loop's: beside it), or shifted across where that
-        // covers a box or another label.
-        const QPointF mid =
-            e.path.pointAtPercent(0.5) +
-            QPointF(outward.x() * (size.width() / 2 + 2), outward.y() * (size.height() / 2 + 2));
-        const double step = vertical ? size.width() / 2 : size.height();
-        QRectF best = clamped(QRectF(mid - QPointF(size.width(), size.height()) / 2, size), area);
-        for (const double shift : {0.0, step, -step, 2 * step, -2 * step}) {
-          const QPointF centre = mid + (vertical ? QPointF(shift, 0) : QPointF(0, shift));
-          const QRectF r(centre - QPointF(size.width(), size.height()) / 2, size);
-          if (!area.contains(r)) continue;
-          const auto hits = [&r](const QRectF& o) { return o.intersects(r); };
-          if (std::any_of(out.nodes.begin(), out.nodes.end(),
-                          [&hits](const FsmNode& nd) { return hits(nd.rect); }) ||
-              std::any_of(placed_labels.begin(), placed_labels.end(), hits)) {
-            continue;
-          }
-          best = r;
-          break;
-        }
-        e.label_rect = best;
-        placed_labels.push_back(best);
+        e.label_rect =
+            place_label(e, outward, size, out.flow == Qt::Vertical, area, out.nodes, placed_labels);
+        placed_labels.push_back(e.label_rect);
       }
       out.edges.push_back(std::move(e));
     }
