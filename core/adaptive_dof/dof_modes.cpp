@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/common/precondition.h"
+
 namespace scs::adof {
 
 namespace {
@@ -93,7 +95,7 @@ double dof_difference_rad(const DofSet& a, const DofSet& b) {
 DofModeController::DofModeController(DofScheme scheme, std::vector<CardinalMode> modes,
                                      DofModeSettings settings)
     : scheme_(scheme), modes_(std::move(modes)), settings_(settings) {
-  if (modes_.empty()) throw std::invalid_argument("DofModeController: no cardinal modes");
+  SCS_PRECONDITION(!modes_.empty(), "DofModeController: no cardinal modes");
   reset();
 }
 

@@ -6,6 +6,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "core/common/precondition.h"
+
 namespace scs {
 namespace {
 
@@ -42,9 +44,8 @@ IkSolver::IkSolver(const Kinematics& kinematics, int tip_link, const Eigen::Isom
     X_acc = Eigen::Isometry3d::Identity();
   }
   X_LT_ = X_acc * X_LT;
-  if (static_cast<int>(chain_.size()) > kMaxChainDof) {
-    throw std::invalid_argument("IK chain has more than 16 joints");
-  }
+  SCS_PRECONDITION(static_cast<int>(chain_.size()) <= kMaxChainDof,
+                   "IK chain has more than 16 joints");
   const Eigen::VectorXd lo = model.lower_limits();
   const Eigen::VectorXd hi = model.upper_limits();
   lower_.resize(static_cast<Eigen::Index>(chain_.size()));
@@ -93,9 +94,8 @@ Eigen::Isometry3d IkSolver::tip_pose(const Eigen::VectorXd& q) const {
 
 void IkSolver::jacobian(const Eigen::VectorXd& q, Eigen::Matrix<double, 6, Eigen::Dynamic>* J,
                         Eigen::Isometry3d* X_WT) const {
-  if (J->cols() != static_cast<Eigen::Index>(chain_.size())) {
-    throw std::invalid_argument("IkSolver::jacobian: J must have one column per chain joint");
-  }
+  SCS_PRECONDITION(J->cols() == static_cast<Eigen::Index>(chain_.size()),
+                   "IkSolver::jacobian: J must have one column per chain joint");
   Eigen::Isometry3d X;
   chain_fk_jacobian(q, &X, J);
   if (X_WT != nullptr) *X_WT = X;

@@ -7,18 +7,17 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/common/precondition.h"
 #include "core/control/control_loop.h"
 
 namespace scs {
 
 RobotAwareLoss::RobotAwareLoss(const ControlLoop& loop, RobotAwareLossOptions options)
     : options_(options), ik_(loop.ik()) {
-  if (!(options_.limit_margin > 0.0 && options_.limit_margin <= 0.5)) {
-    throw std::invalid_argument("RobotAwareLossOptions::limit_margin must be in (0, 0.5]");
-  }
-  if (!(options_.fd_step_rad > 0.0) || !(options_.damping >= 0.0)) {
-    throw std::invalid_argument("RobotAwareLossOptions: fd_step_rad > 0 and damping >= 0");
-  }
+  SCS_PRECONDITION(options_.limit_margin > 0.0 && options_.limit_margin <= 0.5,
+                   "RobotAwareLossOptions::limit_margin must be in (0, 0.5]");
+  SCS_PRECONDITION(options_.fd_step_rad > 0.0 && options_.damping >= 0.0,
+                   "RobotAwareLossOptions: fd_step_rad > 0 and damping >= 0");
   const std::vector<int>& chain = ik_.chain_q_indices();
   const auto n = static_cast<Eigen::Index>(chain.size());
   const Eigen::VectorXd lo = loop.model().lower_limits();

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/common/precondition.h"
+
 namespace scs::sct {
 namespace {
 
@@ -17,10 +19,10 @@ constexpr double kFlatLoss = 1e-12;
 // Below this the initial direction is undefined (no input axis changes the loss).
 constexpr double kNoGradient = 1e-12;
 
-[[noreturn]] void bad_option(const char* what, double value) {
+std::string bad_option(const char* what, double value) {
   std::ostringstream os;
   os << "SciaOptions::" << what << ", got " << value;
-  throw std::invalid_argument(os.str());
+  return os.str();
 }
 
 }  // namespace
@@ -43,16 +45,14 @@ const char* to_string(SciaStatus s) {
 
 SciaAutomaton::SciaAutomaton(SciaOptions options)
     : options_(std::move(options)), rng_(options_.seed), kappa_(options_.kappa_init) {
-  if (options_.n_samples < 1) bad_option("n_samples must be >= 1", options_.n_samples);
-  if (!(options_.gamma > 0.0 && options_.gamma <= 1.0)) {
-    bad_option("gamma must be in (0, 1]", options_.gamma);
-  }
-  if (!(options_.p_elite > 0.0 && options_.p_elite <= 1.0)) {
-    bad_option("p_elite must be in (0, 1]", options_.p_elite);
-  }
-  if (!(options_.kappa_min > 0.0 && options_.kappa_min <= options_.kappa_max)) {
-    bad_option("kappa_min must be in (0, kappa_max]", options_.kappa_min);
-  }
+  SCS_PRECONDITION(options_.n_samples >= 1,
+                   bad_option("n_samples must be >= 1", options_.n_samples));
+  SCS_PRECONDITION(options_.gamma > 0.0 && options_.gamma <= 1.0,
+                   bad_option("gamma must be in (0, 1]", options_.gamma));
+  SCS_PRECONDITION(options_.p_elite > 0.0 && options_.p_elite <= 1.0,
+                   bad_option("p_elite must be in (0, 1]", options_.p_elite));
+  SCS_PRECONDITION(options_.kappa_min > 0.0 && options_.kappa_min <= options_.kappa_max,
+                   bad_option("kappa_min must be in (0, kappa_max]", options_.kappa_min));
   const auto n = static_cast<std::size_t>(options_.n_samples);
   samples_.resize(n);
   losses_.resize(n);
@@ -60,9 +60,8 @@ SciaAutomaton::SciaAutomaton(SciaOptions options)
   elite_.resize(n);
   last_.kappa = last_.kappa_sampled = kappa_;
   blocked_.reserve(kMaxBlocked);
-  if (!(options_.blocked_penalty >= 0.0)) {
-    bad_option("blocked_penalty must be >= 0", options_.blocked_penalty);
-  }
+  SCS_PRECONDITION(options_.blocked_penalty >= 0.0,
+                   bad_option("blocked_penalty must be >= 0", options_.blocked_penalty));
 }
 
 void SciaAutomaton::block_direction(const Eigen::Vector3d& x) {
@@ -110,9 +109,8 @@ void SciaAutomaton::reset(const SctEngine& engine, int s, const Eigen::Isometry3
 }
 
 void SciaAutomaton::set_distribution(const Eigen::Vector3d& mu, double kappa) {
-  if (!(mu.norm() > 0.0) || !mu.allFinite()) {
-    throw std::invalid_argument("SciaAutomaton::set_distribution: mu must be finite and non-zero");
-  }
+  SCS_PRECONDITION(mu.norm() > 0.0 && mu.allFinite(),
+                   "SciaAutomaton::set_distribution: mu must be finite and non-zero");
   mu_ = mu.normalized();
   kappa_ = clamp_kappa(kappa, options_.kappa_min, options_.kappa_max);
 }

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/common/precondition.h"
+
 namespace scs::sct {
 namespace {
 
@@ -35,9 +37,9 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 
 Eigen::Vector3d unit_mean(const Eigen::Vector3d& mu, const char* who) {
   const double n = mu.norm();
-  if (!(n > 0.0) || !std::isfinite(n))
-    throw std::invalid_argument(
-        std::string(who) + ": the mean direction must be a finite non-zero vector, got " + vec(mu));
+  SCS_PRECONDITION(
+      n > 0.0 && std::isfinite(n),
+      std::string(who) + ": the mean direction must be a finite non-zero vector, got " + vec(mu));
   return mu / n;
 }
 
@@ -50,8 +52,7 @@ struct VmfDraw {
   double expm1_m2k = 0.0;  // expm1(-2 kappa)
 
   VmfDraw(const Eigen::Vector3d& mu_in, double kappa_in) : kappa(kappa_in) {
-    if (!(kappa >= 0.0))
-      throw std::invalid_argument("sample_vmf: kappa must be >= 0 (or +inf), got " + num(kappa));
+    SCS_PRECONDITION(kappa >= 0.0, "sample_vmf: kappa must be >= 0 (or +inf), got " + num(kappa));
     mu = unit_mean(mu_in, "sample_vmf");
     // Duff et al. (2017), "Building an orthonormal basis, revisited": no division by a
     // small number for any mu (the sign picks the hemisphere), so mu ≈ -z is as exact as +z.

@@ -1,3 +1,4 @@
+#include "core/common/precondition.h"
 #include "core/sim/simulation_impl.h"
 
 namespace scs {
@@ -87,13 +88,10 @@ const Eigen::VectorXd& Simulation::joint_targets() const { return impl_->q_targe
 void Simulation::set_joint_targets(const Eigen::VectorXd& q_target,
                                    const Eigen::VectorXd& qd_target) {
   Impl& s = *impl_;
-  if (q_target.size() != s.model.dof || qd_target.size() != s.model.dof) {
-    s.add_event(SimEvent::Kind::kInputRejected, "joint targets",
-                "joint targets have " + std::to_string(q_target.size()) + "/" +
-                    std::to_string(qd_target.size()) + " entries, expected " +
-                    std::to_string(s.model.dof));
-    return;
-  }
+  SCS_PRECONDITION(q_target.size() == s.model.dof && qd_target.size() == s.model.dof,
+                   "joint targets have " + std::to_string(q_target.size()) + "/" +
+                       std::to_string(qd_target.size()) + " entries, expected " +
+                       std::to_string(s.model.dof));
   if (!q_target.allFinite() || !qd_target.allFinite()) {
     s.add_event(SimEvent::Kind::kInputRejected, "joint targets",
                 "non-finite joint target ignored; keeping the previous targets");
@@ -106,9 +104,12 @@ void Simulation::set_joint_targets(const Eigen::VectorXd& q_target,
 
 void Simulation::set_joint_positions(const Eigen::VectorXd& q) {
   Impl& s = *impl_;
-  if (q.size() != s.model.dof || !q.allFinite()) {
+  SCS_PRECONDITION(q.size() == s.model.dof, "joint positions have " + std::to_string(q.size()) +
+                                                " entries, expected " +
+                                                std::to_string(s.model.dof));
+  if (!q.allFinite()) {
     s.add_event(SimEvent::Kind::kInputRejected, "joint positions",
-                "joint positions must have " + std::to_string(s.model.dof) + " finite entries");
+                "non-finite joint positions ignored");
     return;
   }
   // A teleported hand would yank a held object through its attachment: let go first.
@@ -144,7 +145,10 @@ void Simulation::set_joint_positions(const Eigen::VectorXd& q) {
 
 void Simulation::add_joint_torque(int q_index, double tau) {
   Impl& s = *impl_;
-  if (q_index < 0 || q_index >= s.model.dof || !std::isfinite(tau)) {
+  SCS_PRECONDITION(
+      q_index >= 0 && q_index < s.model.dof,
+      "joint torque for index " + std::to_string(q_index) + " of " + std::to_string(s.model.dof));
+  if (!std::isfinite(tau)) {
     s.add_event(SimEvent::Kind::kInputRejected, "joint torque",
                 "joint torque for index " + std::to_string(q_index) + " ignored");
     return;
@@ -233,7 +237,10 @@ bool Simulation::object_sleeping(int object) const {
 
 void Simulation::set_object_pose(int object, const Eigen::Isometry3d& X_WO) {
   Impl& s = *impl_;
-  if (object < 0 || object >= object_count() || !X_WO.matrix().allFinite()) {
+  SCS_PRECONDITION(
+      object >= 0 && object < object_count(),
+      "object pose for index " + std::to_string(object) + " of " + std::to_string(object_count()));
+  if (!X_WO.matrix().allFinite()) {
     s.add_event(SimEvent::Kind::kInputRejected, "object pose",
                 "object pose for index " + std::to_string(object) + " ignored");
     return;
@@ -245,7 +252,10 @@ void Simulation::set_object_pose(int object, const Eigen::Isometry3d& X_WO) {
 
 void Simulation::apply_object_force(int object, const Eigen::Vector3d& f_W) {
   Impl& s = *impl_;
-  if (object < 0 || object >= object_count() || !f_W.allFinite()) {
+  SCS_PRECONDITION(
+      object >= 0 && object < object_count(),
+      "object force for index " + std::to_string(object) + " of " + std::to_string(object_count()));
+  if (!f_W.allFinite()) {
     s.add_event(SimEvent::Kind::kInputRejected, "object force",
                 "object force for index " + std::to_string(object) + " ignored");
     return;

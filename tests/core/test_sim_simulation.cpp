@@ -5,6 +5,7 @@
 #include <cstring>
 #include <memory>
 
+#include "core/common/precondition.h"
 #include "core/robot/ik.h"
 #include "core/robot/kinematics.h"
 #include "core/robot/robot_registry.h"
@@ -520,6 +521,26 @@ TEST(SimulationGuard, NonFiniteInputsAreRejectedAndReported) {
   run(*sim, 0.5);
   EXPECT_TRUE(sim->q().allFinite());
   EXPECT_LT((sim->q() - panda().q_home).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+// A caller's bug (a vector of another robot's size, an index past the end) is not input
+// to survive: it stops the caller with what was wrong and where it was caught.
+TEST(SimulationGuard, WrongSizesAndIndicesAreProgrammerErrorsNamingWhatWasWrong) {
+  auto sim = panda().sim();
+  const Eigen::VectorXd three = Eigen::VectorXd::Zero(3);
+  try {
+    sim->set_joint_targets(three, three);
+    FAIL() << "a 3-entry target was accepted by a 9-joint robot";
+  } catch (const PreconditionError& e) {
+    EXPECT_STREQ(e.what(), "joint targets have 3/3 entries, expected 9");
+    EXPECT_NE(e.where().find("core/sim/simulation.cpp:"), std::string::npos) << e.where();
+  }
+  EXPECT_THROW(sim->set_joint_positions(three), PreconditionError);
+  EXPECT_THROW(sim->add_joint_torque(9, 1.0), PreconditionError);
+  EXPECT_THROW(sim->set_object_pose(sim->object_count(), Eigen::Isometry3d::Identity()),
+               PreconditionError);
+  EXPECT_THROW(sim->apply_object_force(-1, Eigen::Vector3d::Zero()), PreconditionError);
+  EXPECT_EQ(sim->joint_targets(), panda().q_home) << "nothing was applied";
 }
 
 // --- determinism --------------------------------------------------------------------
