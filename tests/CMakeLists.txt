@@ -1,6 +1,7 @@
 include(GoogleTest)
 
-# Test sources live next to their layer: tests/<layer>/*.cpp, one executable per layer.
+# Test sources live next to their layer: tests/<layer>/*.cpp (tests/core/<folder>/*.cpp,
+# mirroring core/), one executable per layer; shared helpers are in tests/support/.
 # Tests find assets/ and the external robot data through support/test_paths.h; only its
 # source carries the paths, so pointing SCS_EXTERNAL_DATA_DIR elsewhere rebuilds one file.
 # CMake 3.25's gtest_discover_tests splits a multi-entry ENVIRONMENT into separate
@@ -8,7 +9,7 @@ include(GoogleTest)
 set_source_files_properties(support/test_paths.cpp PROPERTIES COMPILE_DEFINITIONS
   "SCS_SOURCE_ASSETS_DIR=\"${SCS_SOURCE_ASSETS_DIR}\";SCS_EXTERNAL_DATA_DIR=\"${SCS_EXTERNAL_DATA_DIR}\"")
 
-file(GLOB SCS_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
+file(GLOB SCS_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*/*.cpp)
 add_executable(scstudio_core_tests ${SCS_CORE_TEST_SOURCES} support/test_paths.cpp)
 target_include_directories(scstudio_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scstudio_core_tests PRIVATE scstudio_core scs_options GTest::gtest_main

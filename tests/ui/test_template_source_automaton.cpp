@@ -60,7 +60,7 @@ struct Rig {
 };
 
 // The user drives left-forward through the alignment into the approach, then lets go: the
-// state of tests/core/test_scia_switching.cpp, where the ghost has a direction.
+// state of tests/core/sct/test_scia_switching.cpp, where the ghost has a direction.
 const char* const kIntoApproach = "0.0 press W\n0.0 press A\n2.4995 release W\n2.4995 release A\n";
 
 Eigen::Vector4f rgba(const float (&c)[4]) { return {c[0], c[1], c[2], c[3]}; }

@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "core/adaptive_dof/heuristic_behavior_mixture.h"
-#include "tests/core/adaptive_dof_test_util.h"
+#include "support/upright_poses.h"
 
 namespace scs::adof {
 namespace {

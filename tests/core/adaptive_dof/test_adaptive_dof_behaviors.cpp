@@ -6,7 +6,7 @@
 
 #include "core/adaptive_dof/approach_object_behavior.h"
 #include "core/adaptive_dof/basic_behaviors.h"
-#include "tests/core/adaptive_dof_test_util.h"
+#include "support/upright_poses.h"
 
 namespace scs::adof {
 namespace {

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "core/perception/wrist_camera.h"
-#include "perception_test_support.h"
+#include "support/perception_rig.h"
 
 namespace scs::perception {
 namespace {

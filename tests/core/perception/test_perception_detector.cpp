@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/perception/object_detector.h"
-#include "perception_test_support.h"
+#include "support/perception_rig.h"
 
 namespace scs::perception {
 namespace {
