@@ -12,7 +12,7 @@ dofs: 2  # m of eq. (14): DoFs suggested at once = the input's axes (1 to 4)
 metric:
   # A rotation of 1 rad weighs as much as a translation of this length (m), and a unit
   # input turns the TCP at 1/L rad/s. It decides whether turning towards objects outranks
-  # driving to them. Tuned for Fig. 4 (tests/core/test_adaptive_dof_fig4.cpp: targets
+  # driving to them. Tuned for Fig. 4 (tests/core/adaptive_dof/test_adaptive_dof_fig4.cpp: targets
   # 0.3 m apart): long enough that the balanced turn wins once both targets are more than
   # rho off the pointing axis, short enough that a 10-15 deg turn towards one target gives
   # the translation to it back; 0.18-0.24 m does both there.
