@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "app/robot_options.h"
 #include "core/arbitration/agent_factory.h"
@@ -116,85 +115,193 @@ bool apply_variant_options(const Args& args, arb::ArbitrationSettings& settings,
   return true;
 }
 
-}  // namespace
-
-int cmd_arbitration_study(const std::vector<std::string>& argv) {
-  Args args(
-      argv,
-      {"--user", "--method", "--robot", "--scene", "--goals", "--seed", "--user-seed", "--agent",
-       "--settings", "--runs", "--package-path", "--ee", "--sa-variant", "--discretized-rule"},
-      {"--json", "--kinematic", "--help"});
-  if (args.has("--help")) {
-    std::cout << kUsage;
-    return kExitOk;
-  }
-  const auto fail = [](const std::string& message) {
-    std::cerr << "scstudio arbitration-study: " << message << "\n";
-    return kExitBadInput;
-  };
-  if (!args.ok() || !args.positionals().empty()) {
-    return fail((args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error()) +
-                "\n" + kUsage);
-  }
-  const std::string user_name = args.value("--user").value_or("");
-  const Expected<ParticipantModel> user = resolve_participant(user_name);
-  if (!user && names_participant_file(user_name)) return fail(user.error().str());
-  if (!user) {
-    return fail("--user must be beginner or expert" +
-                (user_name.empty() ? std::string() : " (got '" + user_name + "')") +
-                " or a participant model file");
-  }
+// --method's list ("all", or names separated by commas); on a bad name its message.
+Expected<std::vector<arb::ArbitrationMethod>> methods_from(const std::string& list) {
   std::vector<arb::ArbitrationMethod> methods;
-  const std::string method_list = args.value("--method").value_or("all");
-  if (method_list == "all") {
+  if (list == "all") {
     for (int m = 0; m < arb::kArbitrationMethodCount; ++m) {
       methods.push_back(static_cast<arb::ArbitrationMethod>(m));
     }
-  } else {
-    std::stringstream ss(method_list);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      const auto m = arb::arbitration_method_from_name(item);
-      if (!m) return fail("unknown method '" + item + "' (direct, sa, discretized, adaptive, all)");
-      methods.push_back(*m);
-    }
+    return methods;
   }
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto m = arb::arbitration_method_from_name(item);
+    if (!m) {
+      return Diagnostic{
+          "", 0, 0, "unknown method '" + item + "' (direct, sa, discretized, adaptive, all)", ""};
+    }
+    methods.push_back(*m);
+  }
+  return methods;
+}
+
+// One method on the kinematic reach task, `runs` user seeds from `user_seed` on: its JSON,
+// or its line on stdout. False when a run failed.
+bool kinematic_method(const KinematicReachSetup& kinematic, long long goals, long long runs,
+                      long long user_seed, ArbitrationStudyOptions& options,
+                      const arb::ReachAgent& agent, nlohmann::json* j_methods) {
+  std::vector<Eigen::Vector3d> goals_W = kinematic.goals_W;
+  goals_W.resize(static_cast<std::size_t>(goals));
+  std::vector<double> steps, times, authority, share, assisted;
+  std::vector<ExpertiseLevelStats> levels;
+  int failures = 0;
+  for (long long r = 0; r < runs; ++r) {
+    options.user_seed = static_cast<std::uint64_t>(user_seed + r);
+    const ArbitrationStudyResult result =
+        run_kinematic_arbitration_study(goals_W, kinematic.p_WS0, options, agent);
+    if (!result.success) ++failures;
+    steps.push_back(result.total_steps());
+    times.push_back(result.time_s);
+    authority.push_back(result.robot_authority());
+    share.push_back(result.intervention_share());
+    assisted.push_back(result.assisted_fraction());
+    add_by_expertise(result.steps, levels);
+  }
+  const char* name = arb::arbitration_method_name(options.method);
+  if (j_methods) {
+    // Fig. 7 is an average over runs: the means lead; per_run has every run.
+    j_methods->push_back({{"method", name},
+                          {"runs", runs},
+                          {"failures", failures},
+                          {"robot_authority", mean(authority)},
+                          {"intervention_share", mean(share)},
+                          {"assisted", mean(assisted)},
+                          {"median_robot_authority", median(authority)},
+                          {"median_intervention_share", median(share)},
+                          {"median_steps", median(steps)},
+                          {"median_time_s", median(times)},
+                          {"by_expertise", by_expertise_json(levels)},
+                          {"per_run",
+                           {{"user_seed_first", user_seed},
+                            {"steps", steps},
+                            {"time_s", times},
+                            {"robot_authority", authority},
+                            {"intervention_share", share}}}});
+  } else {
+    std::cout << std::setw(12) << name << ": " << runs << " runs, " << failures
+              << " failed, median steps " << std::setprecision(1) << median(steps)
+              << ", median time " << median(times) << " s, robot authority "
+              << 100.0 * mean(authority) << " %, intervention share " << 100.0 * mean(share)
+              << " % (means; assisted " << 100.0 * mean(assisted) << " %)\n";
+  }
+  return failures == 0;
+}
+
+// One simulated run's JSON: totals, per trial, by expertise level, and the step series.
+nlohmann::json simulated_json(arb::ArbitrationMethod method, const ArbitrationStudyResult& result) {
+  nlohmann::json trials = nlohmann::json::array();
+  for (const ArbitrationTrial& t : result.trials) trials.push_back(trial_json(t));
+  std::vector<ExpertiseLevelStats> levels;
+  add_by_expertise(result.steps, levels);
+  nlohmann::json series = nlohmann::json::array();
+  for (const ArbitrationStepRecord& s : result.steps) {
+    series.push_back({{"trial", s.trial},
+                      {"step", s.step},
+                      {"beta", s.result.beta},
+                      {"e_x", s.result.e_x},
+                      {"alpha", s.result.alpha},
+                      {"tau_s", s.tau_s},
+                      {"correct", s.result.correct},
+                      {"optimal", s.result.optimal},
+                      {"a_H", discrete_action_name(s.a_H)},
+                      {"a_R", discrete_action_name(s.a_R)}});
+  }
+  return {{"method", arb::arbitration_method_name(method)},
+          {"success", result.success},
+          {"failure", result.failure},
+          {"steps", result.total_steps()},
+          {"completion_time_s", result.completion_time_s()},
+          {"robot_authority", result.robot_authority()},
+          {"intervention_share", result.intervention_share()},
+          {"assisted", result.assisted_fraction()},
+          {"by_expertise", by_expertise_json(levels)},
+          {"trials", trials},
+          {"series", series}};
+}
+
+void print_simulated(arb::ArbitrationMethod method, const ArbitrationStudyResult& result) {
+  std::cout << std::setw(12) << arb::arbitration_method_name(method) << ": "
+            << (result.success ? "done" : "FAILED (" + result.failure + ")") << ", steps "
+            << result.total_steps() << ", time " << std::setprecision(1)
+            << result.completion_time_s() << " s, robot authority "
+            << 100.0 * result.robot_authority() << " %, intervention share "
+            << 100.0 * result.intervention_share() << " % (assisted "
+            << 100.0 * result.assisted_fraction() << " %)  [";
+  for (const ArbitrationTrial& t : result.trials) std::cout << " " << t.goal << " " << t.steps;
+  std::cout << " ]\n";
+}
+
+// The settings file (or the shipped one), with --seed, --sa-variant and
+// --discretized-rule applied; nullopt after telling what is wrong.
+std::optional<arb::ArbitrationSettings> settings_from(const CommandLine& cmd) {
+  const Args& args = cmd.args();
   Expected<arb::ArbitrationSettings> settings =
       args.value("--settings") ? arb::load_arbitration_settings_file(*args.value("--settings"))
                                : arb::load_shipped_arbitration_settings();
   if (!settings) {
     std::cerr << "error: " << settings.error().str() << "\n";
-    return kExitBadInput;
+    return std::nullopt;
   }
   const long long seed = args.integer("--seed", static_cast<long long>(settings->seed));
+  if (seed < 0 || args.integer("--user-seed", 1) < 0) {
+    cmd.fail("--seed and --user-seed must be >= 0");
+    return std::nullopt;
+  }
+  settings->seed = static_cast<std::uint64_t>(seed);
+  if (std::string message; !apply_variant_options(args, *settings, message)) {
+    cmd.fail(message);
+    return std::nullopt;
+  }
+  return std::move(settings.value());
+}
+
+}  // namespace
+
+int cmd_arbitration_study(const std::vector<std::string>& argv) {
+  CommandLine cmd({.name = "arbitration-study",
+                   .usage = kUsage,
+                   .values = {"--user", "--method", "--robot", "--scene", "--agent", "--settings",
+                              "--package-path", "--ee", "--sa-variant", "--discretized-rule"},
+                   .integers = {"--goals", "--seed", "--user-seed", "--runs"},
+                   .switches = {"--kinematic"},
+                   .json = true});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
+  const std::string user_name = args.value("--user").value_or("");
+  const Expected<ParticipantModel> user = resolve_participant(user_name);
+  if (!user && names_participant_file(user_name)) return cmd.fail(user.error().str());
+  if (!user) {
+    return cmd.fail("--user must be beginner or expert" +
+                    (user_name.empty() ? std::string() : " (got '" + user_name + "')") +
+                    " or a participant model file");
+  }
+  const auto methods = methods_from(args.value("--method").value_or("all"));
+  if (!methods) return cmd.fail(methods.error().message);
+  const std::optional<arb::ArbitrationSettings> settings = settings_from(cmd);
+  if (!settings) return kExitBadInput;
   const long long user_seed = args.integer("--user-seed", 1);
   const long long goals = args.integer("--goals", 4);
   const long long runs = args.integer("--runs", 1);
-  if (!args.ok()) return fail(args.error());
-  if (seed < 0 || user_seed < 0) return fail("--seed and --user-seed must be >= 0");
-  if (goals < 1 || goals > 4) return fail("--goals must be 1 to 4");
-  if (runs < 1 || (runs > 1 && !args.has("--kinematic"))) {
-    return fail("--runs wants a number >= 1, and goes with --kinematic");
+  const bool kinematic_run = args.has("--kinematic");
+  if (goals < 1 || goals > 4) return cmd.fail("--goals must be 1 to 4");
+  if (runs < 1 || (runs > 1 && !kinematic_run)) {
+    return cmd.fail("--runs wants a number >= 1, and goes with --kinematic");
   }
-  settings->seed = static_cast<std::uint64_t>(seed);
-  if (std::string message; !apply_variant_options(args, *settings, message)) return fail(message);
-  const std::string agent_name = args.value("--agent").value_or("dqn");
-  Expected<std::shared_ptr<const arb::ReachAgent>> agent =
-      arb::make_reach_agent(agent_name, settings->task);
-  if (!agent) {
-    std::cerr << "scstudio arbitration-study: " << describe(agent.error()) << "\n";
-    return kExitBadInput;
-  }
+  const Expected<std::shared_ptr<const arb::ReachAgent>> agent =
+      arb::make_reach_agent(args.value("--agent").value_or("dqn"), settings->task);
+  if (!agent) return cmd.fail(describe(agent.error()));
 
   ArbitrationStudyOptions options;
   options.user = *user;
   options.settings = *settings;
   options.controller.trials = static_cast<int>(goals);
   const std::optional<RobotAndScene> world =
-      robot_and_scene_from(args, "arbitration-study", "panda", "table");
+      robot_and_scene_from(args, cmd.name(), "panda", "table");
   if (!world) return kExitBadInput;
   std::optional<KinematicReachSetup> kinematic;
-  if (args.has("--kinematic")) {
+  if (kinematic_run) {
     // The same start and goals (in the same shuffled order) as the simulated runs.
     Expected<KinematicReachSetup> setup =
         kinematic_reach_setup(world->robot, world->scene, options);
@@ -206,61 +313,22 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
   }
 
   nlohmann::json j_methods = nlohmann::json::array();
+  const bool json = args.json();
   bool all_ok = true;
   std::cout << std::fixed;
-  if (!args.has("--json")) {
-    std::cout << "user " << user->name << ", agent " << (*agent)->name() << ", seed " << seed
-              << ", user seed " << user_seed << (args.has("--kinematic") ? ", kinematic" : "")
-              << ", SA " << arb::annealing_variant_name(settings->annealing.variant)
-              << ", discretized " << arb::discretized_rule_name(settings->discretized.rule) << "\n";
+  if (!json) {
+    std::cout << "user " << user->name << ", agent " << (*agent)->name() << ", seed "
+              << settings->seed << ", user seed " << user_seed
+              << (kinematic_run ? ", kinematic" : "") << ", SA "
+              << arb::annealing_variant_name(settings->annealing.variant) << ", discretized "
+              << arb::discretized_rule_name(settings->discretized.rule) << "\n";
   }
-  for (const arb::ArbitrationMethod method : methods) {
+  for (const arb::ArbitrationMethod method : *methods) {
     options.method = method;
-    if (args.has("--kinematic")) {
-      std::vector<Eigen::Vector3d> goals_W = kinematic->goals_W;
-      goals_W.resize(static_cast<std::size_t>(goals));
-      std::vector<double> steps, times, authority, share, assisted;
-      std::vector<ExpertiseLevelStats> levels;
-      int failures = 0;
-      for (long long r = 0; r < runs; ++r) {
-        options.user_seed = static_cast<std::uint64_t>(user_seed + r);
-        const ArbitrationStudyResult result =
-            run_kinematic_arbitration_study(goals_W, kinematic->p_WS0, options, **agent);
-        if (!result.success) ++failures;
-        steps.push_back(result.total_steps());
-        times.push_back(result.time_s);
-        authority.push_back(result.robot_authority());
-        share.push_back(result.intervention_share());
-        assisted.push_back(result.assisted_fraction());
-        add_by_expertise(result.steps, levels);
-      }
-      all_ok = all_ok && failures == 0;
-      if (args.has("--json")) {
-        // Fig. 7 is an average over runs: the means lead; per_run has every run.
-        j_methods.push_back({{"method", arb::arbitration_method_name(method)},
-                             {"runs", runs},
-                             {"failures", failures},
-                             {"robot_authority", mean(authority)},
-                             {"intervention_share", mean(share)},
-                             {"assisted", mean(assisted)},
-                             {"median_robot_authority", median(authority)},
-                             {"median_intervention_share", median(share)},
-                             {"median_steps", median(steps)},
-                             {"median_time_s", median(times)},
-                             {"by_expertise", by_expertise_json(levels)},
-                             {"per_run",
-                              {{"user_seed_first", user_seed},
-                               {"steps", steps},
-                               {"time_s", times},
-                               {"robot_authority", authority},
-                               {"intervention_share", share}}}});
-      } else {
-        std::cout << std::setw(12) << arb::arbitration_method_name(method) << ": " << runs
-                  << " runs, " << failures << " failed, median steps " << std::setprecision(1)
-                  << median(steps) << ", median time " << median(times) << " s, robot authority "
-                  << 100.0 * mean(authority) << " %, intervention share " << 100.0 * mean(share)
-                  << " % (means; assisted " << 100.0 * mean(assisted) << " %)\n";
-      }
+    if (kinematic_run) {
+      all_ok = kinematic_method(*kinematic, goals, runs, user_seed, options, **agent,
+                                json ? &j_methods : nullptr) &&
+               all_ok;
       continue;
     }
     options.user_seed = static_cast<std::uint64_t>(user_seed);
@@ -271,55 +339,18 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
       return kExitBadInput;
     }
     all_ok = all_ok && result->success;
-    if (args.has("--json")) {
-      nlohmann::json trials = nlohmann::json::array();
-      for (const ArbitrationTrial& t : result->trials) trials.push_back(trial_json(t));
-      std::vector<ExpertiseLevelStats> levels;
-      add_by_expertise(result->steps, levels);
-      nlohmann::json series = nlohmann::json::array();
-      for (const ArbitrationStepRecord& s : result->steps) {
-        series.push_back({{"trial", s.trial},
-                          {"step", s.step},
-                          {"beta", s.result.beta},
-                          {"e_x", s.result.e_x},
-                          {"alpha", s.result.alpha},
-                          {"tau_s", s.tau_s},
-                          {"correct", s.result.correct},
-                          {"optimal", s.result.optimal},
-                          {"a_H", discrete_action_name(s.a_H)},
-                          {"a_R", discrete_action_name(s.a_R)}});
-      }
-      j_methods.push_back({{"method", arb::arbitration_method_name(method)},
-                           {"success", result->success},
-                           {"failure", result->failure},
-                           {"steps", result->total_steps()},
-                           {"completion_time_s", result->completion_time_s()},
-                           {"robot_authority", result->robot_authority()},
-                           {"intervention_share", result->intervention_share()},
-                           {"assisted", result->assisted_fraction()},
-                           {"by_expertise", by_expertise_json(levels)},
-                           {"trials", trials},
-                           {"series", series}});
+    if (json) {
+      j_methods.push_back(simulated_json(method, *result));
     } else {
-      std::cout << std::setw(12) << arb::arbitration_method_name(method) << ": "
-                << (result->success ? "done" : "FAILED (" + result->failure + ")") << ", steps "
-                << result->total_steps() << ", time " << std::setprecision(1)
-                << result->completion_time_s() << " s, robot authority "
-                << 100.0 * result->robot_authority() << " %, intervention share "
-                << 100.0 * result->intervention_share() << " % (assisted "
-                << 100.0 * result->assisted_fraction() << " %)  [";
-      for (const ArbitrationTrial& t : result->trials) {
-        std::cout << " " << t.goal << " " << t.steps;
-      }
-      std::cout << " ]\n";
+      print_simulated(method, *result);
     }
   }
-  if (args.has("--json")) {
+  if (json) {
     std::cout << nlohmann::json{{"user", user->name},
                                 {"agent", (*agent)->name()},
-                                {"seed", seed},
+                                {"seed", settings->seed},
                                 {"user_seed", user_seed},
-                                {"kinematic", args.has("--kinematic")},
+                                {"kinematic", kinematic_run},
                                 {"annealing_variant",
                                  arb::annealing_variant_name(settings->annealing.variant)},
                                 {"discretized_rule",

@@ -9,7 +9,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "core/batch/batch_jobs.h"
 #include "core/batch/batch_merge.h"
@@ -129,11 +128,6 @@ class ProgressBar {
   std::chrono::steady_clock::time_point last_{};
 };
 
-int bad_input(const std::string& what, const std::string& message, const char* usage) {
-  std::cerr << "scstudio batch " << what << ": " << message << "\n" << usage;
-  return kExitBadInput;
-}
-
 nlohmann::json run_json(const batch::BatchSpec& spec, const std::string& out,
                         const batch::Shard& shard, const batch::BatchRunReport& r) {
   return {{"spec", spec.id},
@@ -171,20 +165,23 @@ Expected<batch::Shard> shard_of(const Args& args) {
 }
 
 int cmd_batch_run(const std::vector<std::string>& argv) {
-  Args args(argv, {"--out", "--shard", "--jobs", "--done-in", "--claims"},
-            {"--json", "--no-progress", "--help"});
-  if (args.has("--help")) {
-    std::cout << kRunUsage;
-    return kExitOk;
-  }
+  CommandLine cmd({.name = "batch run",
+                   .usage = kRunUsage,
+                   .values = {"--out", "--shard", "--done-in", "--claims"},
+                   .integers = {"--jobs"},
+                   .switches = {"--no-progress"},
+                   .json = true,
+                   .min_positionals = 1,
+                   .max_positionals = 1,
+                   .positionals_message = "expected one SPEC",
+                   .required = {{"--out", "FILE"}}});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   const long long jobs = args.integer("--jobs", 1);
-  if (!args.ok()) return bad_input("run", args.error(), kRunUsage);
-  if (args.positionals().size() != 1) return bad_input("run", "expected one SPEC", kRunUsage);
   const auto out = args.value("--out");
-  if (!out) return bad_input("run", "--out FILE is required", kRunUsage);
-  if (jobs < 1 || jobs > 256) return bad_input("run", "--jobs must lie in 1..256", kRunUsage);
+  if (jobs < 1 || jobs > 256) return cmd.usage_error("--jobs must lie in 1..256");
   const Expected<batch::Shard> shard = shard_of(args);
-  if (!shard) return bad_input("run", shard.error().str(), kRunUsage);
+  if (!shard) return cmd.usage_error(shard.error().str());
   const std::string spec_path = args.positionals()[0];
   const Expected<batch::BatchSpec> spec = batch::load_batch_spec_file(spec_path);
   if (!spec) {
@@ -202,10 +199,7 @@ int cmd_batch_run(const std::vector<std::string>& argv) {
                          static_cast<int>(jobs),
                          [&](const batch::BatchProgress& p) { bar.show(p); }};
     const Expected<batch::JobsReport> r = batch::run_batch_jobs(*spec, o);
-    if (!r) {
-      std::cerr << "scstudio batch run: " << r.error().str() << "\n";
-      return kExitBadInput;
-    }
+    if (!r) return cmd.fail(r.error().str());
     report = r->runs;
     failed_jobs = r->failed_jobs;
   } else {
@@ -218,13 +212,10 @@ int cmd_batch_run(const std::vector<std::string>& argv) {
     o.app_version = SCS_VERSION;
     o.git_commit = SCS_GIT_COMMIT;
     const Expected<batch::BatchRunReport> r = batch::run_batch(*spec, *out, o);
-    if (!r) {
-      std::cerr << "scstudio batch run: " << r.error().str() << "\n";
-      return kExitBadInput;
-    }
+    if (!r) return cmd.fail(r.error().str());
     report = *r;
   }
-  if (args.has("--json")) {
+  if (args.json()) {
     nlohmann::json j = run_json(*spec, *out, *shard, report);
     j["jobs"] = jobs;
     j["failed_jobs"] = failed_jobs;
@@ -233,29 +224,26 @@ int cmd_batch_run(const std::vector<std::string>& argv) {
     print_run(*spec, *out, *shard, report);
   }
   for (const std::string& f : failed_jobs) {
-    std::cerr << "scstudio batch run: " << f << "; its finished runs are merged, run the same "
-              << "command again for the rest\n";
+    cmd.error() << f << "; its finished runs are merged, run the same "
+                << "command again for the rest\n";
   }
   return report.failed > 0 || !failed_jobs.empty() ? kExitCheckFailed : kExitOk;
 }
 
 int cmd_batch_merge(const std::vector<std::string>& argv) {
-  Args args(argv, {}, {"--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kMergeUsage;
-    return kExitOk;
-  }
-  if (!args.ok()) return bad_input("merge", args.error(), kMergeUsage);
-  if (args.positionals().size() < 2)
-    return bad_input("merge", "expected OUT and IN...", kMergeUsage);
+  CommandLine cmd({.name = "batch merge",
+                   .usage = kMergeUsage,
+                   .json = true,
+                   .min_positionals = 2,
+                   .max_positionals = -1,
+                   .positionals_message = "expected OUT and IN..."});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   const std::vector<std::string> inputs(args.positionals().begin() + 1, args.positionals().end());
   const std::string& out = args.positionals()[0];
   const Expected<batch::MergeReport> r = batch::merge_batches(out, inputs);
-  if (!r) {
-    std::cerr << "scstudio batch merge: " << r.error().str() << "\n";
-    return kExitBadInput;
-  }
-  if (args.has("--json")) {
+  if (!r) return cmd.fail(r.error().str());
+  if (args.json()) {
     std::cout << nlohmann::json{{"out", out},
                                 {"spec_runs", r->spec_runs},
                                 {"copied", r->copied},
@@ -273,18 +261,21 @@ int cmd_batch_merge(const std::vector<std::string>& argv) {
 }
 
 int cmd_batch_slurm(const std::vector<std::string>& argv) {
-  Args args(argv, {"--out", "--array-size", "--partition"}, {"--submit", "--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kSlurmUsage;
-    return kExitOk;
-  }
+  CommandLine cmd({.name = "batch slurm",
+                   .usage = kSlurmUsage,
+                   .values = {"--out", "--partition"},
+                   .integers = {"--array-size"},
+                   .switches = {"--submit"},
+                   .json = true,
+                   .min_positionals = 1,
+                   .max_positionals = 1,
+                   .positionals_message = "expected one SPEC",
+                   .required = {{"--out", "DIR"}}});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   const long long size = args.integer("--array-size", 0);
-  if (!args.ok()) return bad_input("slurm", args.error(), kSlurmUsage);
-  if (args.positionals().size() != 1) return bad_input("slurm", "expected one SPEC", kSlurmUsage);
   const auto dir = args.value("--out");
-  if (!dir) return bad_input("slurm", "--out DIR is required", kSlurmUsage);
-  if (size < 0 || size > 100000)
-    return bad_input("slurm", "--array-size must lie in 1..100000", kSlurmUsage);
+  if (size < 0 || size > 100000) return cmd.usage_error("--array-size must lie in 1..100000");
   const Expected<batch::BatchSpec> spec = batch::load_batch_spec_file(args.positionals()[0]);
   if (!spec) {
     std::cerr << spec.error().str() << "\n";
@@ -293,10 +284,7 @@ int cmd_batch_slurm(const std::vector<std::string>& argv) {
   batch::SlurmOptions o{self_executable(), absolute(*dir), static_cast<int>(size),
                         args.value("--partition").value_or("")};
   const Expected<batch::SlurmFiles> files = batch::write_slurm_job(*spec, o);
-  if (!files) {
-    std::cerr << "scstudio batch slurm: " << files.error().str() << "\n";
-    return kExitBadInput;
-  }
+  if (!files) return cmd.fail(files.error().str());
   nlohmann::json j{{"dir", files->dir},
                    {"array_size", files->array_size},
                    {"runs", spec->runs.size()},
@@ -304,12 +292,12 @@ int cmd_batch_slurm(const std::vector<std::string>& argv) {
                    {"merge_script", files->merge_script},
                    {"submit_script", files->submit_script},
                    {"results_db", files->results_db}};
-  if (!args.has("--json")) {
+  if (!args.json()) {
     std::printf("wrote a %d-task array for %zu runs of '%s' to %s\n", files->array_size,
                 spec->runs.size(), spec->id.c_str(), files->dir.c_str());
   }
   if (!args.has("--submit")) {
-    if (args.has("--json")) {
+    if (args.json()) {
       std::cout << j.dump(2) << "\n";
     } else {
       std::printf(
@@ -321,11 +309,8 @@ int cmd_batch_slurm(const std::vector<std::string>& argv) {
     return kExitOk;
   }
   const Expected<batch::SlurmSubmission> s = batch::submit_slurm_job(*files);
-  if (!s) {
-    std::cerr << "scstudio batch slurm: " << s.error().str() << "\n";
-    return kExitCheckFailed;
-  }
-  if (args.has("--json")) {
+  if (!s) return cmd.fail(s.error().str(), kExitCheckFailed);
+  if (args.json()) {
     j["array_job_id"] = s->array_job_id;
     j["merge_job_id"] = s->merge_job_id;
     std::cout << j.dump(2) << "\n";
@@ -339,19 +324,9 @@ int cmd_batch_slurm(const std::vector<std::string>& argv) {
 }  // namespace
 
 int cmd_batch(const std::vector<std::string>& args) {
-  const std::string sub = args.empty() ? "" : args[0];
-  const std::vector<std::string> rest(args.begin() + (args.empty() ? 0 : 1), args.end());
-  if (sub == "run") return cmd_batch_run(rest);
-  if (sub == "merge") return cmd_batch_merge(rest);
-  if (sub == "slurm") return cmd_batch_slurm(rest);
-  if (sub == "--help" || sub == "-h" || sub == "help") {
-    std::cout << kUsage;
-    return kExitOk;
-  }
-  std::cerr << "scstudio batch: "
-            << (sub.empty() ? "expected run, merge or slurm" : "unknown '" + sub + "'") << "\n"
-            << kUsage;
-  return kExitBadInput;
+  return dispatch_subcommand(
+      "batch", kUsage,
+      {{"run", cmd_batch_run}, {"merge", cmd_batch_merge}, {"slurm", cmd_batch_slurm}}, args);
 }
 
 }  // namespace scs::app

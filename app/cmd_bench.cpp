@@ -15,7 +15,6 @@
 #include <numbers>
 #include <optional>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "app/render_cli.h"
 #include "app/robot_options.h"
@@ -72,6 +71,15 @@ constexpr const char* kUsage =
     "  --min-fps F        exit 1 if the median frame rate is below F\n"
     "\n";
 
+constexpr const char* kEditorUsage =
+    "usage: scstudio bench editor [--file FILE.yaml] [--edits N] [--json]\n"
+    "\n"
+    "Opens the largest shipped template (or FILE) in the Template Editor and types N edits\n"
+    "(default 50: a stray letter in a key, then its Backspace), each timed from the key\n"
+    "event until its diagnostics are on screen (the debounce included). Reports the median\n"
+    "and p90, and the median of the validation alone. Runs offscreen:\n"
+    "  QT_QPA_PLATFORM=offscreen scstudio bench editor\n";
+
 }  // namespace
 
 #ifdef SCS_WITH_GUI
@@ -103,138 +111,106 @@ double seconds_since_process_start() {
   return std::max(0.0, since_boot - start_ticks / ticks_per_s);
 }
 
-int bench_render(const std::vector<std::string>& argv) {
-  Args args(argv,
-            {"--robot", "--scene", "--size", "--frames", "--warmup", "--camera", "--max-triangles",
-             "--msaa", "--shadows", "--shadow-map", "--min-fps", "--package-path", "--ee"},
-            {"--full-detail", "--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << with_robot_ids(kUsage);
-    return kExitOk;
-  }
-  const long long frames = args.integer("--frames", 300);
-  const long long warmup = args.integer("--warmup", 10);
+// What `bench render` measures, as its command line asks.
+struct RenderBenchSetup {
+  long long frames = 300, warmup = 10;
+  double min_fps = 0.0;
+  int width = 1280, height = 720;
+  render::CameraPreset preset{};
+  render::RenderOptions options;
+};
+
+// The options, checked; on a bad one its message (the caller exits 2).
+std::optional<std::string> render_bench_setup(const Args& args, RenderBenchSetup& s) {
+  s.frames = args.integer("--frames", 300);
+  s.warmup = args.integer("--warmup", 10);
   const long long msaa = args.integer("--msaa", 0);
   const long long shadow_map = args.integer("--shadow-map", 2048);
   const long long max_tris = args.integer("--max-triangles", -1);
-  if (!args.ok() || !args.positionals().empty()) {
-    std::cerr << "scstudio bench render: "
-              << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
-              << "\n"
-              << with_robot_ids(kUsage);
-    return kExitBadInput;
-  }
-  if (frames < 1 || warmup < 0 || msaa < 0 || msaa > 16 || shadow_map < 256 || shadow_map > 8192) {
-    std::cerr << "scstudio bench render: need --frames >= 1, --warmup >= 0, --msaa 0..16, "
-                 "--shadow-map 256..8192\n";
-    return kExitBadInput;
+  if (s.frames < 1 || s.warmup < 0 || msaa < 0 || msaa > 16 || shadow_map < 256 ||
+      shadow_map > 8192) {
+    return "need --frames >= 1, --warmup >= 0, --msaa 0..16, --shadow-map 256..8192";
   }
   const auto shadows = render::shadow_mode_from_name(args.value("--shadows").value_or("auto"));
-  if (!shadows) {
-    std::cerr << "scstudio bench render: bad --shadows (expected auto, off, planar, shadow-map)\n";
-    return kExitBadInput;
-  }
-  double min_fps = 0.0;
+  if (!shadows) return "bad --shadows (expected auto, off, planar, shadow-map)";
   if (const auto v = args.value("--min-fps")) {
     char* end = nullptr;
-    min_fps = std::strtod(v->c_str(), &end);
-    if (end == v->c_str() || *end != '\0' || !(min_fps >= 0.0)) {
-      std::cerr << "scstudio bench render: bad --min-fps '" << *v << "'\n";
-      return kExitBadInput;
+    s.min_fps = std::strtod(v->c_str(), &end);
+    if (end == v->c_str() || *end != '\0' || !(s.min_fps >= 0.0)) {
+      return "bad --min-fps '" + *v + "'";
     }
   }
-  int width = 1280, height = 720;
   const std::string size_text = args.value("--size").value_or("1280x720");
-  if (!parse_size(size_text, &width, &height)) {
-    std::cerr << "scstudio bench render: bad --size '" << size_text
-              << "' (expected WxH, each 16..8192)\n";
-    return kExitBadInput;
+  if (!parse_size(size_text, &s.width, &s.height)) {
+    return "bad --size '" + size_text + "' (expected WxH, each 16..8192)";
   }
   const std::string camera_name = args.value("--camera").value_or("iso");
   const auto preset = render::camera_preset_from_name(camera_name);
-  if (!preset) {
-    std::cerr << "scstudio bench render: unknown camera '" << camera_name << "'\n";
-    return kExitBadInput;
-  }
-  const std::unique_ptr<Session> session = display_session_from(args, "bench render");
-  if (!session) return kExitBadInput;
-  const Robot& robot = *session->robot();
-  const Scene* scene = session->scene();  // null: --scene none
-  const Scene kNoScene;                   // what the renderer draws then: the floor
+  if (!preset) return "unknown camera '" + camera_name + "'";
+  s.preset = *preset;
+  s.options.full_detail = args.has("--full-detail");
+  if (max_tris > 0) s.options.max_triangles_per_mesh = static_cast<std::size_t>(max_tris);
+  s.options.msaa_samples = static_cast<int>(msaa);
+  s.options.shadows = *shadows;
+  s.options.shadow_map_size = static_cast<int>(shadow_map);
+  return std::nullopt;
+}
 
-  std::string error;
-  const auto app = render::make_gui_application(&error);
-  if (!error.empty()) {
-    std::cerr << "scstudio bench render: " << error << "\n";
-    return kExitCheckFailed;
-  }
-  render::RenderOptions options;
-  options.full_detail = args.has("--full-detail");
-  if (max_tris > 0) options.max_triangles_per_mesh = static_cast<std::size_t>(max_tris);
-  options.msaa_samples = static_cast<int>(msaa);
-  options.shadows = *shadows;
-  options.shadow_map_size = static_cast<int>(shadow_map);
+// The time from process start to the first frame, in its parts.
+struct StartupTimes {
+  double create_s = 0.0, meshes_s = 0.0, before_load_s = 0.0, startup_s = 0.0, load_s = 0.0;
+};
 
-  using Clock = std::chrono::steady_clock;
-  const auto t_load = Clock::now();
-  auto offscreen = render::OffscreenRenderer::create(width, height, options, &error);
-  if (!offscreen) {
-    std::cerr << "scstudio bench render: " << error << "\n";
-    return kExitCheckFailed;
-  }
-  const double create_s = std::chrono::duration<double>(Clock::now() - t_load).count();
-  std::vector<std::string> warnings = offscreen->renderer().set_robot(robot.model, robot.tcp_link);
-  for (std::string& w : offscreen->renderer().set_scene(scene != nullptr ? *scene : kNoScene)) {
-    warnings.push_back(std::move(w));
-  }
-  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
-  const double meshes_s = std::chrono::duration<double>(Clock::now() - t_load).count() - create_s;
-  const double before_load_s = seconds_since_process_start() - create_s - meshes_s;
-  const Eigen::VectorXd q_home = session->pose();
-  render::FrameState frame = render::still_frame(robot, scene, q_home);
-  render::Camera camera = render::framing_camera(*preset, frame);
-  render::VisualAids aids;  // the viewer's defaults
-  offscreen->render_only(frame, camera, aids);
-  const double startup_s = seconds_since_process_start();
-  const double load_s = std::chrono::duration<double>(Clock::now() - t_load).count();
-
-  // A quarter turn of the camera over the run; the arm joints sway by up to 0.2 rad so
-  // the shadow map and every link transform change each frame, as in a live session.
+// The timed frames: a quarter turn of the camera over the run; the arm joints sway by up
+// to 0.2 rad so the shadow map and every link transform change each frame, as in a live
+// session.
+Expected<std::vector<double>> time_frames(Session& session, render::OffscreenRenderer& offscreen,
+                                          render::Camera camera, const RenderBenchSetup& s) {
+  const Robot& robot = *session.robot();
+  const Eigen::VectorXd q_home = session.pose();
+  const render::VisualAids aids;  // the viewer's defaults
   const std::vector<int> arm = robot.arm_q_indices();
   std::vector<double> frame_ms;
-  frame_ms.reserve(static_cast<std::size_t>(frames));
-  const long long total = warmup + frames;
+  frame_ms.reserve(static_cast<std::size_t>(s.frames));
+  const long long total = s.warmup + s.frames;
   for (long long i = 0; i < total; ++i) {
     const double phase = 2.0 * std::numbers::pi * static_cast<double>(i) / 120.0;
     Eigen::VectorXd q = q_home;
     for (std::size_t k = 0; k < arm.size(); ++k) {
       q[arm[k]] += 0.2 * std::sin(phase + 0.7 * static_cast<double>(k));
     }
-    if (Expected<void> posed = session->set_pose(q); !posed) {
-      std::cerr << "scstudio bench render: " << posed.error().str() << "\n";
-      return kExitCheckFailed;
-    }
-    frame = render::still_frame(robot, scene, session->pose());
+    if (Expected<void> posed = session.set_pose(q); !posed) return posed.error();
+    const render::FrameState frame = render::still_frame(robot, session.scene(), session.pose());
     camera.orbit(0.5 * std::numbers::pi / static_cast<double>(total), 0.0);
-    const auto t0 = Clock::now();
-    offscreen->render_only(frame, camera, aids);
-    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (i >= warmup) frame_ms.push_back(ms);
+    const auto t0 = std::chrono::steady_clock::now();
+    offscreen.render_only(frame, camera, aids);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (i >= s.warmup) frame_ms.push_back(ms);
   }
+  return frame_ms;
+}
+
+void report_render_bench(bool json, const Session& session, render::OffscreenRenderer& offscreen,
+                         const RenderBenchSetup& s, const StartupTimes& t,
+                         const std::vector<double>& frame_ms) {
+  const Robot& robot = *session.robot();
+  const Scene* scene = session.scene();
   const double median_ms = quantile(frame_ms, 0.5);
   const double fps = median_ms > 0.0 ? 1000.0 / median_ms : 0.0;
   double mean_ms = 0.0;
   for (double ms : frame_ms) mean_ms += ms / static_cast<double>(frame_ms.size());
-  const render::RenderStats stats = offscreen->renderer().stats();
-
-  if (args.has("--json")) {
+  const render::RenderStats stats = offscreen.renderer().stats();
+  const std::string robot_name = robot.spec.id.empty() ? robot.model.name : robot.spec.id;
+  const double first_frame_s = t.load_s - t.create_s - t.meshes_s;
+  if (json) {
     nlohmann::json j;
     j["benchmark"] = "render";
-    j["robot"] = robot.spec.id.empty() ? robot.model.name : robot.spec.id;
+    j["robot"] = robot_name;
     j["scene"] = scene ? scene->name : "none";
-    j["width"] = width;
-    j["height"] = height;
-    j["frames"] = frames;
+    j["width"] = s.width;
+    j["height"] = s.height;
+    j["frames"] = s.frames;
     j["fps"] = fps;
     j["frame_ms"] = {{"median", median_ms},
                      {"p10", quantile(frame_ms, 0.1)},
@@ -247,40 +223,85 @@ int bench_render(const std::vector<std::string>& argv) {
         {"meshes_simplified", stats.meshes_simplified},
         {"source_triangles", stats.source_triangles},
         {"simplified_triangles", stats.simplified_triangles},
-        {"max_triangles_per_mesh", options.full_detail ? 0 : options.max_triangles_per_mesh},
-        {"full_detail", options.full_detail}};
-    j["msaa_samples"] = offscreen->msaa_samples();
+        {"max_triangles_per_mesh", s.options.full_detail ? 0 : s.options.max_triangles_per_mesh},
+        {"full_detail", s.options.full_detail}};
+    j["msaa_samples"] = offscreen.msaa_samples();
     j["shadows"] = render::to_string(stats.shadows);
-    j["shadow_map_size"] = options.shadow_map_size;
-    j["startup_to_first_frame_s"] = startup_s;
-    j["startup_breakdown_s"] = {{"process_to_renderer", before_load_s},
-                                {"context_and_shaders", create_s},
-                                {"meshes", meshes_s},
-                                {"first_frame", load_s - create_s - meshes_s}};
-    j["gl"] = offscreen->gl_description();
+    j["shadow_map_size"] = s.options.shadow_map_size;
+    j["startup_to_first_frame_s"] = t.startup_s;
+    j["startup_breakdown_s"] = {{"process_to_renderer", t.before_load_s},
+                                {"context_and_shaders", t.create_s},
+                                {"meshes", t.meshes_s},
+                                {"first_frame", first_frame_s}};
+    j["gl"] = offscreen.gl_description();
     std::cout << j.dump(2) << "\n";
-  } else {
-    std::cout << "render benchmark: " << (robot.spec.id.empty() ? robot.model.name : robot.spec.id)
-              << " in " << (scene ? scene->name : "no scene") << ", " << width << "x" << height
-              << ", " << frames << " frames\n"
-              << "  " << offscreen->gl_description() << "\n"
-              << "  msaa " << offscreen->msaa_samples() << "x, shadows "
-              << render::to_string(stats.shadows) << "\n"
-              << "  fps (median): " << fps << "\n"
-              << "  frame ms: median " << median_ms << ", p10 " << quantile(frame_ms, 0.1)
-              << ", p90 " << quantile(frame_ms, 0.9) << "\n"
-              << "  triangles drawn per frame: " << stats.triangles_drawn << " in "
-              << stats.draw_calls << " draw calls\n"
-              << "  meshes: " << stats.meshes_loaded << " (" << stats.meshes_simplified
-              << " simplified), triangles " << stats.source_triangles << " -> "
-              << stats.simplified_triangles << "\n"
-              << "  startup to first frame: " << startup_s << " s (arguments and robot "
-              << before_load_s << ", context " << create_s << ", meshes " << meshes_s
-              << ", first frame " << load_s - create_s - meshes_s << ")\n";
+    return;
   }
-  if (fps < min_fps) {
-    std::cerr << "scstudio bench render: median " << fps << " fps is below --min-fps " << min_fps
-              << "\n";
+  std::cout << "render benchmark: " << robot_name << " in " << (scene ? scene->name : "no scene")
+            << ", " << s.width << "x" << s.height << ", " << s.frames << " frames\n"
+            << "  " << offscreen.gl_description() << "\n"
+            << "  msaa " << offscreen.msaa_samples() << "x, shadows "
+            << render::to_string(stats.shadows) << "\n"
+            << "  fps (median): " << fps << "\n"
+            << "  frame ms: median " << median_ms << ", p10 " << quantile(frame_ms, 0.1) << ", p90 "
+            << quantile(frame_ms, 0.9) << "\n"
+            << "  triangles drawn per frame: " << stats.triangles_drawn << " in "
+            << stats.draw_calls << " draw calls\n"
+            << "  meshes: " << stats.meshes_loaded << " (" << stats.meshes_simplified
+            << " simplified), triangles " << stats.source_triangles << " -> "
+            << stats.simplified_triangles << "\n"
+            << "  startup to first frame: " << t.startup_s << " s (arguments and robot "
+            << t.before_load_s << ", context " << t.create_s << ", meshes " << t.meshes_s
+            << ", first frame " << first_frame_s << ")\n";
+}
+
+int bench_render(const std::vector<std::string>& argv) {
+  CommandLine cmd(
+      {.name = "bench render",
+       .usage = with_robot_ids(kUsage),
+       .values = {"--robot", "--scene", "--size", "--camera", "--shadows", "--min-fps",
+                  "--package-path", "--ee"},
+       .integers = {"--frames", "--warmup", "--max-triangles", "--msaa", "--shadow-map"},
+       .switches = {"--full-detail"},
+       .json = true});
+  if (const auto done = cmd.parse(argv)) return *done;
+  RenderBenchSetup s;
+  if (const auto problem = render_bench_setup(cmd.args(), s)) return cmd.fail(*problem);
+  const std::unique_ptr<Session> session = display_session_from(cmd.args(), cmd.name());
+  if (!session) return kExitBadInput;
+  const Robot& robot = *session->robot();
+  const Scene* scene = session->scene();  // null: --scene none
+  const Scene kNoScene;                   // what the renderer draws then: the floor
+
+  std::string error;
+  const auto app = render::make_gui_application(&error);
+  if (!error.empty()) return cmd.fail(error, kExitCheckFailed);
+  using Clock = std::chrono::steady_clock;
+  StartupTimes t;
+  const auto t_load = Clock::now();
+  auto offscreen = render::OffscreenRenderer::create(s.width, s.height, s.options, &error);
+  if (!offscreen) return cmd.fail(error, kExitCheckFailed);
+  t.create_s = std::chrono::duration<double>(Clock::now() - t_load).count();
+  std::vector<std::string> warnings = offscreen->renderer().set_robot(robot.model, robot.tcp_link);
+  for (std::string& w : offscreen->renderer().set_scene(scene != nullptr ? *scene : kNoScene)) {
+    warnings.push_back(std::move(w));
+  }
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  t.meshes_s = std::chrono::duration<double>(Clock::now() - t_load).count() - t.create_s;
+  t.before_load_s = seconds_since_process_start() - t.create_s - t.meshes_s;
+  const render::FrameState frame = render::still_frame(robot, scene, session->pose());
+  const render::Camera camera = render::framing_camera(s.preset, frame);
+  offscreen->render_only(frame, camera, render::VisualAids{});
+  t.startup_s = seconds_since_process_start();
+  t.load_s = std::chrono::duration<double>(Clock::now() - t_load).count();
+
+  const Expected<std::vector<double>> frame_ms = time_frames(*session, *offscreen, camera, s);
+  if (!frame_ms) return cmd.fail(frame_ms.error().str(), kExitCheckFailed);
+  report_render_bench(cmd.args().json(), *session, *offscreen, s, t, *frame_ms);
+  const double median_ms = quantile(*frame_ms, 0.5);
+  const double fps = median_ms > 0.0 ? 1000.0 / median_ms : 0.0;
+  if (fps < s.min_fps) {
+    cmd.error() << "median " << fps << " fps is below --min-fps " << s.min_fps << "\n";
     return kExitCheckFailed;
   }
   return kExitOk;
@@ -350,20 +371,15 @@ void print_gui(const ui::GuiBenchResult& r) {
 }
 
 int bench_gui(const std::vector<std::string>& argv) {
-  Args args(argv,
-            {"--seconds", "--warmup", "--template", "--control", "--robot", "--scene", "--size"},
-            {"--autonomy", "--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kGuiUsage;
-    return kExitOk;
-  }
-  const auto fail = [](const std::string& message) {
-    std::cerr << "scstudio bench gui: " << message << "\n" << kGuiUsage;
-    return kExitBadInput;
-  };
-  if (!args.ok()) return fail(args.error());
-  if (!args.positionals().empty())
-    return fail("unexpected argument '" + args.positionals()[0] + "'");
+  CommandLine cmd({.name = "bench gui",
+                   .usage = kGuiUsage,
+                   .values = {"--seconds", "--warmup", "--template", "--control", "--robot",
+                              "--scene", "--size"},
+                   .switches = {"--autonomy"},
+                   .json = true});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
+  const auto fail = [&cmd](const std::string& message) { return cmd.usage_error(message); };
   ui::GuiBenchOptions o;
   const auto seconds = seconds_arg(args, "--seconds", o.seconds);
   const auto warmup = seconds_arg(args, "--warmup", o.warmup_s);
@@ -393,11 +409,8 @@ int bench_gui(const std::vector<std::string>& argv) {
     return fail("bad --size '" + size_text + "' (expected WxH, each 16..8192)");
   }
   Expected<ui::GuiBenchResult> r = ui::run_gui_bench(o);
-  if (!r.ok()) {
-    std::cerr << "scstudio bench gui: " << r.error().message << "\n";
-    return kExitCheckFailed;
-  }
-  if (args.has("--json")) {
+  if (!r.ok()) return cmd.fail(r.error().message, kExitCheckFailed);
+  if (args.json()) {
     std::cout << gui_json(*r, o).dump(2) << "\n";
   } else {
     print_gui(*r);
@@ -405,36 +418,22 @@ int bench_gui(const std::vector<std::string>& argv) {
   return kExitOk;
 }
 
-constexpr const char* kEditorUsage =
-    "usage: scstudio bench editor [--file FILE.yaml] [--edits N] [--json]\n"
-    "\n"
-    "Opens the largest shipped template (or FILE) in the Template Editor and types N edits\n"
-    "(default 50: a stray letter in a key, then its Backspace), each timed from the key\n"
-    "event until its diagnostics are on screen (the debounce included). Reports the median\n"
-    "and p90, and the median of the validation alone. Runs offscreen:\n"
-    "  QT_QPA_PLATFORM=offscreen scstudio bench editor\n";
-
 int bench_editor(const std::vector<std::string>& argv) {
-  Args args(argv, {"--file", "--edits"}, {"--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kEditorUsage;
-    return kExitOk;
-  }
+  CommandLine cmd({.name = "bench editor",
+                   .usage = kEditorUsage,
+                   .values = {"--file"},
+                   .integers = {"--edits"},
+                   .json = true});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   ui::EditorBenchOptions options;
   options.file = args.value("--file").value_or("");
-  options.edits = static_cast<int>(args.integer("--edits", 50));
-  if (!args.ok() || !args.positionals().empty() || options.edits < 1) {
-    std::cerr << "scstudio bench editor: "
-              << (args.ok() ? std::string("bad arguments") : args.error()) << "\n"
-              << kEditorUsage;
-    return kExitBadInput;
-  }
+  const long long edits = args.integer("--edits", 50);
+  if (edits < 1 || edits > 100000) return cmd.usage_error("--edits must lie in 1..100000");
+  options.edits = static_cast<int>(edits);
   const Expected<ui::EditorBenchResult> r = ui::run_editor_bench(options);
-  if (!r.ok()) {
-    std::cerr << "scstudio bench editor: " << r.error().str() << "\n";
-    return kExitBadInput;
-  }
-  if (args.has("--json")) {
+  if (!r.ok()) return cmd.fail(r.error().str());
+  if (args.json()) {
     nlohmann::json j;
     j["benchmark"] = "editor";
     j["file"] = r->file;
@@ -461,24 +460,22 @@ int bench_editor(const std::vector<std::string>& argv) {
 #endif
 
 int cmd_bench(const std::vector<std::string>& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::cout << with_robot_ids(kUsage) << kGuiUsage;
-    return args.empty() ? kExitBadInput : kExitOk;
-  }
-  if (args[0] != "render" && args[0] != "gui" && args[0] != "editor") {
-    std::cerr << "scstudio bench: unknown benchmark '" << args[0]
-              << "' (expected: render, gui, editor)\n";
-    return kExitBadInput;
-  }
 #ifdef SCS_WITH_GUI
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (args[0] == "editor") return bench_editor(rest);
-  return args[0] == "gui" ? bench_gui(rest) : bench_render(rest);
+  const std::vector<Subcommand> benchmarks = {
+      {"render", bench_render}, {"gui", bench_gui}, {"editor", bench_editor}};
 #else
-  std::cerr << "scstudio bench " << args[0]
-            << ": built without the GUI/renderer (SCS_BUILD_GUI=OFF)\n";
-  return kExitBadInput;
+  const auto without_gui = [](const std::string& name) {
+    return Subcommand{name, [name](const std::vector<std::string>&) {
+                        error_of("bench " + name)
+                            << "built without the GUI/renderer (SCS_BUILD_GUI=OFF)\n";
+                        return kExitBadInput;
+                      }};
+  };
+  const std::vector<Subcommand> benchmarks = {without_gui("render"), without_gui("gui"),
+                                              without_gui("editor")};
 #endif
+  return dispatch_subcommand("bench", with_robot_ids(kUsage) + kGuiUsage + "\n" + kEditorUsage,
+                             benchmarks, args, "benchmark");
 }
 
 }  // namespace scs::app

@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "app/robot_options.h"
 #include "core/common/numbers.h"
@@ -90,21 +89,14 @@ void print_result(const std::string& control, const Robot& robot, const DofStudy
 }  // namespace
 
 int cmd_dof_study(const std::vector<std::string>& argv) {
-  Args args(argv,
-            {"--control", "--robot", "--scene", "--objects", "--user-seed", "--timeout",
-             "--package-path", "--ee"},
-            {"--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kUsage;
-    return kExitOk;
-  }
-  if (!args.ok() || !args.positionals().empty()) {
-    std::cerr << "scstudio dof-study: "
-              << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
-              << "\n"
-              << kUsage;
-    return kExitBadInput;
-  }
+  CommandLine cmd({.name = "dof-study",
+                   .usage = kUsage,
+                   .values = {"--control", "--robot", "--scene", "--objects", "--timeout",
+                              "--package-path", "--ee"},
+                   .integers = {"--user-seed"},
+                   .json = true});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   DofStudyOptions options;
   const std::string control = args.value("--control").value_or("");
   if (control == "classic") {
@@ -112,9 +104,8 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
   } else if (control == "adaptive") {
     options.scheme = adof::DofScheme::kAdaptive;
   } else {
-    std::cerr << "scstudio dof-study: --control must be classic or adaptive"
-              << (control.empty() ? "" : " (got '" + control + "')") << "\n";
-    return kExitBadInput;
+    return cmd.fail("--control must be classic or adaptive" +
+                    (control.empty() ? "" : " (got '" + control + "')"));
   }
   if (const auto list = args.value("--objects")) {
     options.objects.clear();
@@ -124,26 +115,18 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
       if (!item.empty()) options.objects.push_back(item);
     }
     if (options.objects.empty()) {
-      std::cerr << "scstudio dof-study: --objects wants a comma-separated list of names\n";
-      return kExitBadInput;
+      return cmd.fail("--objects wants a comma-separated list of names");
     }
   }
   if (const auto t = args.value("--timeout")) {
     const std::optional<double> s = parse_double(*t);
-    if (!s || !(*s > 0.0)) {
-      std::cerr << "scstudio dof-study: --timeout must be a positive number of seconds\n";
-      return kExitBadInput;
-    }
+    if (!s || !(*s > 0.0)) return cmd.fail("--timeout must be a positive number of seconds");
     options.timeout_s = *s;
   }
   const long long user_seed = args.integer("--user-seed", 1);
-  if (!args.ok() || user_seed < 0) {
-    std::cerr << "scstudio dof-study: "
-              << (args.ok() ? std::string("--user-seed must be >= 0") : args.error()) << "\n";
-    return kExitBadInput;
-  }
+  if (user_seed < 0) return cmd.fail("--user-seed must be >= 0");
   options.user_seed = static_cast<std::uint64_t>(user_seed);
-  std::optional<RobotAndScene> world = robot_and_scene_from(args, "dof-study", "jaco", "shelf");
+  std::optional<RobotAndScene> world = robot_and_scene_from(args, cmd.name(), "jaco", "shelf");
   if (!world) return kExitBadInput;
   const Robot& robot = world->robot;
   const Scene& scene = world->scene;
@@ -152,7 +135,7 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
     std::cerr << "error: " << r.error().str() << "\n";
     return kExitBadInput;
   }
-  if (args.has("--json")) {
+  if (args.json()) {
     std::cout << result_json(control, robot, options, *r).dump(2) << "\n";
   } else {
     print_result(control, robot, *r);

@@ -2,7 +2,6 @@
 // (core/study/study_export.h does the work).
 #include <iostream>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "core/study/study_export.h"
 
@@ -22,28 +21,21 @@ constexpr const char* kUsage =
 }  // namespace
 
 int cmd_export(const std::vector<std::string>& argv) {
-  Args args(argv, {"--out"}, {"--no-notes", "--help"});
-  if (args.has("--help")) {
-    std::cout << kUsage;
-    return kExitOk;
-  }
-  if (!args.ok() || args.positionals().size() != 1 || !args.value("--out")) {
-    std::cerr << "scstudio export: "
-              << (!args.ok()                       ? args.error()
-                  : args.positionals().size() != 1 ? std::string("expected one study database FILE")
-                                                   : std::string("--out DIR is required"))
-              << "\n"
-              << kUsage;
-    return kExitBadInput;
-  }
+  CommandLine cmd({.name = "export",
+                   .usage = kUsage,
+                   .values = {"--out"},
+                   .switches = {"--no-notes"},
+                   .min_positionals = 1,
+                   .max_positionals = 1,
+                   .positionals_message = "expected one study database FILE",
+                   .required = {{"--out", "DIR"}}});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   study::ExportOptions options;
   options.notes = !args.has("--no-notes");
   const std::string out = *args.value("--out");
   const Expected<study::ExportSummary> r = study::export_study(args.positionals()[0], out, options);
-  if (!r) {
-    std::cerr << "scstudio export: " << r.error().str() << "\n";
-    return kExitBadInput;
-  }
+  if (!r) return cmd.fail(r.error().str());
   for (const std::string& f : r->files) std::cout << out << "/" << f << "\n";
   std::cout << r->rows << " rows in " << r->files.size() << " files\n";
   return kExitOk;

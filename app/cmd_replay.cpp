@@ -3,7 +3,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "core/study/trial_replay.h"
 
@@ -23,28 +22,23 @@ constexpr const char* kUsage =
 }  // namespace
 
 int cmd_replay(const std::vector<std::string>& argv) {
-  Args args(argv, {"--participant", "--trial"}, {"--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kUsage;
-    return kExitOk;
-  }
+  CommandLine cmd({.name = "replay",
+                   .usage = kUsage,
+                   .values = {"--participant"},
+                   .integers = {"--trial"},
+                   .json = true,
+                   .min_positionals = 1,
+                   .max_positionals = 1,
+                   .positionals_message = "expected one study database FILE",
+                   .required = {{"--participant", "ID"}}});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   const long long n = args.integer("--trial", 0);
-  std::string problem = args.ok() ? "" : args.error();
-  if (problem.empty() && args.positionals().size() != 1)
-    problem = "expected one study database FILE";
-  if (problem.empty() && !args.value("--participant")) problem = "--participant ID is required";
-  if (problem.empty() && n < 1) problem = "--trial N (from 1) is required";
-  if (!problem.empty()) {
-    std::cerr << "scstudio replay: " << problem << "\n" << kUsage;
-    return kExitBadInput;
-  }
+  if (n < 1) return cmd.usage_error("--trial N (from 1) is required");
   const Expected<study::ReplayResult> r =
       study::replay_trial(args.positionals()[0], *args.value("--participant"), static_cast<int>(n));
-  if (!r) {
-    std::cerr << "scstudio replay: " << r.error().str() << "\n";
-    return kExitBadInput;
-  }
-  if (args.has("--json")) {
+  if (!r) return cmd.fail(r.error().str());
+  if (args.json()) {
     std::cout
         << nlohmann::json{{"trial_id", r->trial_id},
                           {"condition_id", r->key.condition_id},

@@ -8,7 +8,6 @@
 #include <iostream>
 #include <memory>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "core/batch/reproduce.h"
 
@@ -42,27 +41,20 @@ std::string self_executable() {
   return ec ? std::string("scstudio") : p.string();
 }
 
-int bad_input(const std::string& message) {
-  std::cerr << "scstudio reproduce: " << message << "\n" << kUsage;
-  return kExitBadInput;
-}
-
 }  // namespace
 
 int cmd_reproduce(const std::vector<std::string>& argv) {
-  Args args(argv, {"--out", "--jobs"}, {"--quick", "--report-only", "--no-progress", "--help"});
-  if (args.has("--help")) {
-    std::cout << kUsage;
-    return kExitOk;
-  }
+  CommandLine cmd({.name = "reproduce",
+                   .usage = kUsage,
+                   .values = {"--out"},
+                   .integers = {"--jobs"},
+                   .switches = {"--quick", "--report-only", "--no-progress"},
+                   .required = {{"--out", "DIR"}}});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   const long long jobs = args.integer("--jobs", 1);
-  if (!args.ok()) return bad_input(args.error());
-  if (!args.positionals().empty()) {
-    return bad_input("unexpected argument '" + args.positionals()[0] + "'");
-  }
   const auto out = args.value("--out");
-  if (!out) return bad_input("--out DIR is required");
-  if (jobs < 1 || jobs > 256) return bad_input("--jobs must lie in 1..256");
+  if (jobs < 1 || jobs > 256) return cmd.usage_error("--jobs must lie in 1..256");
   batch::ReproduceOptions o;
   o.out_dir = *out;
   o.quick = args.has("--quick");
@@ -88,10 +80,7 @@ int cmd_reproduce(const std::vector<std::string>& argv) {
     };
   }
   const Expected<batch::ReproduceReport> r = batch::reproduce(o);
-  if (!r) {
-    std::cerr << "scstudio reproduce: " << r.error().str() << "\n";
-    return kExitBadInput;
-  }
+  if (!r) return cmd.fail(r.error().str());
   int failed = 0;
   for (const batch::ReproduceSweep& s : r->sweeps) failed += s.failed;
   std::printf("reproduce%s: %zu sweeps in %.1f s (%d runs could not run) -> %s, %zu figures\n",

@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "app/render_cli.h"
 #include "app/robot_options.h"
@@ -76,7 +75,7 @@ std::unique_ptr<Session> display_session_from(const Args& args, const std::strin
   auto session = std::make_unique<Session>(std::make_shared<InputPipeline>(), options);
   // A name the registry does not know has no file to point at: the message alone.
   const auto say = [&](const Diagnostic& d) {
-    std::cerr << "scstudio " << cmd << ": " << (d.file.empty() ? d.message : d.str()) << "\n";
+    error_of(cmd) << (d.file.empty() ? d.message : d.str()) << "\n";
   };
   const std::string scene = args.value("--scene").value_or("table");
   if (scene != "none") {
@@ -95,35 +94,26 @@ std::unique_ptr<Session> display_session_from(const Args& args, const std::strin
 }
 
 int cmd_screenshot(const std::vector<std::string>& argv) {
-  Args args(argv,
-            {"--robot", "--scene", "--camera", "--size", "--out", "--package-path", "--ee",
-             "--aids", "--msaa", "--shadows"},
-            {"--full-detail", "--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << with_robot_ids(kUsage);
-    return kExitOk;
-  }
-  if (!args.ok() || !args.positionals().empty()) {
-    std::cerr << "scstudio screenshot: "
-              << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
-              << "\n"
-              << with_robot_ids(kUsage);
-    return kExitBadInput;
-  }
+  CommandLine cmd({.name = "screenshot",
+                   .usage = with_robot_ids(kUsage),
+                   .values = {"--robot", "--scene", "--camera", "--size", "--out", "--package-path",
+                              "--ee", "--aids", "--shadows"},
+                   .integers = {"--msaa"},
+                   .switches = {"--full-detail"},
+                   .json = true});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   const std::string camera_name = args.value("--camera").value_or("iso");
   const auto preset = render::camera_preset_from_name(camera_name);
   if (!preset) {
-    std::cerr << "scstudio screenshot: unknown camera '" << camera_name << "' (expected one of:";
-    for (const std::string& n : render::camera_preset_names()) std::cerr << " " << n;
-    std::cerr << ")\n";
-    return kExitBadInput;
+    std::string names;
+    for (const std::string& n : render::camera_preset_names()) names += " " + n;
+    return cmd.fail("unknown camera '" + camera_name + "' (expected one of:" + names + ")");
   }
   int width = 1280, height = 720;
   const std::string size_text = args.value("--size").value_or("1280x720");
   if (!parse_size(size_text, &width, &height)) {
-    std::cerr << "scstudio screenshot: bad --size '" << size_text
-              << "' (expected WxH, each 16..8192, e.g. 1280x720)\n";
-    return kExitBadInput;
+    return cmd.fail("bad --size '" + size_text + "' (expected WxH, each 16..8192, e.g. 1280x720)");
   }
   render::VisualAids aids;
   aids.target_ghost = false;
@@ -137,45 +127,29 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
       } else if (item == "workspace") {
         aids.workspace_bounds = true;
       } else if (!item.empty()) {
-        std::cerr << "scstudio screenshot: unknown aid '" << item
-                  << "' (expected frames, collision, workspace)\n";
-        return kExitBadInput;
+        return cmd.fail("unknown aid '" + item + "' (expected frames, collision, workspace)");
       }
     }
   }
   const long long msaa = args.integer("--msaa", 4);
-  if (!args.ok() || msaa < 1 || msaa > 16) {
-    std::cerr << "scstudio screenshot: bad --msaa (expected 1..16)\n";
-    return kExitBadInput;
-  }
+  if (msaa < 1 || msaa > 16) return cmd.fail("bad --msaa (expected 1..16)");
   const auto shadows =
       render::shadow_mode_from_name(args.value("--shadows").value_or("shadow-map"));
-  if (!shadows) {
-    std::cerr << "scstudio screenshot: bad --shadows (expected shadow-map, planar, off, auto)\n";
-    return kExitBadInput;
-  }
+  if (!shadows) return cmd.fail("bad --shadows (expected shadow-map, planar, off, auto)");
   const auto out = args.value("--out");
-  if (!out || out->empty()) {
-    std::cerr << "scstudio screenshot: --out FILE.png is required\n" << with_robot_ids(kUsage);
-    return kExitBadInput;
-  }
+  if (!out || out->empty()) return cmd.usage_error("--out FILE.png is required");
   const std::string suffix = std::filesystem::path(*out).extension().string();
   const QByteArray format =
       QByteArray::fromStdString(suffix.empty() ? "" : suffix.substr(1)).toLower();
   if (format.isEmpty() || !QImageWriter::supportedImageFormats().contains(format)) {
-    std::cerr << "scstudio screenshot: cannot write images of type '" << suffix << "' (" << *out
-              << "); use .png\n";
-    return kExitBadInput;
+    return cmd.fail("cannot write images of type '" + suffix + "' (" + *out + "); use .png");
   }
   {
     // Fail before rendering, not after: can the file be created?
     std::error_code ec;
     const bool existed = std::filesystem::exists(*out, ec);
     std::ofstream probe(*out, std::ios::app);
-    if (!probe) {
-      std::cerr << "scstudio screenshot: cannot write '" << *out << "'\n";
-      return kExitBadInput;
-    }
+    if (!probe) return cmd.fail("cannot write '" + *out + "'");
     probe.close();
     if (!existed) std::filesystem::remove(*out, ec);
   }
@@ -187,10 +161,7 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
 
   std::string error;
   const auto app = render::make_gui_application(&error);
-  if (!error.empty()) {
-    std::cerr << "scstudio screenshot: " << error << "\n";
-    return kExitCheckFailed;
-  }
+  if (!error.empty()) return cmd.fail(error, kExitCheckFailed);
   // A screenshot is one frame: best quality, whatever the renderer.
   render::RenderOptions options;
   options.full_detail = args.has("--full-detail");
@@ -198,10 +169,7 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
   options.shadows = *shadows;
   const auto t0 = std::chrono::steady_clock::now();
   auto offscreen = render::OffscreenRenderer::create(width, height, options, &error);
-  if (!offscreen) {
-    std::cerr << "scstudio screenshot: " << error << "\n";
-    return kExitCheckFailed;
-  }
+  if (!offscreen) return cmd.fail(error, kExitCheckFailed);
   std::vector<std::string> warnings = offscreen->renderer().set_robot(robot.model, robot.tcp_link);
   for (std::string& w : offscreen->renderer().set_scene(scene != nullptr ? *scene : kNoScene)) {
     warnings.push_back(std::move(w));
@@ -214,11 +182,10 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
   const double render_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!image.save(QString::fromStdString(*out), format.constData())) {
-    std::cerr << "scstudio screenshot: cannot write '" << *out << "'\n";
-    return kExitBadInput;
+    return cmd.fail("cannot write '" + *out + "'");
   }
   const render::RenderStats stats = offscreen->renderer().stats();
-  if (args.has("--json")) {
+  if (args.json()) {
     nlohmann::json j;
     j["out"] = *out;
     j["width"] = width;
@@ -247,7 +214,7 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
 #else
 
 int cmd_screenshot(const std::vector<std::string>&) {
-  std::cerr << "scstudio screenshot: built without the GUI/renderer (SCS_BUILD_GUI=OFF)\n";
+  error_of("screenshot") << "built without the GUI/renderer (SCS_BUILD_GUI=OFF)\n";
   return kExitBadInput;
 }
 

@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "core/study/session_engine.h"
 #include "core/study/study_summary.h"
@@ -94,23 +93,17 @@ void print_summary(const study::StudySummary& summary) {
 }
 
 int cmd_study_summary(const std::vector<std::string>& argv) {
-  Args args(argv, {}, {"--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kSummaryUsage;
-    return kExitOk;
-  }
-  if (!args.ok() || args.positionals().size() != 1) {
-    std::cerr << "scstudio study summary: "
-              << (args.ok() ? "expected one study database FILE" : args.error()) << "\n"
-              << kSummaryUsage;
-    return kExitBadInput;
-  }
+  CommandLine cmd({.name = "study summary",
+                   .usage = kSummaryUsage,
+                   .json = true,
+                   .min_positionals = 1,
+                   .max_positionals = 1,
+                   .positionals_message = "expected one study database FILE"});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   const Expected<study::StudySummary> summary = study::summarize_study(args.positionals()[0]);
-  if (!summary) {
-    std::cerr << "scstudio study summary: " << summary.error().str() << "\n";
-    return kExitBadInput;
-  }
-  if (args.has("--json")) {
+  if (!summary) return cmd.fail(summary.error().str());
+  if (args.json()) {
     std::cout << summary_json(*summary).dump(2) << "\n";
   } else {
     print_summary(*summary);
@@ -232,33 +225,27 @@ nlohmann::json report_json(const study::SessionReport& r, const study::SessionOp
 }  // namespace
 
 int cmd_study_run(const std::vector<std::string>& argv) {
-  Args args(argv, {"--participant", "--db", "--user", "--answers", "--actions", "--seed"},
-            {"--resume", "--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kRunUsage;
-    return kExitOk;
-  }
+  CommandLine cmd({.name = "study run",
+                   .usage = kRunUsage,
+                   .values = {"--participant", "--db", "--user", "--answers", "--actions"},
+                   .integers = {"--seed"},
+                   .switches = {"--resume"},
+                   .json = true,
+                   .min_positionals = 1,
+                   .max_positionals = 1,
+                   .positionals_message = "expected one PROTOCOL",
+                   .required = {{"--participant", "ID"}, {"--db", "FILE"}}});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   const long long seed = args.integer("--seed", 1);
-  std::string problem = args.ok() ? "" : args.error();
-  if (problem.empty() && args.positionals().size() != 1) problem = "expected one PROTOCOL";
-  if (problem.empty() && !args.value("--participant")) problem = "--participant ID is required";
-  if (problem.empty() && !args.value("--db")) problem = "--db FILE is required";
   const std::string user_arg = args.value("--user").value_or("expert");
-  const bool user_file = names_participant_file(user_arg);
   Expected<ParticipantModel> user = resolve_participant(user_arg);
-  if (problem.empty() && !user && !user_file) {
-    problem = "--user must be beginner or expert, not '" + user_arg +
-              "' (or a participant model file: a path ending in .yaml)";
+  if (!user && !names_participant_file(user_arg)) {
+    return cmd.usage_error("--user must be beginner or expert, not '" + user_arg +
+                           "' (or a participant model file: a path ending in .yaml)");
   }
-  if (problem.empty() && seed < 0) problem = "--seed must be >= 0";
-  if (!problem.empty()) {
-    std::cerr << "scstudio study run: " << problem << "\n" << kRunUsage;
-    return kExitBadInput;
-  }
-  const auto fail = [](const Diagnostic& d) {
-    std::cerr << "scstudio study run: " << d.str() << "\n";
-    return kExitBadInput;
-  };
+  if (seed < 0) return cmd.usage_error("--seed must be >= 0");
+  const auto fail = [&cmd](const Diagnostic& d) { return cmd.fail(d.str()); };
   if (!user) return fail(user.error());  // a participant file that does not load
   const Expected<study::Protocol> protocol = study::resolve_protocol(args.positionals()[0]);
   if (!protocol) return fail(protocol.error());
@@ -289,12 +276,12 @@ int cmd_study_run(const std::vector<std::string>& argv) {
   line.done();
   if (!report) return fail(report.error());
   for (const study::ScriptedAction& a : report->actions_not_taken) {
-    std::cerr << "scstudio study run: " << *args.value("--actions") << ":" << a.line
-              << ": warning: " << study::action_name(a.request.action) << " at condition "
-              << a.condition << " trial " << a.trial << " attempt " << a.attempt
-              << " was not taken: the session never got there\n";
+    cmd.error() << *args.value("--actions") << ":" << a.line
+                << ": warning: " << study::action_name(a.request.action) << " at condition "
+                << a.condition << " trial " << a.trial << " attempt " << a.attempt
+                << " was not taken: the session never got there\n";
   }
-  if (args.has("--json")) {
+  if (args.json()) {
     std::cout << report_json(*report, options).dump(2) << "\n";
   } else {
     print_report(*report, options);
@@ -303,15 +290,8 @@ int cmd_study_run(const std::vector<std::string>& argv) {
 }
 
 int cmd_study(const std::vector<std::string>& argv) {
-  if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
-    (argv.empty() ? std::cerr : std::cout) << kUsage;
-    return argv.empty() ? kExitBadInput : kExitOk;
-  }
-  const std::vector<std::string> rest(argv.begin() + 1, argv.end());
-  if (argv[0] == "summary") return cmd_study_summary(rest);
-  if (argv[0] == "run") return cmd_study_run(rest);
-  std::cerr << "scstudio study: unknown action '" << argv[0] << "' (run, summary)\n" << kUsage;
-  return kExitBadInput;
+  return dispatch_subcommand("study", kUsage,
+                             {{"run", cmd_study_run}, {"summary", cmd_study_summary}}, argv);
 }
 
 }  // namespace scs::app

@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "core/arbitration/arbitration_settings.h"
 #include "core/arbitration/dqn_agent.h"
@@ -78,25 +77,18 @@ void print_evaluation(const arb::AgentEvaluation& e, std::uint64_t seed) {
 }  // namespace
 
 int cmd_train_agent(const std::vector<std::string>& argv) {
-  Args args(argv, {"--seed", "--episodes", "--out", "--evaluate", "--eval-episodes", "--eval-seed"},
-            {"--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kUsage;
-    return kExitOk;
-  }
-  auto bad = [](const std::string& message) {
-    std::cerr << "scstudio train-agent: " << message << "\n";
-    return kExitBadInput;
-  };
-  if (!args.ok()) return bad(args.error() + "\n" + kUsage);
-  if (!args.positionals().empty()) {
-    return bad("unexpected argument '" + args.positionals()[0] + "'\n" + kUsage);
-  }
+  CommandLine cmd({.name = "train-agent",
+                   .usage = kUsage,
+                   .values = {"--out", "--evaluate"},
+                   .integers = {"--seed", "--episodes", "--eval-episodes", "--eval-seed"},
+                   .json = true});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
+  const auto bad = [&cmd](const std::string& message) { return cmd.fail(message); };
   const long long seed = args.integer("--seed", 1);
   const long long episodes = args.integer("--episodes", arb::DqnTrainingOptions{}.episodes);
   const long long eval_episodes = args.integer("--eval-episodes", 1000);
   const long long eval_seed_arg = args.integer("--eval-seed", -1);
-  if (!args.ok()) return bad(args.error());
   if (seed < 0) return bad("--seed must be >= 0");
   if (episodes < 1 || episodes > 10000000) return bad("--episodes must be from 1 to 10000000");
   if (eval_episodes < 1 || eval_episodes > 10000000) {
@@ -114,7 +106,7 @@ int cmd_train_agent(const std::vector<std::string>& argv) {
     return kExitBadInput;
   }
   const arb::ReachTask task(settings->task);
-  const bool json = args.has("--json");
+  const bool json = args.json();
   auto eval_seed_for = [&](std::uint64_t training_seed) {
     return eval_seed_arg >= 0 ? static_cast<std::uint64_t>(eval_seed_arg)
                               : kEvalSeedOffset + training_seed;

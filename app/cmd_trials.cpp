@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "app/robot_options.h"
 #include "core/common/numbers.h"
@@ -66,14 +65,15 @@ std::optional<Eigen::AlignedBox3d> parse_box(const std::string& text) {
 }  // namespace
 
 int cmd_trials(const std::vector<std::string>& argv) {
-  Args args(argv,
-            {"--task", "--robot", "--trials", "--first", "--seed", "--start-box", "--scene",
-             "--timeout", "--package-path", "--ee"},
-            {"--json", "--help", "--manipulability", "--escape-blocked", kArmOnlyFlag});
-  if (args.has("--help")) {
-    std::cout << with_robot_ids(kUsage);
-    return kExitOk;
-  }
+  CommandLine cmd({.name = "trials",
+                   .usage = with_robot_ids(kUsage),
+                   .values = {"--task", "--robot", "--start-box", "--scene", "--timeout",
+                              "--package-path", "--ee"},
+                   .integers = {"--trials", "--first", "--seed"},
+                   .switches = {"--manipulability", "--escape-blocked", kArmOnlyFlag},
+                   .json = true});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
   TrialOptions options;
   options.trials = static_cast<int>(args.integer("--trials", 15));
   options.first_trial = static_cast<int>(args.integer("--first", 0));
@@ -81,55 +81,37 @@ int cmd_trials(const std::vector<std::string>& argv) {
   options.manipulability = args.has("--manipulability");
   options.escape_blocked = args.has("--escape-blocked");
   options.whole_body = !args.has(kArmOnlyFlag);
-  if (!args.ok() || !args.positionals().empty()) {
-    std::cerr << "scstudio trials: "
-              << (args.ok() ? "unexpected argument '" + args.positionals()[0] + "'" : args.error())
-              << "\n"
-              << with_robot_ids(kUsage);
-    return kExitBadInput;
-  }
   const std::string task_name = args.value("--task").value_or("");
   const std::optional<TrialTask> task = trial_task_from_name(task_name);
   if (!task) {
-    std::cerr << "scstudio trials: --task must be pour, grasp-release, drawer, "
-                 "pick-and-place or far-drawer"
-              << (task_name.empty() ? "" : " (got '" + task_name + "')") << "\n";
-    return kExitBadInput;
+    return cmd.fail("--task must be pour, grasp-release, drawer, pick-and-place or far-drawer" +
+                    (task_name.empty() ? "" : " (got '" + task_name + "')"));
   }
   options.task = *task;
   options.timeout_s = default_timeout_s(*task);
-  if (options.trials < 1) {
-    std::cerr << "scstudio trials: --trials must be >= 1\n";
-    return kExitBadInput;
-  }
-  if (options.first_trial < 0) {
-    std::cerr << "scstudio trials: --first must be >= 0\n";
-    return kExitBadInput;
-  }
+  if (options.trials < 1) return cmd.fail("--trials must be >= 1");
+  if (options.first_trial < 0) return cmd.fail("--first must be >= 0");
   if (const auto box = args.value("--start-box")) {
     options.start_box_W = parse_box(*box);
     if (!options.start_box_W) {
-      std::cerr << "scstudio trials: --start-box wants X0,Y0,Z0,X1,Y1,Z1 in metres with "
-                   "X0 <= X1, Y0 <= Y1, Z0 <= Z1 (got '"
-                << *box << "')\n";
-      return kExitBadInput;
+      return cmd.fail(
+          "--start-box wants X0,Y0,Z0,X1,Y1,Z1 in metres with X0 <= X1, Y0 <= Y1, Z0 <= Z1 "
+          "(got '" +
+          *box + "')");
     }
   }
   if (const auto t = args.value("--timeout")) {
     const std::optional<double> s = parse_double(*t);
-    if (!s || !(*s > 0.0)) {
-      std::cerr << "scstudio trials: --timeout must be a positive number of seconds\n";
-      return kExitBadInput;
-    }
+    if (!s || !(*s > 0.0)) return cmd.fail("--timeout must be a positive number of seconds");
     options.timeout_s = *s;
   }
   std::optional<RobotAndScene> world =
-      robot_and_scene_from(args, "trials", "panda", default_scene(*task));
+      robot_and_scene_from(args, cmd.name(), "panda", default_scene(*task));
   if (!world) return kExitBadInput;
   const Robot& robot = world->robot;
   const Scene& scene = world->scene;
 
-  const bool json = args.has("--json");
+  const bool json = args.json();
   // Progress on stderr: a long run shows it is alive; stdout stays the result.
   const Expected<TrialsReport> report = run_trials(robot, scene, options, [&](int done, int total) {
     std::cerr << "\rtrial " << done << "/" << total << std::flush;

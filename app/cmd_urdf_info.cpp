@@ -3,7 +3,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "app/pose_format.h"
 #include "app/robot_options.h"
@@ -68,18 +67,17 @@ std::string pose_text(const Eigen::Isometry3d& X) {
 }
 
 int cmd_urdf_info(const std::vector<std::string>& argv) {
-  Args args(argv, {"--package-path", "--ee"}, {"--json", "--strict", "--help"});
-  if (args.has("--help")) {
-    std::cout << kUsage;
-    return kExitOk;
-  }
-  if (!args.ok() || args.positionals().size() != 1) {
-    std::cerr << "scstudio urdf-info: " << (args.ok() ? "expected exactly one FILE" : args.error())
-              << "\n"
-              << kUsage;
-    return kExitBadInput;
-  }
-  auto options = urdf_options_from(args, "urdf-info");
+  CommandLine cmd({.name = "urdf-info",
+                   .usage = kUsage,
+                   .values = {"--package-path", "--ee"},
+                   .switches = {"--strict"},
+                   .json = true,
+                   .min_positionals = 1,
+                   .max_positionals = 1,
+                   .positionals_message = "expected exactly one FILE"});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
+  auto options = urdf_options_from(args, cmd.name());
   if (!options) return kExitBadInput;
   options->strict = args.has("--strict");
   auto robot = resolve_robot(args.positionals()[0], *options, args.value("--ee").value_or(""));
@@ -96,7 +94,7 @@ int cmd_urdf_info(const std::vector<std::string>& argv) {
   const std::vector<std::string> roles = joint_roles(*robot);
   const RobotSpec& spec = robot->spec;
 
-  if (args.has("--json")) {
+  if (args.json()) {
     nlohmann::json j;
     j["robot"] = m.name;
     j["file"] = m.source_file;

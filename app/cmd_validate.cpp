@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/args.h"
 #include "app/commands.h"
 #include "core/sct/sct_yaml.h"
 #include "core/study/protocol.h"
@@ -113,18 +112,15 @@ void validate_protocol(const std::string& arg, const std::string& path, bool jso
 }  // namespace
 
 int cmd_validate(const std::vector<std::string>& argv) {
-  Args args(argv, {}, {"--json", "--help"});
-  if (args.has("--help")) {
-    std::cout << kUsage;
-    return kExitOk;
-  }
-  if (!args.ok() || args.positionals().empty()) {
-    std::cerr << "scstudio validate: " << (args.ok() ? "expected at least one FILE" : args.error())
-              << "\n"
-              << kUsage;
-    return kExitBadInput;
-  }
-  const bool json = args.has("--json");
+  CommandLine cmd({.name = "validate",
+                   .usage = kUsage,
+                   .json = true,
+                   .min_positionals = 1,
+                   .max_positionals = -1,
+                   .positionals_message = "expected at least one FILE"});
+  if (const auto done = cmd.parse(argv)) return *done;
+  const Args& args = cmd.args();
+  const bool json = args.json();
   nlohmann::json report = nlohmann::json::array();
   bool all_ok = true;
   for (const std::string& arg : args.positionals()) {

@@ -4,11 +4,9 @@
 #include <string>
 #include <vector>
 
-namespace scs::app {
+#include "app/cli.h"
 
-constexpr int kExitOk = 0;
-constexpr int kExitCheckFailed = 1;
-constexpr int kExitBadInput = 2;
+namespace scs::app {
 
 int cmd_urdf_info(const std::vector<std::string>& args);
 int cmd_run(const std::vector<std::string>& args);

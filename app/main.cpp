@@ -1,8 +1,10 @@
 // scstudio: no subcommand opens the GUI; subcommands run headless.
+#include <algorithm>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "app/cli.h"
 #include "app/commands.h"
 #ifdef SCS_WITH_GUI
 #include "ui/gui_main.h"
@@ -10,83 +12,99 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: scstudio [--robot ID|FILE] [--scene NAME|FILE] [--template NAME]\n"
-    "                [--package-path NAME=DIR]... [--results STUDY.db]\n"
-    "                [--study DB|PROTOCOL [--participant ID]]   (the Study dock opens it)\n"
-    "       scstudio SUBCOMMAND [options]   (each subcommand has --help)\n"
-    "\n"
-    "Without a subcommand, opens the Shared Control Studio window on the default scene\n"
-    "(--results: and the Results window on a study database).\n"
-    "Subcommands:\n"
-    "  urdf-info   describe a robot (URDF file or shipped robot id)\n"
-    "  run         run the simulation headless and print a summary\n"
-    "  screenshot  render one frame offscreen to an image (needs X: xvfb-run -a)\n"
-    "  bench       benchmarks: `bench render` the renderer's frame rate, `bench gui` the window's\n"
-    "              (needs X: xvfb-run -a)\n"
-    "  validate    check template and study protocol files (every error of every file)\n"
-    "  trials      the automaton's experiments (Table II): random starts, success rates\n"
-    "  dof-study   the Shelf task with a scripted user, classic vs adaptive DoF control\n"
-    "  train-agent train the reach task's deep Q-network (arbitration study) and save it\n"
-    "  arbitration-study  reach and grasp with scripted users, arbitration methods compared\n"
-    "  study       run a study session headless (study run), summarise a study (study summary)\n"
-    "  export      a study database as tidy CSV files with a datapackage.json\n"
-    "  replay      run a logged study trial again and compare its final state bit for bit\n"
-    "  batch       sweeps of headless runs (batch run), shard merges, SLURM job arrays\n"
-    "  reproduce   the papers' experiments as batch sweeps, into a report with figures\n";
+struct TopLevel {
+  const char* name;
+  int (*run)(const std::vector<std::string>&);
+  const char* summary;  // its line in `scstudio --help`
+};
+
+// Every subcommand, in the order `scstudio --help` lists them.
+const std::vector<TopLevel>& subcommands() {
+  using namespace scs::app;
+  static const std::vector<TopLevel> all = {
+      {"urdf-info", cmd_urdf_info, "describe a robot (URDF file or shipped robot id)"},
+      {"run", cmd_run, "run the simulation headless and print a summary"},
+      {"screenshot", cmd_screenshot,
+       "render one frame offscreen to an image (needs X: xvfb-run -a)"},
+      {"bench", cmd_bench,
+       "benchmarks: `bench render` the renderer's frame rate, `bench gui` the window's,\n"
+       "              `bench editor` the Template Editor's (needs X: xvfb-run -a)"},
+      {"validate", cmd_validate,
+       "check template and study protocol files (every error of every file)"},
+      {"trials", cmd_trials,
+       "the automaton's experiments (Table II): random starts, success rates"},
+      {"dof-study", cmd_dof_study,
+       "the Shelf task with a scripted user, classic vs adaptive DoF control"},
+      {"train-agent", cmd_train_agent,
+       "train the reach task's deep Q-network (arbitration study) and save it"},
+      {"arbitration-study", cmd_arbitration_study,
+       "reach and grasp with scripted users, arbitration methods compared"},
+      {"study", cmd_study,
+       "run a study session headless (study run), summarise a study (study summary)"},
+      {"export", cmd_export, "a study database as tidy CSV files with a datapackage.json"},
+      {"replay", cmd_replay,
+       "run a logged study trial again and compare its final state bit for bit"},
+      {"batch", cmd_batch, "sweeps of headless runs (batch run), shard merges, SLURM job arrays"},
+      {"reproduce", cmd_reproduce,
+       "the papers' experiments as batch sweeps, into a report with figures"},
+  };
+  return all;
+}
+
+std::string usage() {
+  std::string text =
+      "usage: scstudio [--robot ID|FILE] [--scene NAME|FILE] [--template NAME]\n"
+      "                [--package-path NAME=DIR]... [--results STUDY.db]\n"
+      "                [--study DB|PROTOCOL [--participant ID]]   (the Study dock opens it)\n"
+      "       scstudio SUBCOMMAND [options]   (each subcommand has --help)\n"
+      "\n"
+      "Without a subcommand, opens the Shared Control Studio window on the default scene\n"
+      "(--results: and the Results window on a study database). Qt's own options\n"
+      "(-platform, -style, ...) pass through to it.\n"
+      "Subcommands:\n";
+  for (const TopLevel& s : subcommands()) {
+    std::string name = s.name;
+    // One column for the summaries; a longer name pushes its summary along.
+    name.resize(std::max<std::size_t>(name.size() + 1, 12), ' ');
+    text += "  " + name + s.summary + "\n";
+  }
+  return text;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (!args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "help")) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (!args.empty() && args[0].rfind("-", 0) != 0) {
-    const std::string cmd = args[0];
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0].rfind("-", 0) != 0 && args[0] != "help") {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
-    if (cmd == "urdf-info") return scs::app::cmd_urdf_info(rest);
-    if (cmd == "run") return scs::app::cmd_run(rest);
-    if (cmd == "screenshot") return scs::app::cmd_screenshot(rest);
-    if (cmd == "bench") return scs::app::cmd_bench(rest);
-    if (cmd == "validate") return scs::app::cmd_validate(rest);
-    if (cmd == "trials") return scs::app::cmd_trials(rest);
-    if (cmd == "dof-study") return scs::app::cmd_dof_study(rest);
-    if (cmd == "train-agent") return scs::app::cmd_train_agent(rest);
-    if (cmd == "arbitration-study") return scs::app::cmd_arbitration_study(rest);
-    if (cmd == "study") return scs::app::cmd_study(rest);
-    if (cmd == "export") return scs::app::cmd_export(rest);
-    if (cmd == "replay") return scs::app::cmd_replay(rest);
-    if (cmd == "batch") return scs::app::cmd_batch(rest);
-    if (cmd == "reproduce") return scs::app::cmd_reproduce(rest);
-    std::cerr << "scstudio: unknown subcommand '" << cmd << "'\n" << kUsage;
+    for (const TopLevel& s : subcommands()) {
+      if (args[0] == s.name) return s.run(rest);
+    }
+    scs::app::error_of("") << "unknown subcommand '" << args[0] << "'\n" << usage();
     return scs::app::kExitBadInput;
   }
+  // The window's options; Qt reads its own (-platform, -style) from argv after us.
+  scs::app::CommandLine cmd({.name = "",
+                             .usage = usage(),
+                             .values = {"--robot", "--scene", "--template", "--package-path",
+                                        "--results", "--study", "--participant"},
+                             .max_positionals = -1,
+                             .pass_unknown = true});
+  if (!args.empty() && args[0] == "help") return *cmd.parse({"--help"});
+  if (const auto done = cmd.parse(args)) return *done;
 #ifdef SCS_WITH_GUI
+  const scs::app::Args& a = cmd.args();
   scs::ui::GuiOptions options;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const bool has_value = i + 1 < args.size();
-    if (args[i] == "--robot" && has_value) {
-      options.robot = args[++i];
-    } else if (args[i] == "--scene" && has_value) {
-      options.scene = args[++i];
-    } else if (args[i] == "--template" && has_value) {
-      options.template_name = args[++i];
-    } else if (args[i] == "--package-path" && has_value) {
-      options.package_paths.push_back(args[++i]);
-    } else if (args[i] == "--results" && has_value) {
-      options.results_db = args[++i];  // opens the Results window on it
-    } else if (args[i] == "--study" && has_value) {
-      options.study = args[++i];
-    } else if (args[i] == "--participant" && has_value) {
-      options.participant = args[++i];
-    }
-    // Anything else is left to Qt (e.g. -platform, -style).
-  }
+  options.robot = a.value("--robot").value_or(options.robot);
+  options.scene = a.value("--scene").value_or(options.scene);
+  options.template_name = a.value("--template").value_or(options.template_name);
+  options.package_paths = a.values("--package-path");
+  options.results_db = a.value("--results").value_or(options.results_db);  // the Results window
+  options.study = a.value("--study").value_or(options.study);
+  options.participant = a.value("--participant").value_or(options.participant);
   return scs::ui::run_gui(argc, argv, options);
 #else
-  std::cerr << "scstudio was built without the GUI (SCS_BUILD_GUI=OFF)\n" << kUsage;
+  scs::app::error_of("") << "built without the GUI (SCS_BUILD_GUI=OFF)\n" << usage();
   return scs::app::kExitBadInput;
 #endif
 }

@@ -3,7 +3,7 @@
 #include <memory>
 #include <string>
 
-#include "app/args.h"
+#include "app/cli.h"
 #include "core/session/session.h"
 
 namespace scs::app {

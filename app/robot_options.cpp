@@ -11,7 +11,7 @@ std::optional<UrdfLoadOptions> urdf_options_from(const Args& args, const std::st
   for (const std::string& spec : args.values("--package-path")) {
     std::string error;
     if (!options.packages.add_spec(spec, &error)) {
-      std::cerr << "scstudio " << cmd << ": " << error << "\n";
+      error_of(cmd) << error << "\n";
       return std::nullopt;
     }
   }

@@ -3,7 +3,7 @@
 #include <optional>
 #include <string>
 
-#include "app/args.h"
+#include "app/cli.h"
 #include "core/common/diagnostic.h"
 #include "core/control/control_loop.h"
 #include "core/robot/robot_registry.h"

@@ -28,7 +28,8 @@ if(SCS_INTEGRATION_TEST_SOURCES)
   target_include_directories(scstudio_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(scstudio_integration_tests PRIVATE
     SCS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
-  target_link_libraries(scstudio_integration_tests PRIVATE scstudio_core scs_options GTest::gtest_main
+  target_link_libraries(scstudio_integration_tests PRIVATE scs_app_cli scstudio_core scs_options
+                                                           GTest::gtest_main
                                                            GTest::gmock nlohmann_json::nlohmann_json
                                                            SQLite::SQLite3 PNG::PNG
                                                            tinyxml2::tinyxml2)

@@ -226,7 +226,7 @@ TEST(CliValidate, HelpAndUsageErrors) {
   EXPECT_THAT(none.err, HasSubstr("expected at least one FILE"));
   const auto bad_option = test::run_scstudio({"validate", "--jsn", "x.yaml"});
   EXPECT_EQ(bad_option.exit_code, 2);
-  EXPECT_THAT(bad_option.err, HasSubstr("unknown option --jsn"));
+  EXPECT_THAT(bad_option.err, HasSubstr("scstudio validate: unknown option '--jsn'\n"));
   const auto top = test::run_scstudio({"--help"});
   EXPECT_THAT(top.out, HasSubstr("  validate    check template and study protocol files"));
 }
