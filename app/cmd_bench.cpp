@@ -269,10 +269,6 @@ int bench_render(const std::vector<std::string>& argv) {
   if (const auto problem = render_bench_setup(cmd.args(), s)) return cmd.fail(*problem);
   const std::unique_ptr<Session> session = display_session_from(cmd.args(), cmd.name());
   if (!session) return kExitBadInput;
-  const Robot& robot = *session->robot();
-  const Scene* scene = session->scene();  // null: --scene none
-  const Scene kNoScene;                   // what the renderer draws then: the floor
-
   std::string error;
   const auto app = render::make_gui_application(&error);
   if (!error.empty()) return cmd.fail(error, kExitCheckFailed);
@@ -282,14 +278,11 @@ int bench_render(const std::vector<std::string>& argv) {
   auto offscreen = render::OffscreenRenderer::create(s.width, s.height, s.options, &error);
   if (!offscreen) return cmd.fail(error, kExitCheckFailed);
   t.create_s = std::chrono::duration<double>(Clock::now() - t_load).count();
-  std::vector<std::string> warnings = offscreen->renderer().set_robot(robot.model, robot.tcp_link);
-  for (std::string& w : offscreen->renderer().set_scene(scene != nullptr ? *scene : kNoScene)) {
-    warnings.push_back(std::move(w));
-  }
-  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  (void)show_session(offscreen->renderer(), *session);
   t.meshes_s = std::chrono::duration<double>(Clock::now() - t_load).count() - t.create_s;
   t.before_load_s = seconds_since_process_start() - t.create_s - t.meshes_s;
-  const render::FrameState frame = render::still_frame(robot, scene, session->pose());
+  const render::FrameState frame =
+      render::still_frame(*session->robot(), session->scene(), session->pose());
   const render::Camera camera = render::framing_camera(s.preset, frame);
   offscreen->render_only(frame, camera, render::VisualAids{});
   t.startup_s = seconds_since_process_start();

@@ -1,4 +1,3 @@
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -16,6 +15,7 @@
 #include "core/sct/sct_yaml.h"
 #include "core/session/session.h"
 #include "core/sim/scene.h"
+#include "core/study/headless_run.h"
 
 namespace scs::app {
 namespace {
@@ -163,102 +163,18 @@ Expected<std::shared_ptr<InputRecorder>> open_recorder(const std::string& path, 
   return std::shared_ptr<InputRecorder>(std::move(opened.value()));
 }
 
-// What the run measured, tick by tick.
-struct RunStats {
-  std::vector<std::string> templates_completed, states_visited;
-  std::vector<std::string> input_warnings;  // device notices
-  std::size_t restored = 0;
-  double max_drift_m = 0.0;
-  long long motion_ticks = 0;
-  double max_force_N = 0.0, max_contact_N = 0.0, max_grip_N = 0.0;
-  double max_speed_ratio = 0.0;
-  double wall_s = 0.0;
-};
-
-// The session ticks `steps` times, the templates taking over from each other at their
-// goals. Without input every tick gets the zero command, so the robot must hold still
-// (safety rule); the drift is reported so it can be checked.
-Expected<RunStats> run_ticks(Session& session, InputPipeline& pipeline, long long steps,
-                             std::size_t template_count) {
-  RunStats s;
-  ControlLoop& loop = *session.loop();  // never rebuilt: the run does not reset
-  const Eigen::Isometry3d X_WT_start = loop.tcp_pose();
-  const SctController* sct = nullptr;  // the session's running template
-  std::optional<Eigen::Isometry3d> last_target;
-  auto start_template = [&]() -> Expected<void> {
-    Expected<bool> started = session.next_template();
-    if (!started) return started.error();
-    sct = session.trial().sct.get();
-    // Where the template starts: not a motion (the engine's H is the grasp point's pose).
-    last_target = sct->engine().pose() * loop.X_TG().inverse();
-    s.states_visited.push_back(sct->engine().templ().states[sct->engine().state()].name);
-    return {};
-  };
-  if (template_count > 0) {
-    if (Expected<void> ok = start_template(); !ok) return ok.error();
-  }
-  double force_window_N = 0.0, contact_window_N = 0.0, grip_window_N = 0.0;
-  Eigen::VectorXd last_q_command = loop.joint_command();
-  const auto t0 = std::chrono::steady_clock::now();
-  for (long long i = 0; i < steps; ++i) {
-    // The session's scheme: the running template, else direct teleoperation.
-    Command command;
-    const SampleRecord last = session.tick(&command);
-    // A tick with motion: a twist, or a TCP target that differs from the last one.
-    s.motion_ticks += command.X_WT
-                          ? !(last_target && command.X_WT->matrix() == last_target->matrix())
-                          : !command.is_zero();
-    last_target = command.X_WT;
-    if (sct && sct->last().entered) {
-      s.states_visited.push_back(sct->engine().templ().states[sct->last().state].name);
-    }
-    for (InputNotice& n : pipeline.take_notices()) s.input_warnings.push_back(std::move(n.text));
-    if (sct && sct->engine().state() == sct->engine().goal() &&
-        session.trial_template() < static_cast<int>(template_count)) {
-      // The next template takes over from here, at the pose the last one reached.
-      s.templates_completed.push_back(sct->engine().templ().name);
-      if (Expected<void> ok = start_template(); !ok) return ok.error();
-    }
-    for (const SimEvent& e : last.events) s.restored += e.kind == SimEvent::Kind::kStateRestored;
-    s.max_drift_m =
-        std::max(s.max_drift_m, (last.X_WT.translation() - X_WT_start.translation()).norm());
-    // Peak force on the hand, over 10 ms windows: a single-tick contact spike is not the
-    // force the task applies.
-    force_window_N += loop.sim().flange_wrench().head<3>().norm();
-    contact_window_N += loop.sim().contact_force_W().norm();
-    grip_window_N += loop.sim().grip_force_N();
-    if ((i + 1) % 10 == 0) {
-      s.max_force_N = std::max(s.max_force_N, force_window_N / 10.0);
-      s.max_contact_N = std::max(s.max_contact_N, contact_window_N / 10.0);
-      s.max_grip_N = std::max(s.max_grip_N, grip_window_N / 10.0);
-      force_window_N = contact_window_N = grip_window_N = 0.0;
-    }
-    // The joint command's speed against the joints' limits (1 = at the limit).
-    const Eigen::VectorXd& v_limit = loop.joint_speed_limit();
-    for (Eigen::Index k = 0; k < v_limit.size(); ++k) {
-      if (v_limit[k] > 0.0 && last_q_command.size() == v_limit.size()) {
-        const double v = std::abs(loop.joint_command()[k] - last_q_command[k]) / loop.sim().dt_s();
-        s.max_speed_ratio = std::max(s.max_speed_ratio, v / v_limit[k]);
-      }
-    }
-    last_q_command = loop.joint_command();
-  }
-  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return s;
-}
-
 // What a run reports, with where it came from.
 struct RunReport {
   const Session& session;
   const RunInputs& in;
-  const RunStats& stats;
+  const HeadlessRunStats& stats;
   const char* input_kind;
   const InputRecorder* recorder;
 };
 
 nlohmann::json run_json(const RunReport& r) {
   const ControlLoop& loop = *r.session.loop();
-  const RunStats& s = r.stats;
+  const HeadlessRunStats& s = r.stats;
   const double sim_s = loop.sim().time_s();
   nlohmann::json j;
   j["robot"] = r.session.robot()->spec.id;
@@ -279,11 +195,12 @@ nlohmann::json run_json(const RunReport& r) {
   j["joints"] = joints;
   j["end_effector"] = {{"link", r.session.robot()->spec.tcp_link},
                        {"pose", pose_json(loop.tcp_pose())}};
-  j["max_tcp_drift_m"] = s.max_drift_m;
-  j["max_hand_force_N"] = s.max_force_N;       // the wrist sensor: grip and load included
-  j["max_contact_force_N"] = s.max_contact_N;  // the surroundings on hand and held object
-  j["max_grip_force_N"] = s.max_grip_N;        // the hand squeezing what it holds
-  j["max_joint_command_speed_ratio"] = s.max_speed_ratio;  // <= 1: within the speed limits
+  j["max_tcp_drift_m"] = s.max_tcp_drift_m;
+  j["max_hand_force_N"] = s.max_hand_force_N;        // the wrist sensor: grip and load included
+  j["max_contact_force_N"] = s.max_contact_force_N;  // the surroundings on hand and held object
+  j["max_grip_force_N"] = s.max_grip_force_N;        // the hand squeezing what it holds
+  j["max_joint_command_speed_ratio"] =
+      s.max_joint_command_speed_ratio;  // <= 1: within the speed limits
   j["grasped_object"] = loop.sim().grasped_object_name();
   nlohmann::json objects = nlohmann::json::array();
   for (int i = 0; i < loop.sim().object_count(); ++i) {
@@ -295,7 +212,7 @@ nlohmann::json run_json(const RunReport& r) {
     objects.push_back({{"name", o.name}, {"pose", pose_json(X_WO)}, {"tilt_rad", tilt}});
   }
   j["objects"] = objects;
-  j["states_restored"] = s.restored;
+  j["states_restored"] = s.states_restored;
   nlohmann::json bindings_names = nlohmann::json::array();
   for (const Bindings& b : r.in.bindings) bindings_names.push_back(b.name);
   j["input"] = {{"source", r.input_kind},
@@ -317,7 +234,7 @@ nlohmann::json run_json(const RunReport& r) {
 
 void print_run(const RunReport& r) {
   const ControlLoop& loop = *r.session.loop();
-  const RunStats& s = r.stats;
+  const HeadlessRunStats& s = r.stats;
   const double sim_s = loop.sim().time_s();
   std::cout << "robot: " << r.session.robot()->spec.id << "  scene: " << r.session.scene()->name
             << "  seed: " << r.in.seed << "\n"
@@ -332,7 +249,7 @@ void print_run(const RunReport& r) {
   }
   std::cout << "end-effector (" << r.session.robot()->spec.tcp_link
             << "): " << pose_text(loop.tcp_pose()) << "\n"
-            << "max TCP distance from the start: " << s.max_drift_m << " m\n"
+            << "max TCP distance from the start: " << s.max_tcp_drift_m << " m\n"
             << "input: " << r.input_kind << ", " << s.motion_ticks << " ticks with motion\n";
   for (const std::string& w : s.input_warnings) std::cout << "input warning: " << w << "\n";
   if (r.recorder) std::cout << "input recorded to " << r.recorder->path() << "\n";
@@ -341,8 +258,8 @@ void print_run(const RunReport& r) {
     for (const std::string& st : s.states_visited) std::cout << " " << st;
     std::cout << (sct->engine().state() == sct->engine().goal() ? " (goal reached)" : "") << "\n";
   }
-  if (s.restored > 0) {
-    std::cout << "states restored after a numerical blow-up: " << s.restored << "\n";
+  if (s.states_restored > 0) {
+    std::cout << "states restored after a numerical blow-up: " << s.states_restored << "\n";
   }
 }
 
@@ -396,7 +313,8 @@ int cmd_run(const std::vector<std::string>& argv) {
     recorder = opened.value();
     pipeline->set_recorder(recorder);
   }
-  const Expected<RunStats> stats = run_ticks(session, *pipeline, in.steps, in.templates.size());
+  const Expected<HeadlessRunStats> stats =
+      run_headless(session, *pipeline, in.steps, in.templates.size());
   if (!stats) return bad(stats.error());
   if (recorder && !recorder->finish()) {
     std::cerr << "error: " << recorder->path() << ": " << recorder->error() << "\n";

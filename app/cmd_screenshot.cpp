@@ -93,6 +93,17 @@ std::unique_ptr<Session> display_session_from(const Args& args, const std::strin
   return session;
 }
 
+std::vector<std::string> show_session(render::Renderer& renderer, const Session& session) {
+  const Robot& robot = *session.robot();
+  const Scene kNoScene;  // what the renderer draws without a scene: the floor
+  std::vector<std::string> warnings = renderer.set_robot(robot.model, robot.tcp_link);
+  for (std::string& w : renderer.set_scene(session.scene() ? *session.scene() : kNoScene)) {
+    warnings.push_back(std::move(w));
+  }
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  return warnings;
+}
+
 int cmd_screenshot(const std::vector<std::string>& argv) {
   CommandLine cmd({.name = "screenshot",
                    .usage = with_robot_ids(kUsage),
@@ -157,7 +168,6 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
   if (!session) return kExitBadInput;
   const Robot& robot = *session->robot();
   const Scene* scene = session->scene();  // null: --scene none
-  const Scene kNoScene;                   // what the renderer draws then: the floor
 
   std::string error;
   const auto app = render::make_gui_application(&error);
@@ -170,11 +180,7 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
   const auto t0 = std::chrono::steady_clock::now();
   auto offscreen = render::OffscreenRenderer::create(width, height, options, &error);
   if (!offscreen) return cmd.fail(error, kExitCheckFailed);
-  std::vector<std::string> warnings = offscreen->renderer().set_robot(robot.model, robot.tcp_link);
-  for (std::string& w : offscreen->renderer().set_scene(scene != nullptr ? *scene : kNoScene)) {
-    warnings.push_back(std::move(w));
-  }
-  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  const std::vector<std::string> warnings = show_session(offscreen->renderer(), *session);
 
   const render::FrameState frame = render::still_frame(robot, scene, session->pose());
   const render::Camera camera = render::framing_camera(*preset, frame);

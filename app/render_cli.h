@@ -2,9 +2,16 @@
 // Argument helpers shared by `screenshot` and `bench render` (defined in cmd_screenshot.cpp).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "app/cli.h"
 #include "core/session/session.h"
+
+#ifdef SCS_WITH_GUI
+namespace scs::render {
+class Renderer;
+}
+#endif
 
 namespace scs::app {
 
@@ -17,5 +24,11 @@ namespace scs::app {
 // stderr. On a problem prints "scstudio CMD: ..." and returns null (the caller exits 2).
 [[nodiscard]] std::unique_ptr<Session> display_session_from(const Args& args,
                                                             const std::string& cmd);
+
+#ifdef SCS_WITH_GUI
+// The session's robot and scene (for --scene none the floor alone) into the renderer; the
+// renderer's warnings (a mesh it cannot load) on stderr as "warning: ..." lines, and returned.
+std::vector<std::string> show_session(render::Renderer& renderer, const Session& session);
+#endif
 
 }  // namespace scs::app
