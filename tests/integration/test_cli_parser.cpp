@@ -12,16 +12,16 @@ namespace {
 
 using Kind = ParseResult::Kind;
 
-CommandSpec batch_run_spec() {
-  return {.name = "batch run",
-          .usage = "usage: scstudio batch run SPEC --out FILE\n",
-          .values = {"--out", "--done-in"},
-          .integers = {"--jobs"},
-          .switches = {"--no-progress"},
+CommandSpec plan_spec() {
+  return {.name = "plan go",
+          .usage = "usage: scstudio plan go PLAN --out FILE\n",
+          .values = {"--out", "--also"},
+          .integers = {"--count"},
+          .switches = {"--quiet"},
           .json = true,
           .min_positionals = 1,
           .max_positionals = 1,
-          .positionals_message = "expected one SPEC",
+          .positionals_message = "expected one PLAN",
           .required = {{"--out", "FILE"}}};
 }
 
@@ -32,49 +32,49 @@ std::string problem_of(const CommandSpec& spec, const std::vector<std::string>& 
 }
 
 TEST(CliParser, ReadsValuesSwitchesIntegersAndPositionals) {
-  const ParseResult r = parse_command_line(
-      batch_run_spec(), {"a.yaml", "--out", "x.db", "--done-in=one.db", "--done-in", "two.db",
-                         "--jobs", "-3", "--no-progress", "--json"});
+  const ParseResult r =
+      parse_command_line(plan_spec(), {"a.yaml", "--out", "x.db", "--also=one.db", "--also",
+                                       "two.db", "--count", "-3", "--quiet", "--json"});
   ASSERT_EQ(r.kind, Kind::kOk) << r.error;
   EXPECT_EQ(r.args.positionals(), std::vector<std::string>{"a.yaml"});
   EXPECT_EQ(r.args.value("--out"), "x.db");
-  EXPECT_EQ(r.args.values("--done-in"), (std::vector<std::string>{"one.db", "two.db"}));
-  EXPECT_EQ(r.args.integer("--jobs", 1), -3);  // a negative number is a value, not a flag
-  EXPECT_TRUE(r.args.has("--no-progress"));
+  EXPECT_EQ(r.args.values("--also"), (std::vector<std::string>{"one.db", "two.db"}));
+  EXPECT_EQ(r.args.integer("--count", 1), -3);  // a negative number is a value, not a flag
+  EXPECT_TRUE(r.args.has("--quiet"));
   EXPECT_TRUE(r.args.json());
   EXPECT_FALSE(r.args.has("--claims"));
   EXPECT_EQ(r.args.value("--claims"), std::nullopt);
 }
 
 TEST(CliParser, TheLastValueOfAFlagGivenTwiceCounts) {
-  const ParseResult r = parse_command_line(batch_run_spec(), {"a", "--out", "1", "--out=2"});
+  const ParseResult r = parse_command_line(plan_spec(), {"a", "--out", "1", "--out=2"});
   ASSERT_EQ(r.kind, Kind::kOk) << r.error;
   EXPECT_EQ(r.args.value("--out"), "2");
 }
 
 TEST(CliParser, AFlagNotGivenFallsBack) {
-  const ParseResult r = parse_command_line(batch_run_spec(), {"a", "--out", "x"});
+  const ParseResult r = parse_command_line(plan_spec(), {"a", "--out", "x"});
   ASSERT_EQ(r.kind, Kind::kOk) << r.error;
-  EXPECT_EQ(r.args.integer("--jobs", 7), 7);
+  EXPECT_EQ(r.args.integer("--count", 7), 7);
   EXPECT_FALSE(r.args.json());
 }
 
 TEST(CliParser, EachBadCommandLineHasItsMessage) {
-  const CommandSpec spec = batch_run_spec();
+  const CommandSpec spec = plan_spec();
   EXPECT_EQ(problem_of(spec, {"a", "--out", "x", "--no-such-option"}),
             "unknown option '--no-such-option'");
   EXPECT_EQ(problem_of(spec, {"a", "--out=x", "--nope=3"}), "unknown option '--nope'");
   EXPECT_EQ(problem_of(spec, {"a", "--out"}), "--out needs a value");
-  EXPECT_EQ(problem_of(spec, {"a", "--out", "x", "--jobs", "four"}),
-            "--jobs expects an integer, got 'four'");
-  EXPECT_EQ(problem_of(spec, {"a", "--out", "x", "--jobs", "4x"}),
-            "--jobs expects an integer, got '4x'");
+  EXPECT_EQ(problem_of(spec, {"a", "--out", "x", "--count", "four"}),
+            "--count expects an integer, got 'four'");
+  EXPECT_EQ(problem_of(spec, {"a", "--out", "x", "--count", "4x"}),
+            "--count expects an integer, got '4x'");
   EXPECT_EQ(problem_of(spec, {"a", "--out", "x", "--json=yes"}), "--json takes no value");
-  EXPECT_EQ(problem_of(spec, {"--out", "x"}), "expected one SPEC");
-  EXPECT_EQ(problem_of(spec, {"a", "b", "--out", "x"}), "expected one SPEC");
+  EXPECT_EQ(problem_of(spec, {"--out", "x"}), "expected one PLAN");
+  EXPECT_EQ(problem_of(spec, {"a", "b", "--out", "x"}), "expected one PLAN");
   EXPECT_EQ(problem_of(spec, {"a"}), "--out FILE is required");
   // The first problem is the one told.
-  EXPECT_EQ(problem_of(spec, {"--bad", "--jobs", "x"}), "unknown option '--bad'");
+  EXPECT_EQ(problem_of(spec, {"--bad", "--count", "x"}), "unknown option '--bad'");
 }
 
 TEST(CliParser, WithoutPositionalsAnExtraArgumentIsNamed) {
@@ -91,7 +91,7 @@ TEST(CliParser, JsonIsASwitchOnlyWhereDeclared) {
 }
 
 TEST(CliParser, HelpWinsOverEveryError) {
-  const CommandSpec spec = batch_run_spec();
+  const CommandSpec spec = plan_spec();
   EXPECT_EQ(parse_command_line(spec, {"--no-such-option", "--help"}).kind, Kind::kHelp);
   EXPECT_EQ(parse_command_line(spec, {"-h"}).kind, Kind::kHelp);
   // ... except as another flag's value, or after "--".
@@ -114,30 +114,30 @@ TEST(CliParser, PassUnknownLeavesOtherOptionsAlone) {
 }
 
 TEST(CliParser, HelpGoesToStdoutWithExitZero) {
-  CommandLine cmd(batch_run_spec());
+  CommandLine cmd(plan_spec());
   std::ostringstream out, err;
   EXPECT_EQ(cmd.parse({"--help"}, out, err), kExitOk);
-  EXPECT_EQ(out.str(), "usage: scstudio batch run SPEC --out FILE\n");
+  EXPECT_EQ(out.str(), "usage: scstudio plan go PLAN --out FILE\n");
   EXPECT_EQ(err.str(), "");
 }
 
 TEST(CliParser, ABadCommandLineGoesToStderrWithItsNameAndUsageAndExitTwo) {
-  CommandLine cmd(batch_run_spec());
+  CommandLine cmd(plan_spec());
   std::ostringstream out, err;
   EXPECT_EQ(cmd.parse({"a", "--out", "x", "--no-such-option"}, out, err), kExitBadInput);
   EXPECT_EQ(out.str(), "");
   EXPECT_EQ(err.str(),
-            "scstudio batch run: unknown option '--no-such-option'\n"
-            "usage: scstudio batch run SPEC --out FILE\n");
+            "scstudio plan go: unknown option '--no-such-option'\n"
+            "usage: scstudio plan go PLAN --out FILE\n");
 }
 
 TEST(CliParser, AGoodCommandLineLeavesItsArgumentsAndPrintsNothing) {
-  CommandLine cmd(batch_run_spec());
+  CommandLine cmd(plan_spec());
   std::ostringstream out, err;
   EXPECT_EQ(cmd.parse({"a.yaml", "--out", "x.db"}, out, err), std::nullopt);
   EXPECT_EQ(out.str() + err.str(), "");
   EXPECT_EQ(cmd.args().value("--out"), "x.db");
-  EXPECT_EQ(cmd.name(), "batch run");
+  EXPECT_EQ(cmd.name(), "plan go");
 }
 
 }  // namespace
