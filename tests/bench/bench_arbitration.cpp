@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "bench/bench_stats.h"
+#include "support/bench_stats.h"
 #include "core/arbitration/adaptive_arbitration.h"
 #include "core/arbitration/agent_factory.h"
 #include "core/arbitration/reach_agent.h"

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "bench/bench_stats.h"
+#include "support/bench_stats.h"
 #include "core/control/control_loop.h"
 #include "core/perception/perception.h"
 #include "core/robot/robot_registry.h"

@@ -10,8 +10,8 @@
 #include <span>
 #include <vector>
 
-#include "bench/bench_stats.h"
-#include "bench/bench_templates.h"
+#include "support/bench_stats.h"
+#include "support/bench_templates.h"
 #include "core/control/control_loop.h"
 #include "core/robot/robot_registry.h"
 #include "core/sct/robot_aware_loss.h"

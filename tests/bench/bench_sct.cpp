@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "bench/bench_templates.h"
+#include "support/bench_templates.h"
 #include "core/sct/sct_engine.h"
 
 namespace scs::sct {

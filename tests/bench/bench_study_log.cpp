@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "bench/bench_stats.h"
+#include "support/bench_stats.h"
 #include "core/study/study_log.h"
 #include "core/study/trial_recording.h"
 #include "support/test_paths.h"

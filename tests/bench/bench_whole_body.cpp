@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "bench/bench_stats.h"
+#include "support/bench_stats.h"
 #include "support/mobile_arm.h"
 
 namespace scs {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/sct/template_command_source.h"
-#include "gl/gl_test_support.h"
+#include "support/offscreen_frames.h"
 
 namespace scs {
 namespace {

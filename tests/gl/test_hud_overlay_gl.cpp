@@ -10,7 +10,7 @@
 
 #include "core/adaptive_dof/dof_arrows.h"
 #include "core/adaptive_dof/dof_modes.h"
-#include "gl/gl_test_support.h"
+#include "support/offscreen_frames.h"
 
 namespace scs {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "gl/gl_test_support.h"
+#include "support/offscreen_frames.h"
 
 namespace scs {
 namespace {

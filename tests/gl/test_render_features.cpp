@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "gl/gl_test_support.h"
-#include "integration/cli_process.h"
+#include "support/offscreen_frames.h"
+#include "support/cli_process.h"
 #include "support/test_paths.h"
 
 namespace scs {

@@ -9,7 +9,7 @@
 #include <regex>
 #include <sstream>
 
-#include "gl/gl_test_support.h"
+#include "support/offscreen_frames.h"
 #include "support/external_data.h"
 #include "support/test_paths.h"
 

@@ -12,7 +12,7 @@
 
 #include "core/session/session.h"
 #include "core/study/study_log.h"
-#include "gl/gl_test_support.h"
+#include "support/offscreen_frames.h"
 #include "render/scene_view.h"
 #include "support/test_paths.h"
 #include "ui/results_view.h"

@@ -16,7 +16,7 @@
 #include <tuple>
 #include <vector>
 
-#include "gl/gl_test_support.h"
+#include "support/offscreen_frames.h"
 #include "render/view_quality.h"
 #include "ui/main_window.h"
 #include "ui/sim_frame.h"

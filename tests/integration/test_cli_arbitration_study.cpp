@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 
 namespace scs {
 namespace {

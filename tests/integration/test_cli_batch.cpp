@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/batch/batch_db.h"
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 #include "support/test_paths.h"
 
 namespace scs {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 
 namespace scs {
 namespace {

@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 
 namespace scs {
 namespace {

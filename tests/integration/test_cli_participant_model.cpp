@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 #include "support/test_paths.h"
 
 namespace scs {

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 #include "support/test_paths.h"
 
 namespace scs {

@@ -15,7 +15,7 @@
 #include <random>
 #include <sstream>
 
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 #include "support/test_paths.h"
 
 namespace scs {

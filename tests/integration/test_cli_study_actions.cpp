@@ -8,7 +8,7 @@
 #include <map>
 #include <sstream>
 
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 #include "support/test_paths.h"
 
 namespace scs {

@@ -20,7 +20,7 @@
 #include <thread>
 
 #include "core/study/study_log.h"
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 #include "support/test_paths.h"
 
 namespace scs {

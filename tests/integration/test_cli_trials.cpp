@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 
 namespace scs {
 namespace {

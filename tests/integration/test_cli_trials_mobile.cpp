@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 
 namespace scs {
 namespace {

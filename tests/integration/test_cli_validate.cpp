@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/sct/sct_yaml.h"
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 #include "support/test_paths.h"
 
 namespace scs {

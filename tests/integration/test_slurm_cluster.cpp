@@ -23,7 +23,7 @@
 #include <thread>
 
 #include "core/batch/batch_db.h"
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 #include "support/test_paths.h"
 
 namespace scs {

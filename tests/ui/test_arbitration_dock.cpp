@@ -28,7 +28,7 @@
 #include "ui/arbitration_plot.h"
 #include "ui/control_modes_dock.h"
 #include "ui/main_window.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -20,7 +20,7 @@
 #include "ui/automaton_plot_dock.h"
 #include "ui/task_dock.h"
 #include "ui/viewport_placeholder.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

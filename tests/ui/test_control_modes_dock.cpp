@@ -9,7 +9,7 @@
 #include "ui/control_modes_dock.h"
 #include "ui/main_window.h"
 #include "ui/task_dock.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

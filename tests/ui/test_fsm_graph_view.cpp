@@ -12,7 +12,7 @@
 
 #include "core/sct/sct_yaml.h"
 #include "ui/fsm_graph_view.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

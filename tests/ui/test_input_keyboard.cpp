@@ -17,7 +17,7 @@
 #include "ui/input_dock.h"
 #include "ui/key_names.h"
 #include "ui/viewport.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "core/input/input_frame.h"
 #include "ui/key_names.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -26,7 +26,7 @@
 #include "ui/smart_glasses_panel.h"
 #include "ui/study_dock.h"
 #include "ui/task_dock.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -3,7 +3,7 @@
 #include <QAction>
 
 #include "ui/viewport_placeholder.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

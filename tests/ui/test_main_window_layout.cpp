@@ -14,7 +14,7 @@
 
 #include "render/frame_state.h"
 #include "ui/viewport_placeholder.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

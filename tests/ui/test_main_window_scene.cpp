@@ -8,7 +8,7 @@
 
 #include "support/test_paths.h"
 #include "ui/viewport_placeholder.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -7,7 +7,7 @@
 #include "core/input/input_pipeline.h"
 #include "core/session/session.h"
 #include "ui/control_modes_dock.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

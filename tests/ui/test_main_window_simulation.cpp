@@ -9,7 +9,7 @@
 
 #include "support/test_paths.h"
 #include "ui/input_dock.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -24,7 +24,7 @@
 #include "ui/questionnaire_form.h"
 #include "ui/tlx_scale.h"
 #include "ui/translations.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

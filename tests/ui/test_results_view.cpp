@@ -22,7 +22,7 @@
 #include "ui/results_charts.h"
 #include "ui/results_view.h"
 #include "ui/trial_player.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -12,7 +12,7 @@
 #include "core/adaptive_dof/dof_modes.h"
 #include "render/hud_overlay.h"
 #include "ui/smart_glasses_panel.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

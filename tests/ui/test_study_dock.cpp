@@ -22,7 +22,7 @@
 #include "core/study/study_log.h"
 #include "support/test_paths.h"
 #include "ui/study_dock.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -36,7 +36,7 @@
 #include "ui/participant_window.h"
 #include "ui/questionnaire_form.h"
 #include "ui/study_dock.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -25,7 +25,7 @@
 #include "ui/study_dock.h"
 #include "ui/task_dock.h"
 #include "ui/template_editor_dock.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -15,7 +15,7 @@
 #include "ui/input_dock.h"
 #include "ui/task_dock.h"
 #include "ui/viewport.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -30,7 +30,7 @@
 #include "ui/code_editor.h"
 #include "ui/problems_list.h"
 #include "ui/template_editor_dock.h"
-#include "ui_test_support.h"
+#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

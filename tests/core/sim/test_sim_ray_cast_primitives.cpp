@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "perception_test_support.h"
+#include "support/perception_rig.h"
 
 namespace scs::perception {
 namespace {

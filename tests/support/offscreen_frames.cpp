@@ -1,4 +1,4 @@
-#include "gl/gl_test_support.h"
+#include "support/offscreen_frames.h"
 
 #include <gtest/gtest.h>
 

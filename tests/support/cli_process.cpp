@@ -1,4 +1,4 @@
-#include "integration/cli_process.h"
+#include "support/cli_process.h"
 
 #include <fcntl.h>
 #include <poll.h>
