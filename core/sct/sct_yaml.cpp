@@ -11,8 +11,8 @@ namespace scs::sct {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& template_keys() {
-  // The union of the Parser's keys() lists (sct_yaml_read*.cpp) (the test of completion checks that every
-  // key of the shipped templates is here).
+  // The union of the Parser's keys() lists (sct_yaml_read*.cpp) (the test of completion checks that
+  // every key of the shipped templates is here).
   static const std::vector<std::string> keys = [] {
     std::set<std::string> k = {"name",
                                "description",

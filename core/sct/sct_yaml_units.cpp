@@ -1,7 +1,7 @@
 #include "core/sct/sct_yaml_units.h"
 
-#include <charconv>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <optional>
 #include <vector>

@@ -11,10 +11,10 @@
 #include <random>
 #include <vector>
 
-#include "support/bench_stats.h"
 #include "core/arbitration/adaptive_arbitration.h"
 #include "core/arbitration/agent_factory.h"
 #include "core/arbitration/reach_agent.h"
+#include "support/bench_stats.h"
 
 namespace scs::arb {
 namespace {

@@ -11,11 +11,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "support/bench_stats.h"
 #include "core/control/control_loop.h"
 #include "core/perception/perception.h"
 #include "core/robot/robot_registry.h"
 #include "core/sim/scene.h"
+#include "support/bench_stats.h"
 
 namespace scs::perception {
 namespace {

@@ -10,8 +10,6 @@
 #include <span>
 #include <vector>
 
-#include "support/bench_stats.h"
-#include "support/bench_templates.h"
 #include "core/control/control_loop.h"
 #include "core/robot/robot_registry.h"
 #include "core/sct/robot_aware_loss.h"
@@ -19,6 +17,8 @@
 #include "core/sct/sct_engine.h"
 #include "core/sct/von_mises_fisher.h"
 #include "core/sim/scene.h"
+#include "support/bench_stats.h"
+#include "support/bench_templates.h"
 
 namespace scs::sct {
 namespace {

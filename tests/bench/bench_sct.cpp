@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "support/bench_templates.h"
 #include "core/sct/sct_engine.h"
+#include "support/bench_templates.h"
 
 namespace scs::sct {
 namespace {

@@ -15,9 +15,9 @@
 #include <thread>
 #include <vector>
 
-#include "support/bench_stats.h"
 #include "core/study/study_log.h"
 #include "core/study/trial_recording.h"
+#include "support/bench_stats.h"
 #include "support/test_paths.h"
 
 namespace scs::study {

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "support/offscreen_frames.h"
 #include "support/cli_process.h"
+#include "support/offscreen_frames.h"
 #include "support/test_paths.h"
 
 namespace scs {

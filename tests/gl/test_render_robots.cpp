@@ -9,8 +9,8 @@
 #include <regex>
 #include <sstream>
 
-#include "support/offscreen_frames.h"
 #include "support/external_data.h"
+#include "support/offscreen_frames.h"
 #include "support/test_paths.h"
 
 namespace scs {

@@ -12,8 +12,8 @@
 
 #include "core/session/session.h"
 #include "core/study/study_log.h"
-#include "support/offscreen_frames.h"
 #include "render/scene_view.h"
+#include "support/offscreen_frames.h"
 #include "support/test_paths.h"
 #include "ui/results_view.h"
 #include "ui/trial_player.h"

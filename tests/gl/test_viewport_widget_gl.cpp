@@ -16,8 +16,8 @@
 #include <tuple>
 #include <vector>
 
-#include "support/offscreen_frames.h"
 #include "render/view_quality.h"
+#include "support/offscreen_frames.h"
 #include "ui/main_window.h"
 #include "ui/sim_frame.h"
 #include "ui/viewport_widget.h"

@@ -24,11 +24,11 @@
 #include "core/sim/scene.h"
 #include "support/keyboard_keys.h"
 #include "support/scenes.h"
+#include "support/ui_fixture.h"
 #include "ui/arbitration_dock.h"
 #include "ui/arbitration_plot.h"
 #include "ui/control_modes_dock.h"
 #include "ui/main_window.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

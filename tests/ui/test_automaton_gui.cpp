@@ -17,10 +17,10 @@
 #include "core/robot/robot_registry.h"
 #include "core/sct/sct_yaml.h"
 #include "core/sim/scene.h"
+#include "support/ui_fixture.h"
 #include "ui/automaton_plot_dock.h"
 #include "ui/task_dock.h"
 #include "ui/viewport_placeholder.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

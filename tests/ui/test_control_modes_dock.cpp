@@ -6,10 +6,10 @@
 #include <QAction>
 #include <QLabel>
 
+#include "support/ui_fixture.h"
 #include "ui/control_modes_dock.h"
 #include "ui/main_window.h"
 #include "ui/task_dock.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

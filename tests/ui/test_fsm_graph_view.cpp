@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "core/sct/sct_yaml.h"
-#include "ui/fsm_graph_view.h"
 #include "support/ui_fixture.h"
+#include "ui/fsm_graph_view.h"
 
 namespace scs::test {
 namespace {

@@ -17,9 +17,9 @@
 #include "core/input/bindings.h"
 #include "core/input/input_source.h"
 #include "support/test_paths.h"
+#include "support/ui_fixture.h"
 #include "ui/input_dock.h"
 #include "ui/viewport.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

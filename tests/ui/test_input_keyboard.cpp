@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "core/input/bindings.h"
+#include "support/ui_fixture.h"
 #include "ui/input_dock.h"
 #include "ui/key_names.h"
 #include "ui/viewport.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

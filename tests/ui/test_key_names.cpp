@@ -4,8 +4,8 @@
 #include <string>
 
 #include "core/input/input_frame.h"
-#include "ui/key_names.h"
 #include "support/ui_fixture.h"
+#include "ui/key_names.h"
 
 namespace scs::test {
 namespace {

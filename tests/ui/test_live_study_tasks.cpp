@@ -20,13 +20,13 @@
 #include "core/study/trial_replay.h"
 #include "render/hud_overlay.h"
 #include "support/test_paths.h"
+#include "support/ui_fixture.h"
 #include "ui/live_study.h"
 #include "ui/main_window.h"
 #include "ui/participant_window.h"
 #include "ui/smart_glasses_panel.h"
 #include "ui/study_dock.h"
 #include "ui/task_dock.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

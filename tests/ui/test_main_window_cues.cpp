@@ -2,8 +2,8 @@
 // Manifold Cues switches them off. On a ManualClock: every tick is one the test asked for.
 #include <QAction>
 
-#include "ui/viewport_placeholder.h"
 #include "support/ui_fixture.h"
+#include "ui/viewport_placeholder.h"
 
 namespace scs::test {
 namespace {

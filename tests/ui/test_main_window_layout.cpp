@@ -13,8 +13,8 @@
 #include <QTest>
 
 #include "render/frame_state.h"
-#include "ui/viewport_placeholder.h"
 #include "support/ui_fixture.h"
+#include "ui/viewport_placeholder.h"
 
 namespace scs::test {
 namespace {

@@ -9,8 +9,8 @@
 
 #include "core/robot/robot_registry.h"
 #include "support/test_paths.h"
-#include "ui/viewport_placeholder.h"
 #include "support/ui_fixture.h"
+#include "ui/viewport_placeholder.h"
 
 namespace scs::test {
 namespace {

@@ -7,8 +7,8 @@
 #include <filesystem>
 
 #include "support/test_paths.h"
-#include "ui/viewport_placeholder.h"
 #include "support/ui_fixture.h"
+#include "ui/viewport_placeholder.h"
 
 namespace scs::test {
 namespace {

@@ -6,8 +6,8 @@
 
 #include "core/input/input_pipeline.h"
 #include "core/session/session.h"
-#include "ui/control_modes_dock.h"
 #include "support/ui_fixture.h"
+#include "ui/control_modes_dock.h"
 
 namespace scs::test {
 namespace {

@@ -8,8 +8,8 @@
 #include <QTest>
 
 #include "support/test_paths.h"
-#include "ui/input_dock.h"
 #include "support/ui_fixture.h"
+#include "ui/input_dock.h"
 
 namespace scs::test {
 namespace {

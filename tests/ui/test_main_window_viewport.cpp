@@ -6,8 +6,8 @@
 #include <QWheelEvent>
 
 #include "support/test_paths.h"
-#include "ui/viewport_placeholder.h"
 #include "support/ui_fixture.h"
+#include "ui/viewport_placeholder.h"
 
 namespace scs::test {
 namespace {

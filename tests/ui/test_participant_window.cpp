@@ -18,10 +18,10 @@
 #include <QTest>
 #include <QTextEdit>
 
+#include "support/ui_fixture.h"
 #include "ui/participant_window.h"
 #include "ui/questionnaire_form.h"
 #include "ui/study_dock.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

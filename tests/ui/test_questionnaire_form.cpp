@@ -19,12 +19,12 @@
 
 #include "core/study/questionnaire_scoring.h"
 #include "core/study/session_answers.h"
+#include "support/ui_fixture.h"
 #include "ui/likert_row.h"
 #include "ui/participant_texts.h"
 #include "ui/questionnaire_form.h"
 #include "ui/tlx_scale.h"
 #include "ui/translations.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

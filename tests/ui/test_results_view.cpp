@@ -19,10 +19,10 @@
 #include "core/study/study_log.h"
 #include "support/study_fixture.h"
 #include "support/test_paths.h"
+#include "support/ui_fixture.h"
 #include "ui/results_charts.h"
 #include "ui/results_view.h"
 #include "ui/trial_player.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -11,8 +11,8 @@
 
 #include "core/adaptive_dof/dof_modes.h"
 #include "render/hud_overlay.h"
-#include "ui/smart_glasses_panel.h"
 #include "support/ui_fixture.h"
+#include "ui/smart_glasses_panel.h"
 
 namespace scs::test {
 namespace {

@@ -21,8 +21,8 @@
 #include "core/input/input_recording.h"
 #include "core/study/study_log.h"
 #include "support/test_paths.h"
-#include "ui/study_dock.h"
 #include "support/ui_fixture.h"
+#include "ui/study_dock.h"
 
 namespace scs::test {
 namespace {

@@ -32,11 +32,11 @@
 
 #include "core/study/study_export.h"
 #include "support/test_paths.h"
+#include "support/ui_fixture.h"
 #include "ui/live_study.h"
 #include "ui/participant_window.h"
 #include "ui/questionnaire_form.h"
 #include "ui/study_dock.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -20,12 +20,12 @@
 #include <thread>
 
 #include "support/test_paths.h"
+#include "support/ui_fixture.h"
 #include "ui/live_study.h"
 #include "ui/participant_window.h"
 #include "ui/study_dock.h"
 #include "ui/task_dock.h"
 #include "ui/template_editor_dock.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -11,11 +11,11 @@
 #include <string>
 
 #include "core/input/bindings.h"
+#include "support/ui_fixture.h"
 #include "ui/fsm_graph_view.h"
 #include "ui/input_dock.h"
 #include "ui/task_dock.h"
 #include "ui/viewport.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {

@@ -27,10 +27,10 @@
 #include "core/sct/sct_controller.h"
 #include "core/sct/sct_yaml.h"
 #include "support/template_rig.h"
+#include "support/ui_fixture.h"
 #include "ui/code_editor.h"
 #include "ui/problems_list.h"
 #include "ui/template_editor_dock.h"
-#include "support/ui_fixture.h"
 
 namespace scs::test {
 namespace {
