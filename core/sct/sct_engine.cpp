@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <utility>
 
 namespace scs::sct {
 namespace {
@@ -37,6 +38,12 @@ Eigen::Vector3d perpendicular(const Eigen::Vector3d& u) {
   const Eigen::Vector3d e =
       std::abs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   return (e - e.dot(u) * u).normalized();
+}
+
+// A mistake in the template at `line` of `file` (no column: the compiled template keeps
+// only each entry's line).
+Diagnostic template_error(const std::string& file, int line, std::string message) {
+  return Diagnostic{file, line, 0, std::move(message), ""};
 }
 
 }  // namespace
@@ -201,10 +208,9 @@ std::optional<Diagnostic> SctEngine::Impl::compile_frames(
       progress = true;
     }
     if (!progress) {
-      return Diagnostic{file, pending.front()->line, 0,
-                        "frame '" + pending.front()->name + "' has an unknown parent '" +
-                            pending.front()->parent + "' (or its parents form a cycle)",
-                        ""};
+      return template_error(file, pending.front()->line,
+                            "frame '" + pending.front()->name + "' has an unknown parent '" +
+                                pending.front()->parent + "' (or its parents form a cycle)");
     }
   }
   return std::nullopt;
@@ -216,7 +222,7 @@ namespace {
 std::optional<Diagnostic> frame_id(const SctEngine::Impl& im, const std::string& file,
                                    const std::string& name, int line, int& out) {
   out = im.find(name);
-  if (out < 0) return Diagnostic{file, line, 0, "unknown frame '" + name + "'", ""};
+  if (out < 0) return template_error(file, line, "unknown frame '" + name + "'");
   return std::nullopt;
 }
 
@@ -264,7 +270,7 @@ std::optional<Diagnostic> SctEngine::Impl::compile_mapping(const State& s, doubl
     cp.gain = s.mapping.path->gain * gain_scale;
     if (auto err = frame(s.mapping.path->frame, cp.frame)) return err;
     if (cp.points_F.size() < 2) {
-      return Diagnostic{file, s.line, 0, "a path needs at least 2 points", ""};
+      return template_error(file, s.line, "a path needs at least 2 points");
     }
     cs.path = cp;
   }
@@ -274,6 +280,10 @@ std::optional<Diagnostic> SctEngine::Impl::compile_mapping(const State& s, doubl
 Expected<CompiledState> SctEngine::Impl::compile_state(const Template& t, const State& s,
                                                        double gain_scale,
                                                        const std::string& file) const {
+  // The index of a named frame, or the unknown-frame diagnostic at `line`.
+  const auto frame_at = [&](const std::string& name, int line, int& out) {
+    return frame_id(*this, file, name, line, out);
+  };
   CompiledState cs;
   if (auto err = compile_mapping(s, gain_scale, file, cs)) return *err;
   for (const ActiveConstraint& c : s.constraints) {
@@ -290,7 +300,7 @@ Expected<CompiledState> SctEngine::Impl::compile_state(const Template& t, const 
         },
         c.shape);
     if (frame != nullptr) {
-      if (auto err = frame_id(*this, file, *frame, c.line, cc.frame)) return *err;
+      if (auto err = frame_at(*frame, c.line, cc.frame)) return *err;
     }
     cs.constraints.push_back(cc);
   }
@@ -298,22 +308,22 @@ Expected<CompiledState> SctEngine::Impl::compile_state(const Template& t, const 
   for (const Transition& tr : s.transitions) {
     int a = kRootTcp, b = kRootWorld, axis_frame = kRootWorld;
     if (!tr.metric.a.empty()) {
-      if (auto err = frame_id(*this, file, tr.metric.a, tr.line, a)) return *err;
+      if (auto err = frame_at(tr.metric.a, tr.line, a)) return *err;
     }
     if (!tr.metric.b.empty()) {
-      if (auto err = frame_id(*this, file, tr.metric.b, tr.line, b)) return *err;
+      if (auto err = frame_at(tr.metric.b, tr.line, b)) return *err;
     }
     if (!tr.metric.frame.empty()) {
-      if (auto err = frame_id(*this, file, tr.metric.frame, tr.line, axis_frame)) return *err;
+      if (auto err = frame_at(tr.metric.frame, tr.line, axis_frame)) return *err;
     }
     if (t.state_index(tr.to) < 0) {
-      return Diagnostic{file, tr.line, 0, "transition to unknown state '" + tr.to + "'", ""};
+      return template_error(file, tr.line, "transition to unknown state '" + tr.to + "'");
     }
     cs.metric_frames.emplace_back(a, b);
     cs.metric_axis_frame.push_back(axis_frame);
   }
   if (s.auto_motion) {
-    if (auto err = frame_id(*this, file, s.auto_motion->target, s.line, cs.auto_target)) {
+    if (auto err = frame_at(s.auto_motion->target, s.line, cs.auto_target)) {
       return *err;
     }
   }
@@ -361,8 +371,8 @@ Expected<std::unique_ptr<SctEngine>> SctEngine::create(Template t,
   e->impl_ = std::make_unique<Impl>();
   Impl& im = *e->impl_;
   const std::string file = t.source.empty() ? t.name : t.source;
-  auto fail = [&](int line, const std::string& message) {
-    return Diagnostic{file, line, 0, message, ""};
+  auto fail = [&](int line, std::string message) {
+    return template_error(file, line, std::move(message));
   };
   for (const std::string& o : t.objects) {
     if (std::find(object_names.begin(), object_names.end(), o) == object_names.end()) {
