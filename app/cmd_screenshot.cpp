@@ -169,17 +169,17 @@ int cmd_screenshot(const std::vector<std::string>& argv) {
   const Robot& robot = *session->robot();
   const Scene* scene = session->scene();  // null: --scene none
 
-  std::string error;
-  const auto app = render::make_gui_application(&error);
-  if (!error.empty()) return cmd.fail(error, kExitCheckFailed);
+  const auto app = render::make_gui_application();
+  if (!app) return cmd.fail(app.error().message, kExitCheckFailed);
   // A screenshot is one frame: best quality, whatever the renderer.
   render::RenderOptions options;
   options.full_detail = args.has("--full-detail");
   options.msaa_samples = static_cast<int>(msaa);
   options.shadows = *shadows;
   const auto t0 = std::chrono::steady_clock::now();
-  auto offscreen = render::OffscreenRenderer::create(width, height, options, &error);
-  if (!offscreen) return cmd.fail(error, kExitCheckFailed);
+  auto created = render::OffscreenRenderer::create(width, height, options);
+  if (!created) return cmd.fail(created.error().message, kExitCheckFailed);
+  const std::unique_ptr<render::OffscreenRenderer> offscreen = std::move(created.value());
   const std::vector<std::string> warnings = show_session(offscreen->renderer(), *session);
 
   const render::FrameState frame = render::still_frame(robot, scene, session->pose());

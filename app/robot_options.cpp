@@ -9,9 +9,8 @@ std::optional<UrdfLoadOptions> urdf_options_from(const Args& args, const std::st
   UrdfLoadOptions options;
   options.packages = PackageMap::from_environment();
   for (const std::string& spec : args.values("--package-path")) {
-    std::string error;
-    if (!options.packages.add_spec(spec, &error)) {
-      error_of(cmd) << error << "\n";
+    if (const auto added = options.packages.add_spec(spec); !added) {
+      error_of(cmd) << added.error().message << "\n";
       return std::nullopt;
     }
   }

@@ -29,25 +29,23 @@ void Locations::look_up(QOpenGLShaderProgram& p) {
   alpha = p.uniformLocation("u_alpha");
 }
 
-bool build_program(Program* out, const std::string& defines, const std::string& vertex,
-                   const std::string& fragment, const char* name, std::string* error) {
+Expected<void> build_program(Program* out, const std::string& defines, const std::string& vertex,
+                             const std::string& fragment, const char* name) {
   out->program = std::make_unique<QOpenGLShaderProgram>();
   QOpenGLShaderProgram& p = *out->program;
   const std::string head = std::string(shaders::kVersion) + defines;
   if (!p.addShaderFromSourceCode(QOpenGLShader::Vertex, (head + vertex).c_str()) ||
       !p.addShaderFromSourceCode(QOpenGLShader::Fragment, (head + fragment).c_str())) {
-    *error = std::string(name) + " shader: " + p.log().toStdString();
-    return false;
+    return render_error(std::string(name) + " shader: " + p.log().toStdString());
   }
   p.bindAttributeLocation("a_position", 0);
   p.bindAttributeLocation("a_normal", 1);
   p.bindAttributeLocation("a_color", 2);
   if (!p.link()) {
-    *error = std::string(name) + " shader link: " + p.log().toStdString();
-    return false;
+    return render_error(std::string(name) + " shader link: " + p.log().toStdString());
   }
   out->loc.look_up(p);
-  return true;
+  return {};
 }
 
 }  // namespace scs::render

@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 
+#include "render/render_error.h"
+
 namespace scs::render {
 
 // Uniform locations of one program, looked up once (-1 where a variant lacks one).
@@ -23,8 +25,9 @@ struct Program {
 };
 
 // Compiles "#version 330 core", `defines`, then the sources; attributes 0, 1, 2 are
-// a_position, a_normal, a_color. False and a message naming `name` if it fails.
-bool build_program(Program* out, const std::string& defines, const std::string& vertex,
-                   const std::string& fragment, const char* name, std::string* error);
+// a_position, a_normal, a_color. An error naming `name` and quoting the GL log if it fails.
+[[nodiscard]] Expected<void> build_program(Program* out, const std::string& defines,
+                                           const std::string& vertex, const std::string& fragment,
+                                           const char* name);
 
 }  // namespace scs::render

@@ -9,12 +9,14 @@
 #include <memory>
 #include <string>
 
+#include "render/render_error.h"
+
 namespace scs::render {
 
-// nullptr and empty `error` if an application already exists; nullptr and a message
-// (naming xvfb-run) if there is no display to connect to; else the new application,
-// which the caller keeps alive while rendering.
-[[nodiscard]] std::unique_ptr<QGuiApplication> make_gui_application(std::string* error);
+// nullptr if an application already exists; an error (naming xvfb-run) if there is no
+// display to connect to; else the new application, which the caller keeps alive while
+// rendering.
+[[nodiscard]] Expected<std::unique_ptr<QGuiApplication>> make_gui_application();
 
 inline constexpr const char* kNeedsDisplayHint = "needs a display: run under xvfb-run -a";
 

@@ -49,19 +49,14 @@ struct OffscreenRenderer::Impl {
 OffscreenRenderer::OffscreenRenderer() : impl_(std::make_unique<Impl>()) {}
 OffscreenRenderer::~OffscreenRenderer() = default;
 
-std::unique_ptr<OffscreenRenderer> OffscreenRenderer::create(int width_px, int height_px,
-                                                             RenderOptions options,
-                                                             std::string* error) {
-  std::string local;
-  std::string& err = error != nullptr ? *error : local;
+Expected<std::unique_ptr<OffscreenRenderer>> OffscreenRenderer::create(int width_px, int height_px,
+                                                                       RenderOptions options) {
   if (width_px <= 0 || height_px <= 0 || width_px > 16384 || height_px > 16384) {
-    err = "image size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
-          " out of range (1..16384)";
-    return nullptr;
+    return render_error("image size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
+                        " out of range (1..16384)");
   }
   if (qobject_cast<QGuiApplication*>(QCoreApplication::instance()) == nullptr) {
-    err = "OffscreenRenderer needs a QGuiApplication (see render/gui_application.h)";
-    return nullptr;
+    return render_error("OffscreenRenderer needs a QGuiApplication (see render/gui_application.h)");
   }
   std::unique_ptr<OffscreenRenderer> r(new OffscreenRenderer());
   Impl& d = *r->impl_;
@@ -75,17 +70,16 @@ std::unique_ptr<OffscreenRenderer> OffscreenRenderer::create(int width_px, int h
   d.context = std::make_unique<QOpenGLContext>();
   d.context->setFormat(format);
   if (!d.context->create()) {
-    err = std::string("cannot create an OpenGL 3.3 core context (platform '") +
-          QGuiApplication::platformName().toStdString() + "'); " + kNeedsDisplayHint;
-    return nullptr;
+    return render_error(std::string("cannot create an OpenGL 3.3 core context (platform '") +
+                        QGuiApplication::platformName().toStdString() + "'); " + kNeedsDisplayHint);
   }
   d.surface = std::make_unique<QOffscreenSurface>();
   d.surface->setFormat(d.context->format());
   d.surface->create();
   if (!d.surface->isValid() || !d.context->makeCurrent(d.surface.get())) {
-    err = std::string("cannot make an OpenGL context current on an offscreen surface; ") +
-          kNeedsDisplayHint;
-    return nullptr;
+    return render_error(
+        std::string("cannot make an OpenGL context current on an offscreen surface; ") +
+        kNeedsDisplayHint);
   }
   QOpenGLExtraFunctions* gl = d.context->extraFunctions();
   auto gl_string = [&](GLenum name) {
@@ -117,12 +111,12 @@ std::unique_ptr<OffscreenRenderer> OffscreenRenderer::create(int width_px, int h
     d.msaa = std::make_unique<QOpenGLFramebufferObject>(width_px, height_px, msaa_format);
   }
   if (!d.resolve->isValid() || (d.msaa && !d.msaa->isValid())) {
-    err = "cannot create a " + std::to_string(width_px) + "x" + std::to_string(height_px) +
-          " framebuffer with " + std::to_string(samples) + " samples";
-    return nullptr;
+    return render_error("cannot create a " + std::to_string(width_px) + "x" +
+                        std::to_string(height_px) + " framebuffer with " + std::to_string(samples) +
+                        " samples");
   }
   d.renderer = std::make_unique<Renderer>(std::move(options));
-  if (!d.renderer->initialize(&err)) return nullptr;
+  if (auto ready = d.renderer->initialize(); !ready) return ready.error();
   return r;
 }
 

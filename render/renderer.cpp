@@ -150,21 +150,18 @@ Renderer::Renderer(RenderOptions options, std::shared_ptr<MeshCache> cache)
 
 Renderer::~Renderer() = default;
 
-bool Renderer::initialize(std::string* error) {
-  std::string local;
-  std::string& err = error != nullptr ? *error : local;
+Expected<void> Renderer::initialize() {
   Impl& d = *impl_;
   QOpenGLContext* ctx = QOpenGLContext::currentContext();
   if (ctx == nullptr) {
-    err = "Renderer::initialize: no current OpenGL context";
-    return false;
+    return render_error("Renderer::initialize: no current OpenGL context");
   }
   const QSurfaceFormat f = ctx->format();
   if (ctx->isOpenGLES() || f.majorVersion() < 3 ||
       (f.majorVersion() == 3 && f.minorVersion() < 3)) {
-    err = "Renderer needs OpenGL 3.3 core, the context has " + std::to_string(f.majorVersion()) +
-          "." + std::to_string(f.minorVersion()) + (ctx->isOpenGLES() ? " ES" : "");
-    return false;
+    return render_error("Renderer needs OpenGL 3.3 core, the context has " +
+                        std::to_string(f.majorVersion()) + "." + std::to_string(f.minorVersion()) +
+                        (ctx->isOpenGLES() ? " ES" : ""));
   }
   d.release();
   d.context = ctx;
@@ -178,18 +175,31 @@ bool Renderer::initialize(std::string* error) {
   const std::string grid_fs = shaders::kGridFunction + std::string(shaders::kGridFragment);
   const std::string grid_sm_fs =
       shaders::kShadowFunction + std::string(shaders::kGridFunction) + shaders::kGridFragment;
-  if (!build_program(&d.lit, "", shaders::kLitVertex, lit_fs, "lit", &err) ||
-      !build_program(&d.lit_sm, sm, shaders::kLitVertex, lit_sm_fs, "lit (shadow map)", &err) ||
-      !build_program(&d.lit_grid, with_grid, shaders::kLitVertex, lit_fs, "lit (grid)", &err) ||
-      !build_program(&d.lit_sm_grid, sm + with_grid, shaders::kLitVertex, lit_sm_fs,
-                     "lit (shadow map, grid)", &err) ||
-      !build_program(&d.depth, "", shaders::kDepthVertex, shaders::kDepthFragment, "depth", &err) ||
-      !build_program(&d.grid, "", shaders::kGridVertex, grid_fs, "grid", &err) ||
-      !build_program(&d.grid_sm, sm, shaders::kGridVertex, grid_sm_fs, "grid (shadow map)", &err) ||
-      !build_program(&d.planar, "", shaders::kPlanarVertex, shaders::kPlanarFragment,
-                     "planar shadow", &err)) {
-    d.release();
-    return false;
+  const std::string sm_grid = sm + with_grid;
+  const std::string depth_fs = shaders::kDepthFragment;
+  const std::string planar_fs = shaders::kPlanarFragment;
+  // Every program of the passes: one compile error names its program and stops.
+  const struct {
+    Program* program;
+    std::string defines;
+    const char* vertex;
+    std::string fragment;
+    const char* name;
+  } programs[] = {
+      {&d.lit, "", shaders::kLitVertex, lit_fs, "lit"},
+      {&d.lit_sm, sm, shaders::kLitVertex, lit_sm_fs, "lit (shadow map)"},
+      {&d.lit_grid, with_grid, shaders::kLitVertex, lit_fs, "lit (grid)"},
+      {&d.lit_sm_grid, sm_grid, shaders::kLitVertex, lit_sm_fs, "lit (shadow map, grid)"},
+      {&d.depth, "", shaders::kDepthVertex, depth_fs, "depth"},
+      {&d.grid, "", shaders::kGridVertex, grid_fs, "grid"},
+      {&d.grid_sm, sm, shaders::kGridVertex, grid_sm_fs, "grid (shadow map)"},
+      {&d.planar, "", shaders::kPlanarVertex, planar_fs, "planar shadow"},
+  };
+  for (const auto& p : programs) {
+    if (auto built = build_program(p.program, p.defines, p.vertex, p.fragment, p.name); !built) {
+      d.release();
+      return built.error();
+    }
   }
   d.box = d.upload(d.box_cpu);
   d.cylinder = d.upload(d.cylinder_cpu);
@@ -212,7 +222,7 @@ bool Renderer::initialize(std::string* error) {
   d.gl->glBindVertexArray(0);
   d.gl->glBindBuffer(GL_ARRAY_BUFFER, 0);
   d.ready = true;
-  return true;
+  return {};
 }
 
 void Renderer::render(const FrameState& frame, const Camera& camera, const VisualAids& aids,

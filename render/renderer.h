@@ -13,6 +13,7 @@
 #include "core/sim/scene.h"
 #include "render/camera.h"
 #include "render/frame_state.h"
+#include "render/render_error.h"
 
 class QOpenGLContext;
 class QOffscreenSurface;
@@ -68,9 +69,9 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Compiles shaders, creates buffers. False + message if the context is unusable.
+  // Compiles shaders, creates buffers; an error if the context is unusable.
   // Calling it again (a new context) drops what was uploaded: set robot and scene again.
-  [[nodiscard]] bool initialize(std::string* error);
+  [[nodiscard]] Expected<void> initialize();
   // Uploads the robot's visual and collision meshes (each file read once, through the
   // mesh cache; GPU buffers shared between robots using the same file). A mesh that
   // fails to load is drawn as a small placeholder box; the message is returned as a
@@ -99,9 +100,11 @@ class Renderer {
 // `scstudio screenshot`, `scstudio bench render` and the GL tests (xvfb-run).
 class OffscreenRenderer {
  public:
-  [[nodiscard]] static std::unique_ptr<OffscreenRenderer> create(int width_px, int height_px,
-                                                                 RenderOptions options,
-                                                                 std::string* error);
+  // The renderer, or what is missing (a QGuiApplication, a display, a 3.3 context, a
+  // framebuffer of that size).
+  [[nodiscard]] static Expected<std::unique_ptr<OffscreenRenderer>> create(int width_px,
+                                                                           int height_px,
+                                                                           RenderOptions options);
   ~OffscreenRenderer();
   [[nodiscard]] Renderer& renderer();
   [[nodiscard]] QImage render(const FrameState& frame, const Camera& camera,

@@ -209,7 +209,7 @@ struct Renderer::Impl {
   }
 
   // Loading (renderer_load.cpp).
-  GpuModel* gpu_model(const std::string& path, std::size_t max_triangles, std::string* error);
+  Expected<GpuModel*> gpu_model(const std::string& path, std::size_t max_triangles);
   void preload(const std::vector<std::string>& paths);
   void add_geometry(const Geometry& g, int frame, const Eigen::Vector4f* rgba_override,
                     const Eigen::Vector4f& fallback, std::vector<DrawItem>* out,

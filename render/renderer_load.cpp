@@ -78,17 +78,13 @@ void measure_workspace(const RobotModel& model, int* shoulder_link, double* reac
 }  // namespace
 
 // The GPU model of a mesh file within `max_triangles` (0 = full), or an error message.
-GpuModel* Renderer::Impl::gpu_model(const std::string& path, std::size_t max_triangles,
-                                    std::string* error) {
+Expected<GpuModel*> Renderer::Impl::gpu_model(const std::string& path, std::size_t max_triangles) {
   const std::string key = path + "|" + std::to_string(max_triangles);
   auto it = gpu_models.find(key);
   if (it != gpu_models.end()) return it->second.get();
   SimplifyStats lod;
   auto mesh = cache->get_lod(path, max_triangles, &lod);
-  if (!mesh) {
-    *error = mesh.error().str();
-    return nullptr;
-  }
+  if (!mesh) return mesh.error();
   auto model = std::make_unique<GpuModel>();
   model->lod = lod;
   model->asset = mesh.value();
@@ -161,13 +157,13 @@ void Renderer::Impl::add_geometry(const Geometry& g, int frame,
       break;
   }
   const std::string path = g.mesh_path.empty() ? g.mesh_uri : g.mesh_path;
-  std::string error;
-  GpuModel* model = gpu_model(path, budget(), &error);
-  if (model == nullptr) {
-    warnings->push_back(error);
+  const Expected<GpuModel*> loaded = gpu_model(path, budget());
+  if (!loaded) {
+    warnings->push_back(loaded.error().str());
     push_both(box.get(), scaled(g.X_LG, Eigen::Vector3d::Constant(0.05)), kMissingMesh);
     return;
   }
+  GpuModel* model = *loaded;
   (*meshes)[path] = model->lod;
   for (const auto& part : model->parts) {
     const Eigen::Vector4f rgba =
@@ -175,8 +171,8 @@ void Renderer::Impl::add_geometry(const Geometry& g, int frame,
     push(out, part.get(), X_FG, rgba);
   }
   if (shadow_out == nullptr) return;
-  GpuModel* proxy = gpu_model(path, shadow_budget(), &error);
-  if (proxy == nullptr) proxy = model;
+  const Expected<GpuModel*> coarse = gpu_model(path, shadow_budget());
+  GpuModel* proxy = coarse ? *coarse : model;
   for (const auto& part : proxy->parts) push(shadow_out, part.get(), X_FG, base);
 }
 

@@ -45,20 +45,19 @@ double cpu_ms(clockid_t clock) {
 double thread_cpu_ms() { return cpu_ms(CLOCK_THREAD_CPUTIME_ID); }
 double process_cpu_ms() { return cpu_ms(CLOCK_PROCESS_CPUTIME_ID); }
 
-// The QApplication of the bench, if it has to make one (GL needs an X display).
-std::unique_ptr<QApplication> make_application(std::string* error) {
-  if (QCoreApplication::instance() != nullptr) return nullptr;
+// The QApplication of the bench, if it has to make one (GL needs an X display): nullptr if
+// one exists, an error if there is no display to draw on.
+Expected<std::unique_ptr<QApplication>> make_application() {
+  if (QCoreApplication::instance() != nullptr) return std::unique_ptr<QApplication>();
   const char* display = std::getenv("DISPLAY");
   const char* qpa = std::getenv("QT_QPA_PLATFORM");
   const std::string platform = qpa != nullptr ? qpa : "";
   if (!platform.empty() && platform.rfind("xcb", 0) != 0) {
-    *error = "needs the xcb platform with OpenGL (QT_QPA_PLATFORM is '" + platform +
-             "'); run under xvfb-run -a";
-    return nullptr;
+    return bench_error("needs the xcb platform with OpenGL (QT_QPA_PLATFORM is '" + platform +
+                       "'); run under xvfb-run -a");
   }
   if (display == nullptr || *display == '\0') {
-    *error = "no X display (DISPLAY is not set); run under xvfb-run -a";
-    return nullptr;
+    return bench_error("no X display (DISPLAY is not set); run under xvfb-run -a");
   }
   set_default_surface_format();
   static int argc = 1;
@@ -324,9 +323,9 @@ Expected<GuiBenchResult> run_gui_bench(const GuiBenchOptions& options) {
   if (!options.control.empty() && !options.template_name.empty()) {
     return bench_error("--control and --template exclude each other: one command source drives");
   }
-  std::string error;
-  const std::unique_ptr<QApplication> app = make_application(&error);
-  if (!error.empty()) return bench_error(error);
+  auto made = make_application();
+  if (!made) return made.error();
+  const std::unique_ptr<QApplication> app = std::move(made.value());
   // The user's saved window state must not change what is measured, nor the bench the
   // user's: settings go to a directory of this run.
   const QTemporaryDir settings_dir;

@@ -136,9 +136,9 @@ MainWindow::MainWindow(std::unique_ptr<Session> own_session, Session* session,
   UrdfLoadOptions& load_options = session_->urdf_options();
   load_options.packages = PackageMap::from_environment();
   for (const std::string& spec : options.package_paths) {
-    std::string error;
-    if (!load_options.packages.add_spec(spec, &error)) {
-      log(LogLevel::kWarning, tr("Ignoring package path '%1': %2").arg(qstr(spec), qstr(error)));
+    if (const auto added = load_options.packages.add_spec(spec); !added) {
+      log(LogLevel::kWarning,
+          tr("Ignoring package path '%1': %2").arg(qstr(spec), qstr(added.error().message)));
     }
   }
 

@@ -98,12 +98,11 @@ void ViewportSurface::initializeGL() {
   render::RenderOptions options;
   options.shadows = quality.shadows;
   auto renderer = std::make_unique<render::Renderer>(options);
-  std::string error;
-  if (!renderer->initialize(&error)) {
+  if (const auto ready = renderer->initialize(); !ready) {
     host_->message(LogLevel::kError, tr("The 3-D view is unavailable (OpenGL %1.%2): %3")
                                          .arg(got.majorVersion())
                                          .arg(got.minorVersion())
-                                         .arg(QString::fromStdString(error)));
+                                         .arg(QString::fromStdString(ready.error().message)));
     return;
   }
   renderer_ = std::move(renderer);

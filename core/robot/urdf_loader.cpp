@@ -27,14 +27,13 @@ namespace fs = std::filesystem;
 
 void PackageMap::add(const std::string& name, const std::string& dir) { explicit_[name] = dir; }
 
-bool PackageMap::add_spec(const std::string& spec, std::string* error) {
+Expected<void> PackageMap::add_spec(const std::string& spec) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
-    if (error) *error = "--package-path expects NAME=DIR, got '" + spec + "'";
-    return false;
+    return Diagnostic{"", 0, 0, "--package-path expects NAME=DIR, got '" + spec + "'", ""};
   }
   add(spec.substr(0, eq), spec.substr(eq + 1));
-  return true;
+  return {};
 }
 
 void PackageMap::add_search_path_list(const std::string& list) {

@@ -12,8 +12,8 @@ namespace scs {
 class PackageMap {
  public:
   void add(const std::string& name, const std::string& dir);
-  // Parses "NAME=DIR" as given to --package-path.
-  [[nodiscard]] bool add_spec(const std::string& spec, std::string* error);
+  // Parses "NAME=DIR" as given to --package-path; the error's message names the option.
+  [[nodiscard]] Expected<void> add_spec(const std::string& spec);
   // Adds the directories of a ROS_PACKAGE_PATH-style list (':'-separated).
   void add_search_path_list(const std::string& list);
   // Resolved directory of package `name`, or empty.

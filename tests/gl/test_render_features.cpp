@@ -37,9 +37,10 @@ TEST(MeshCacheInRenderer, EachFileIsReadOnceAcrossRobotsAndRenderers) {
   auto cache = std::make_shared<MeshCache>();
   {
     render::Renderer a({}, cache), b({}, cache);
-    std::string error;
-    ASSERT_TRUE(a.initialize(&error)) << error;
-    ASSERT_TRUE(b.initialize(&error)) << error;
+    const auto a_ready = a.initialize();
+    ASSERT_TRUE(a_ready) << a_ready.error().message;
+    const auto b_ready = b.initialize();
+    ASSERT_TRUE(b_ready) << b_ready.error().message;
     EXPECT_TRUE(a.set_robot(panda.model).empty());
     EXPECT_TRUE(a.set_robot(panda.model).empty());  // set twice
     EXPECT_TRUE(b.set_robot(twin.model).empty());   // another robot, same files
@@ -61,8 +62,9 @@ TEST(MeshCacheInRenderer, AMissingMeshIsAWarningNamingTheFile) {
                    "<robot name=\"r\"><link name=\"base\"><visual><geometry>"
                    "<mesh filename=\"bad.dae\"/></geometry></visual></link></robot>");
   const Robot robot = test::load_test_robot(dir + "/r.urdf");
-  auto r = render::OffscreenRenderer::create(kW, kH, {}, nullptr);
-  ASSERT_TRUE(r);
+  auto created = render::OffscreenRenderer::create(kW, kH, {});
+  ASSERT_TRUE(created);
+  const auto r = std::move(created.value());
   const auto warnings = r->renderer().set_robot(robot.model);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0], HasSubstr(dir + "/bad.dae"));

@@ -38,12 +38,12 @@ render::RenderOptions fixed_options(render::ShadowMode shadows, int msaa) {
 std::unique_ptr<render::OffscreenRenderer> make_offscreen(int width, int height,
                                                           const render::RenderOptions& options,
                                                           const Robot* robot, const Scene* scene) {
-  std::string error;
-  auto r = render::OffscreenRenderer::create(width, height, options, &error);
-  if (!r) {
-    ADD_FAILURE() << "no offscreen renderer: " << error;
+  auto created = render::OffscreenRenderer::create(width, height, options);
+  if (!created) {
+    ADD_FAILURE() << "no offscreen renderer: " << created.error().message;
     return nullptr;
   }
+  std::unique_ptr<render::OffscreenRenderer> r = std::move(created.value());
   if (robot != nullptr) {
     const auto warnings = r->renderer().set_robot(robot->model, robot->tcp_link);
     EXPECT_TRUE(warnings.empty()) << warnings.front();
