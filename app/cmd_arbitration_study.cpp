@@ -71,11 +71,11 @@ double median(std::vector<double> v) {
 
 // Fig. 7 by e_x level: each level's share of the steps, its own robot authority and
 // intervention share, and its part of the overall robot authority (the parts add up to it).
-nlohmann::json by_expertise_json(const std::vector<ExpertiseLevelStats>& levels) {
+nlohmann::json by_expertise_json(const std::vector<study::ExpertiseLevelStats>& levels) {
   int total = 0;
-  for (const ExpertiseLevelStats& l : levels) total += l.steps;
+  for (const study::ExpertiseLevelStats& l : levels) total += l.steps;
   nlohmann::json out = nlohmann::json::array();
-  for (const ExpertiseLevelStats& l : levels) {
+  for (const study::ExpertiseLevelStats& l : levels) {
     const double n = l.steps;
     out.push_back({{"e_x", l.e_x},
                    {"steps", l.steps},
@@ -139,25 +139,25 @@ Expected<std::vector<arb::ArbitrationMethod>> methods_from(const std::string& li
 
 // One method on the kinematic reach task, `runs` user seeds from `user_seed` on: its JSON,
 // or its line on stdout. False when a run failed.
-bool kinematic_method(const KinematicReachSetup& kinematic, long long goals, long long runs,
-                      long long user_seed, ArbitrationStudyOptions& options,
+bool kinematic_method(const study::KinematicReachSetup& kinematic, long long goals, long long runs,
+                      long long user_seed, study::ArbitrationStudyOptions& options,
                       const arb::ReachAgent& agent, nlohmann::json* j_methods) {
   std::vector<Eigen::Vector3d> goals_W = kinematic.goals_W;
   goals_W.resize(static_cast<std::size_t>(goals));
   std::vector<double> steps, times, authority, share, assisted;
-  std::vector<ExpertiseLevelStats> levels;
+  std::vector<study::ExpertiseLevelStats> levels;
   int failures = 0;
   for (long long r = 0; r < runs; ++r) {
     options.user_seed = static_cast<std::uint64_t>(user_seed + r);
-    const ArbitrationStudyResult result =
-        run_kinematic_arbitration_study(goals_W, kinematic.p_WS0, options, agent);
+    const study::ArbitrationStudyResult result =
+        study::run_kinematic_arbitration_study(goals_W, kinematic.p_WS0, options, agent);
     if (!result.success) ++failures;
     steps.push_back(result.total_steps());
     times.push_back(result.time_s);
     authority.push_back(result.robot_authority());
     share.push_back(result.intervention_share());
     assisted.push_back(result.assisted_fraction());
-    add_by_expertise(result.steps, levels);
+    study::add_by_expertise(result.steps, levels);
   }
   const char* name = arb::arbitration_method_name(options.method);
   if (j_methods) {
@@ -190,11 +190,12 @@ bool kinematic_method(const KinematicReachSetup& kinematic, long long goals, lon
 }
 
 // One simulated run's JSON: totals, per trial, by expertise level, and the step series.
-nlohmann::json simulated_json(arb::ArbitrationMethod method, const ArbitrationStudyResult& result) {
+nlohmann::json simulated_json(arb::ArbitrationMethod method,
+                              const study::ArbitrationStudyResult& result) {
   nlohmann::json trials = nlohmann::json::array();
   for (const ArbitrationTrial& t : result.trials) trials.push_back(trial_json(t));
-  std::vector<ExpertiseLevelStats> levels;
-  add_by_expertise(result.steps, levels);
+  std::vector<study::ExpertiseLevelStats> levels;
+  study::add_by_expertise(result.steps, levels);
   nlohmann::json series = nlohmann::json::array();
   for (const ArbitrationStepRecord& s : result.steps) {
     series.push_back({{"trial", s.trial},
@@ -221,7 +222,7 @@ nlohmann::json simulated_json(arb::ArbitrationMethod method, const ArbitrationSt
           {"series", series}};
 }
 
-void print_simulated(arb::ArbitrationMethod method, const ArbitrationStudyResult& result) {
+void print_simulated(arb::ArbitrationMethod method, const study::ArbitrationStudyResult& result) {
   std::cout << std::setw(12) << arb::arbitration_method_name(method) << ": "
             << (result.success ? "done" : "FAILED (" + result.failure + ")") << ", steps "
             << result.total_steps() << ", time " << std::setprecision(1)
@@ -270,8 +271,8 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
   if (const auto done = cmd.parse(argv)) return *done;
   const Args& args = cmd.args();
   const std::string user_name = args.value("--user").value_or("");
-  const Expected<ParticipantModel> user = resolve_participant(user_name);
-  if (!user && names_participant_file(user_name)) return cmd.fail(user.error().str());
+  const Expected<study::ParticipantModel> user = study::resolve_participant(user_name);
+  if (!user && study::names_participant_file(user_name)) return cmd.fail(user.error().str());
   if (!user) {
     return cmd.fail("--user must be beginner or expert" +
                     (user_name.empty() ? std::string() : " (got '" + user_name + "')") +
@@ -293,18 +294,18 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
       arb::make_reach_agent(args.value("--agent").value_or("dqn"), settings->task);
   if (!agent) return cmd.fail(describe(agent.error()));
 
-  ArbitrationStudyOptions options;
+  study::ArbitrationStudyOptions options;
   options.user = *user;
   options.settings = *settings;
   options.controller.trials = static_cast<int>(goals);
   const std::optional<RobotAndScene> world =
       robot_and_scene_from(args, cmd.name(), "panda", "table");
   if (!world) return kExitBadInput;
-  std::optional<KinematicReachSetup> kinematic;
+  std::optional<study::KinematicReachSetup> kinematic;
   if (kinematic_run) {
     // The same start and goals (in the same shuffled order) as the simulated runs.
-    Expected<KinematicReachSetup> setup =
-        kinematic_reach_setup(world->robot, world->scene, options);
+    Expected<study::KinematicReachSetup> setup =
+        study::kinematic_reach_setup(world->robot, world->scene, options);
     if (!setup) {
       std::cerr << "error: " << describe(setup.error()) << "\n";
       return kExitBadInput;
@@ -332,8 +333,8 @@ int cmd_arbitration_study(const std::vector<std::string>& argv) {
       continue;
     }
     options.user_seed = static_cast<std::uint64_t>(user_seed);
-    const Expected<ArbitrationStudyResult> result =
-        run_arbitration_study(world->robot, world->scene, options, *agent);
+    const Expected<study::ArbitrationStudyResult> result =
+        study::run_arbitration_study(world->robot, world->scene, options, *agent);
     if (!result) {
       std::cerr << "error: " << describe(result.error()) << "\n";
       return kExitBadInput;

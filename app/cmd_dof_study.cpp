@@ -38,10 +38,10 @@ nlohmann::json counters_json(const adof::DofModeCounters& c) {
 }
 
 nlohmann::json result_json(const std::string& control, const Robot& robot,
-                           const DofStudyOptions& options, const DofStudyResult& r) {
+                           const study::DofStudyOptions& options, const study::DofStudyResult& r) {
   nlohmann::json objects = nlohmann::json::array();
   for (std::size_t k = 0; k < r.objects.size(); ++k) {
-    const DofObjectResult& o = r.objects[k];
+    const study::DofObjectResult& o = r.objects[k];
     nlohmann::json j = counters_json(o.counters);
     j["object"] = o.object;
     j["order"] = k + 1;
@@ -60,7 +60,7 @@ nlohmann::json result_json(const std::string& control, const Robot& robot,
   j["failure"] = r.failure;
   j["session_time_s"] = r.time_s;
   double task_time_s = 0.0;
-  for (const DofObjectResult& o : r.objects) task_time_s += o.time_s;
+  for (const study::DofObjectResult& o : r.objects) task_time_s += o.time_s;
   j["time_s"] = task_time_s;
   j["placed"] = r.placed;
   j["objects"] = objects;
@@ -68,12 +68,12 @@ nlohmann::json result_json(const std::string& control, const Robot& robot,
   return j;
 }
 
-void print_result(const std::string& control, const Robot& robot, const DofStudyResult& r) {
+void print_result(const std::string& control, const Robot& robot, const study::DofStudyResult& r) {
   for (const std::string& line : r.log) std::cout << "  " << line << "\n";
   std::cout << std::fixed << std::setprecision(1);
   double task_time_s = 0.0;
   for (std::size_t k = 0; k < r.objects.size(); ++k) {
-    const DofObjectResult& o = r.objects[k];
+    const study::DofObjectResult& o = r.objects[k];
     task_time_s += o.time_s;
     std::cout << "object " << k + 1 << " (" << o.object
               << "): " << (o.placed ? "in the basket" : "not in the basket") << ", " << o.time_s
@@ -97,7 +97,7 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
                    .json = true});
   if (const auto done = cmd.parse(argv)) return *done;
   const Args& args = cmd.args();
-  DofStudyOptions options;
+  study::DofStudyOptions options;
   const std::string control = args.value("--control").value_or("");
   if (control == "classic") {
     options.scheme = adof::DofScheme::kClassic;
@@ -130,7 +130,7 @@ int cmd_dof_study(const std::vector<std::string>& argv) {
   if (!world) return kExitBadInput;
   const Robot& robot = world->robot;
   const Scene& scene = world->scene;
-  const Expected<DofStudyResult> r = run_dof_study(robot, scene, options);
+  const Expected<study::DofStudyResult> r = study::run_dof_study(robot, scene, options);
   if (!r) {
     std::cerr << "error: " << r.error().str() << "\n";
     return kExitBadInput;

@@ -167,14 +167,14 @@ Expected<std::shared_ptr<InputRecorder>> open_recorder(const std::string& path, 
 struct RunReport {
   const Session& session;
   const RunInputs& in;
-  const HeadlessRunStats& stats;
+  const study::HeadlessRunStats& stats;
   const char* input_kind;
   const InputRecorder* recorder;
 };
 
 nlohmann::json run_json(const RunReport& r) {
   const ControlLoop& loop = *r.session.loop();
-  const HeadlessRunStats& s = r.stats;
+  const study::HeadlessRunStats& s = r.stats;
   const double sim_s = loop.sim().time_s();
   nlohmann::json j;
   j["robot"] = r.session.robot()->spec.id;
@@ -234,7 +234,7 @@ nlohmann::json run_json(const RunReport& r) {
 
 void print_run(const RunReport& r) {
   const ControlLoop& loop = *r.session.loop();
-  const HeadlessRunStats& s = r.stats;
+  const study::HeadlessRunStats& s = r.stats;
   const double sim_s = loop.sim().time_s();
   std::cout << "robot: " << r.session.robot()->spec.id << "  scene: " << r.session.scene()->name
             << "  seed: " << r.in.seed << "\n"
@@ -313,8 +313,8 @@ int cmd_run(const std::vector<std::string>& argv) {
     recorder = opened.value();
     pipeline->set_recorder(recorder);
   }
-  const Expected<HeadlessRunStats> stats =
-      run_headless(session, *pipeline, in.steps, in.templates.size());
+  const Expected<study::HeadlessRunStats> stats =
+      study::run_headless(session, *pipeline, in.steps, in.templates.size());
   if (!stats) return bad(stats.error());
   if (recorder && !recorder->finish()) {
     std::cerr << "error: " << recorder->path() << ": " << recorder->error() << "\n";

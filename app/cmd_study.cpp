@@ -239,8 +239,8 @@ int cmd_study_run(const std::vector<std::string>& argv) {
   const Args& args = cmd.args();
   const long long seed = args.integer("--seed", 1);
   const std::string user_arg = args.value("--user").value_or("expert");
-  Expected<ParticipantModel> user = resolve_participant(user_arg);
-  if (!user && !names_participant_file(user_arg)) {
+  Expected<study::ParticipantModel> user = study::resolve_participant(user_arg);
+  if (!user && !study::names_participant_file(user_arg)) {
     return cmd.usage_error("--user must be beginner or expert, not '" + user_arg +
                            "' (or a participant model file: a path ending in .yaml)");
   }

@@ -74,7 +74,7 @@ int cmd_trials(const std::vector<std::string>& argv) {
                    .json = true});
   if (const auto done = cmd.parse(argv)) return *done;
   const Args& args = cmd.args();
-  TrialOptions options;
+  study::SctTrialOptions options;
   options.trials = static_cast<int>(args.integer("--trials", 15));
   options.first_trial = static_cast<int>(args.integer("--first", 0));
   options.seed = static_cast<std::uint64_t>(args.integer("--seed", 1));
@@ -82,13 +82,13 @@ int cmd_trials(const std::vector<std::string>& argv) {
   options.escape_blocked = args.has("--escape-blocked");
   options.whole_body = !args.has(kArmOnlyFlag);
   const std::string task_name = args.value("--task").value_or("");
-  const std::optional<TrialTask> task = trial_task_from_name(task_name);
+  const std::optional<study::TrialTask> task = study::trial_task_from_name(task_name);
   if (!task) {
     return cmd.fail("--task must be pour, grasp-release, drawer, pick-and-place or far-drawer" +
                     (task_name.empty() ? "" : " (got '" + task_name + "')"));
   }
   options.task = *task;
-  options.timeout_s = default_timeout_s(*task);
+  options.timeout_s = study::default_timeout_s(*task);
   if (options.trials < 1) return cmd.fail("--trials must be >= 1");
   if (options.first_trial < 0) return cmd.fail("--first must be >= 0");
   if (const auto box = args.value("--start-box")) {
@@ -106,26 +106,27 @@ int cmd_trials(const std::vector<std::string>& argv) {
     options.timeout_s = *s;
   }
   std::optional<RobotAndScene> world =
-      robot_and_scene_from(args, cmd.name(), "panda", default_scene(*task));
+      robot_and_scene_from(args, cmd.name(), "panda", study::default_scene(*task));
   if (!world) return kExitBadInput;
   const Robot& robot = world->robot;
   const Scene& scene = world->scene;
 
   const bool json = args.json();
   // Progress on stderr: a long run shows it is alive; stdout stays the result.
-  const Expected<TrialsReport> report = run_trials(robot, scene, options, [&](int done, int total) {
-    std::cerr << "\rtrial " << done << "/" << total << std::flush;
-    if (done == total) std::cerr << "\n";
-  });
+  const Expected<study::SctTrialsReport> report =
+      study::run_trials(robot, scene, options, [&](int done, int total) {
+        std::cerr << "\rtrial " << done << "/" << total << std::flush;
+        if (done == total) std::cerr << "\n";
+      });
   if (!report) {
     std::cerr << "error: " << report.error().str() << "\n";
     return kExitBadInput;
   }
-  const TrialsReport& r = report.value();
+  const study::SctTrialsReport& r = report.value();
   if (json) {
     nlohmann::json rows = nlohmann::json::array();
-    for (const TrialResult& row : r.rows) {
-      nlohmann::json j = trial_row_json(row);
+    for (const study::SctTrialResult& row : r.rows) {
+      nlohmann::json j = study::trial_row_json(row);
       j["success"] = row.success;
       j["time_s"] = row.time_s;
       j["failure"] = row.failure;
@@ -147,7 +148,7 @@ int cmd_trials(const std::vector<std::string>& argv) {
             << (options.escape_blocked ? ", blocked-direction memory on" : "") << "\n";
   std::cout << " trial   start x     y     z    object x    y   final x     y   result   time s"
                "  contact N  grip N  reason\n";
-  for (const TrialResult& row : r.rows) {
+  for (const study::SctTrialResult& row : r.rows) {
     std::cout << std::fixed << std::setprecision(3) << std::setw(6) << row.index << "  "
               << std::setw(7) << row.p_WT_start.x() << std::setw(7) << row.p_WT_start.y()
               << std::setw(7) << row.p_WT_start.z() << std::setw(9) << row.p_WO_target.x()

@@ -320,10 +320,10 @@ class Parser {
   // Preset names (assets/participants) or participant files, relative to the spec's folder.
   void read_users(const Node& n, BatchSpec& s) const {
     const std::vector<std::string> names = name_list(n, "users");
-    const std::vector<std::string> presets = participant_preset_names();
+    const std::vector<std::string> presets = study::participant_preset_names();
     for (std::size_t i = 0; i < names.size(); ++i) {
       const std::string path = YamlReader::index("users", i);
-      const bool file = names_participant_file(names[i]);
+      const bool file = study::names_participant_file(names[i]);
       if (!file && std::find(presets.begin(), presets.end(), names[i]) == presets.end()) {
         r_.fail(n[i],
                 "'" + names[i] + "' is not one of " + comma_list(presets) +
@@ -333,9 +333,9 @@ class Parser {
       std::filesystem::path at = names[i];
       if (file && at.is_relative()) at = std::filesystem::path(r_.file()).parent_path() / at;
       std::string text;
-      Expected<ParticipantModel> m =
+      Expected<study::ParticipantModel> m =
           file ? read_participant(names[i], at.string(), text)
-               : load_participant_file(participants_dir() + "/" + names[i] + ".yaml");
+               : study::load_participant_file(study::participants_dir() + "/" + names[i] + ".yaml");
       if (!m) {
         r_.fail(n[i],
                 std::string(file ? "participant file '" : "participant preset '") + names[i] +
@@ -355,13 +355,14 @@ class Parser {
     }
   }
 
-  Expected<ParticipantModel> read_participant(const std::string& entry, const std::string& path,
-                                              std::string& text) const {
+  Expected<study::ParticipantModel> read_participant(const std::string& entry,
+                                                     const std::string& path,
+                                                     std::string& text) const {
     if (stored_ != nullptr) {
       for (const auto& [e, t] : *stored_) {
         if (e == entry) {
           text = t;
-          return load_participant_string(text, entry);
+          return study::load_participant_string(text, entry);
         }
       }
       return Diagnostic{entry, 0, 0, "not stored with the spec", ""};
@@ -371,7 +372,7 @@ class Parser {
     std::ostringstream t;
     t << in.rdbuf();
     text = t.str();
-    return load_participant_string(text, path);
+    return study::load_participant_string(text, path);
   }
 
   // A list of seeds, or {first: F, count: K} for F, F+1, ..., F+K-1.
@@ -423,7 +424,7 @@ class Parser {
   static bool control_fits(const TaskEntry& t, const ControlEntry& c) {
     if (!task_fits(t.spec.kind, c.spec.scheme)) return false;
     return t.spec.kind != TaskKind::kSctTrial ||
-           (c.spec.automaton && trial_task_for_template(c.spec.template_name, t.scene));
+           (c.spec.automaton && study::trial_task_for_template(c.spec.template_name, t.scene));
   }
 
   static void expand(BatchSpec& s, const std::vector<std::string>& robots,

@@ -47,7 +47,7 @@ struct BatchSpec {
   // in the spec's order: robots, then tasks, then controls.
   std::vector<study::Condition> conditions;
   // The participant models of `users:`, in the spec's order (names unique).
-  std::vector<ParticipantModel> users;
+  std::vector<study::ParticipantModel> users;
   // The participant files among them, in order: (the entry as the spec has it, the file's
   // text). Part of the spec's hash, and stored with it in a batch database.
   ParticipantFiles participant_files;

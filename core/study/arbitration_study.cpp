@@ -6,7 +6,7 @@
 #include "core/control/control_loop.h"
 #include "core/study/task_judge.h"
 
-namespace scs {
+namespace scs::study {
 
 ParticipantModel beginner_profile() { return builtin_participant(true); }
 
@@ -252,4 +252,4 @@ ArbitrationStudyResult run_kinematic_arbitration_study(const std::vector<Eigen::
   return result;
 }
 
-}  // namespace scs
+}  // namespace scs::study

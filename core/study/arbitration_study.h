@@ -29,7 +29,7 @@
 #include "core/sim/scene.h"
 #include "core/study/participant_model.h"
 
-namespace scs {
+namespace scs::study {
 
 // The reach task's participant: its reaction times, error rate and axis preference
 // (core/study/participant_model.h): builtin_participant(true), builtin_participant(false).
@@ -137,4 +137,4 @@ struct KinematicReachSetup {
     const std::vector<Eigen::Vector3d>& goals_W, const Eigen::Vector3d& p_WS0,
     const ArbitrationStudyOptions& options, const arb::ReachAgent& agent);
 
-}  // namespace scs
+}  // namespace scs::study

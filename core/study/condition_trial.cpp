@@ -415,7 +415,7 @@ Expected<TrialOutcome> run_sct_trial(const Condition& c, std::uint64_t seed,
   if (!robot) return robot.error();
   Expected<std::shared_ptr<const Scene>> scene = resources.scene(c.scene);
   if (!scene) return scene.error();
-  TrialOptions options;
+  SctTrialOptions options;
   options.task = *task;
   options.trials = 1;
   options.first_trial = static_cast<int>(seed - 1);
@@ -424,9 +424,9 @@ Expected<TrialOutcome> run_sct_trial(const Condition& c, std::uint64_t seed,
   const TrialTickObserver observer = [&](int, const ControlLoop&, const SampleRecord& sample) {
     log_sim_events(sample, sink);
   };
-  Expected<TrialsReport> report = run_trials(**robot, **scene, options, {}, observer);
+  Expected<SctTrialsReport> report = run_trials(**robot, **scene, options, {}, observer);
   if (!report) return report.error();
-  const TrialResult& row = report->rows.front();
+  const SctTrialResult& row = report->rows.front();
   TrialOutcome out;
   out.success = row.success;
   out.failure = row.failure;

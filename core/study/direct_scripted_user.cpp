@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 
-namespace scs {
+namespace scs::study {
 
 DirectScriptedUser::DirectScriptedUser(ParticipantModel profile, std::uint64_t seed,
                                        double grasp_wait_s)
@@ -69,4 +69,4 @@ InputCommand DirectScriptedUser::act(double t_s, const Eigen::Vector3d& p_WT,
   return input;
 }
 
-}  // namespace scs
+}  // namespace scs::study

@@ -16,7 +16,7 @@
 #include "core/input/input_mapper.h"
 #include "core/study/participant_model.h"
 
-namespace scs {
+namespace scs::study {
 
 class DirectScriptedUser {
  public:
@@ -51,4 +51,4 @@ class DirectScriptedUser {
   int looks_ = 0;
 };
 
-}  // namespace scs
+}  // namespace scs::study

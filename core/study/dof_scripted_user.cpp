@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <utility>
 
-namespace scs {
+namespace scs::study {
 
 using adof::DofSet;
 using adof::Motion;
@@ -103,4 +103,4 @@ adof::DofCommand DofScriptedUser::act(double t_s, const adof::DofModeController&
   return command;
 }
 
-}  // namespace scs
+}  // namespace scs::study

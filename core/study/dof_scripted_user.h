@@ -27,7 +27,7 @@
 #include "core/adaptive_dof/motion.h"
 #include "core/study/participant_model.h"
 
-namespace scs {
+namespace scs::study {
 
 struct DofUserProfile {
   double press_interval_s = 0.3;   // the fastest presses follow each other this far apart
@@ -85,4 +85,4 @@ class DofScriptedUser {
   double press_at_s_ = -1.0;   // a press wanted: when it comes (reaction), else < 0
 };
 
-}  // namespace scs
+}  // namespace scs::study

@@ -12,7 +12,7 @@
 #include "core/study/dof_scripted_user.h"
 #include "core/study/task_judge.h"
 
-namespace scs {
+namespace scs::study {
 
 namespace {
 
@@ -314,4 +314,4 @@ Expected<DofStudyResult> run_dof_study(Session& session, const DofStudyOptions& 
   return result;
 }
 
-}  // namespace scs
+}  // namespace scs::study

@@ -31,7 +31,7 @@
 #include "core/sim/scene.h"
 #include "core/study/participant_model.h"
 
-namespace scs {
+namespace scs::study {
 
 struct DofStudyOptions {
   adof::DofScheme scheme = adof::DofScheme::kAdaptive;
@@ -89,4 +89,4 @@ struct DofStudyResult {
 [[nodiscard]] adof::DofModeCounters sum_counters(const adof::DofModeCounters& a,
                                                  const adof::DofModeCounters& b);
 
-}  // namespace scs
+}  // namespace scs::study

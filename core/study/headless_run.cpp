@@ -6,7 +6,7 @@
 #include "core/sct/sct_controller.h"
 #include "core/study/task_judge.h"
 
-namespace scs {
+namespace scs::study {
 
 Expected<HeadlessRunStats> run_headless(Session& session, InputPipeline& pipeline, long long steps,
                                         std::size_t template_count) {
@@ -75,4 +75,4 @@ Expected<HeadlessRunStats> run_headless(Session& session, InputPipeline& pipelin
   return s;
 }
 
-}  // namespace scs
+}  // namespace scs::study

@@ -10,7 +10,7 @@
 #include "core/input/input_pipeline.h"
 #include "core/session/session.h"
 
-namespace scs {
+namespace scs::study {
 
 struct HeadlessRunStats {
   std::vector<std::string> templates_completed;  // by name, in the order they reached goals
@@ -35,4 +35,4 @@ struct HeadlessRunStats {
 [[nodiscard]] Expected<HeadlessRunStats> run_headless(Session& session, InputPipeline& pipeline,
                                                       long long steps, std::size_t template_count);
 
-}  // namespace scs
+}  // namespace scs::study

@@ -11,7 +11,7 @@
 #include "core/common/yaml_reader.h"
 #include "core/robot/robot_registry.h"
 
-namespace scs {
+namespace scs::study {
 namespace {
 
 using Node = YAML::Node;
@@ -241,4 +241,4 @@ Expected<ParticipantModel> resolve_participant(const std::string& name_or_path) 
   return load_participant_file(participants_dir() + "/" + name_or_path + ".yaml");
 }
 
-}  // namespace scs
+}  // namespace scs::study

@@ -19,7 +19,7 @@
 
 #include "core/common/diagnostic.h"
 
-namespace scs {
+namespace scs::study {
 
 // A closed range [min, max] a quantity is drawn from uniformly (min == max: fixed).
 struct UniformRange {
@@ -90,4 +90,4 @@ struct ParticipantModel {
 // A preset by name (its shipped file), or the file at a path.
 [[nodiscard]] Expected<ParticipantModel> resolve_participant(const std::string& name_or_path);
 
-}  // namespace scs
+}  // namespace scs::study

@@ -12,7 +12,7 @@
 #include "core/sct/sct_yaml.h"
 #include "core/session/session.h"
 
-namespace scs {
+namespace scs::study {
 namespace {
 
 struct TaskSetup {
@@ -56,12 +56,12 @@ std::string newtons(double f_N) {
   return s.str();
 }
 
-bool visited(const TrialOutcome& o, const std::string& state) {
+bool visited(const SctTrialOutcome& o, const std::string& state) {
   return std::find(o.states_visited.begin(), o.states_visited.end(), state) !=
          o.states_visited.end();
 }
 
-std::string judge_pour(const TrialOutcome& o) {
+std::string judge_pour(const SctTrialOutcome& o) {
   // "No significant collision with the mug": it stays where it was, upright. The content
   // is transferred if the bottle went through the pouring state over it.
   if ((o.X_WO_final.translation() - o.X_WO_start.translation()).norm() > 0.01) {
@@ -73,7 +73,7 @@ std::string judge_pour(const TrialOutcome& o) {
   return "";
 }
 
-std::string judge_pick_and_place(const TrialOutcome& o) {
+std::string judge_pick_and_place(const SctTrialOutcome& o) {
   // Picked up (lifted), put down standing on the table, the hand open and away. Where it
   // stands is the automaton's choice (the template has no place target: its carry state
   // moves the bottle in x, y and z); the rows report the final pose.
@@ -86,7 +86,7 @@ std::string judge_pick_and_place(const TrialOutcome& o) {
   return "";
 }
 
-std::string judge_drawer(const TrialOutcome& o) {
+std::string judge_drawer(const SctTrialOutcome& o) {
   const double opened_m = (o.X_WO_start.translation() - o.X_WO_final.translation()).norm();
   if (opened_m < 0.10) return "drawer opened only " + std::to_string(opened_m) + " m";
   return "";
@@ -157,7 +157,7 @@ class WindowPeak {
 
 }  // namespace
 
-std::string judge_trial(const TrialOutcome& outcome, const TrialOptions& options) {
+std::string judge_trial(const SctTrialOutcome& outcome, const SctTrialOptions& options) {
   if (!outcome.goal_reached) return "goal not reached";
   std::string failure;
   switch (outcome.task) {
@@ -220,9 +220,9 @@ std::optional<TrialTask> trial_task_for_template(std::string_view template_name,
   return std::nullopt;
 }
 
-int TrialsReport::successes() const {
+int SctTrialsReport::successes() const {
   return static_cast<int>(
-      std::count_if(rows.begin(), rows.end(), [](const TrialResult& r) { return r.success; }));
+      std::count_if(rows.begin(), rows.end(), [](const SctTrialResult& r) { return r.success; }));
 }
 
 namespace {
@@ -232,16 +232,16 @@ namespace {
 struct TrialRun {
   Session& session;
   const Scene& scene;
-  const TrialOptions& options;
+  const SctTrialOptions& options;
   const TaskSetup& setup;
   const SchemeSettings& settings;
   const TrialTickObserver& observer;
 
-  Expected<TrialResult> run(int i) const {
+  Expected<SctTrialResult> run(int i) const {
     // Trial i's own stream: rerunning one trial alone reproduces it.
     std::mt19937_64 rng(options.seed * 1000003ULL + static_cast<std::uint64_t>(i));
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    TrialResult row;
+    SctTrialResult row;
     row.index = i;
 
     auto trial_scene_ptr = std::make_shared<Scene>(scene);
@@ -253,7 +253,7 @@ struct TrialRun {
       o.X_WO.translation().x() += setup.object_half_range_m.x() * u(rng);
       o.X_WO.translation().y() += setup.object_half_range_m.y() * u(rng);
     }
-    TrialOutcome outcome;
+    SctTrialOutcome outcome;
     outcome.task = options.task;
     outcome.X_WO_start = trial_scene.find(setup.judged_object)->X_WO;
     row.p_WO_target = outcome.X_WO_start.translation();
@@ -337,10 +337,10 @@ struct TrialRun {
 
 }  // namespace
 
-Expected<TrialsReport> run_trials(const Robot& robot, const Scene& scene,
-                                  const TrialOptions& options,
-                                  const std::function<void(int, int)>& progress,
-                                  const TrialTickObserver& observer) {
+Expected<SctTrialsReport> run_trials(const Robot& robot, const Scene& scene,
+                                     const SctTrialOptions& options,
+                                     const std::function<void(int, int)>& progress,
+                                     const TrialTickObserver& observer) {
   const TaskSetup setup = setup_for(options.task);
   std::vector<sct::Template> templates;
   for (const std::string& name : setup.templates) {
@@ -366,10 +366,10 @@ Expected<TrialsReport> run_trials(const Robot& robot, const Scene& scene,
   settings.sct.escape_blocked = options.escape_blocked;
 
   const TrialRun trial{session, scene, options, setup, settings, observer};
-  TrialsReport report;
+  SctTrialsReport report;
   report.task = options.task;
   for (int n = 0; n < options.trials; ++n) {
-    Expected<TrialResult> row = trial.run(options.first_trial + n);
+    Expected<SctTrialResult> row = trial.run(options.first_trial + n);
     if (!row) return row.error();
     report.rows.push_back(std::move(row.value()));
     if (progress) progress(n + 1, options.trials);
@@ -377,7 +377,7 @@ Expected<TrialsReport> run_trials(const Robot& robot, const Scene& scene,
   return report;
 }
 
-nlohmann::json trial_row_json(const TrialResult& row) {
+nlohmann::json trial_row_json(const SctTrialResult& row) {
   const auto xyz = [](const Eigen::Vector3d& p) { return nlohmann::json{p.x(), p.y(), p.z()}; };
   return {{"trial", row.index},
           {"start_xyz", xyz(row.p_WT_start)},
@@ -390,4 +390,4 @@ nlohmann::json trial_row_json(const TrialResult& row) {
           {"max_grip_force_N", row.max_grip_force_N}};
 }
 
-}  // namespace scs
+}  // namespace scs::study

@@ -18,9 +18,11 @@
 #include "core/sim/scene.h"
 
 namespace scs {
-
 class ControlLoop;
 struct SampleRecord;
+}  // namespace scs
+
+namespace scs::study {
 
 enum class TrialTask {
   kPour,          // grasp the bottle, then pour over the mug (mug placed at random)
@@ -42,7 +44,7 @@ enum class TrialTask {
 // travels about 1.1 m at the automaton's ~5 cm/s (docs/sct-yaml.md: gamma 0.5).
 [[nodiscard]] double default_timeout_s(TrialTask task);
 
-struct TrialOptions {
+struct SctTrialOptions {
   TrialTask task = TrialTask::kPour;
   int trials = 15;
   int first_trial = 0;  // run trials first_trial .. first_trial + trials - 1
@@ -63,7 +65,7 @@ struct TrialOptions {
 
 // What the judge sees of a trial: the world at its end, and the few facts of its course
 // that the end cannot show (the states it went through, how high the object was lifted).
-struct TrialOutcome {
+struct SctTrialOutcome {
   TrialTask task = TrialTask::kPour;
   bool goal_reached = false;  // every template of the task reached its goal
   std::vector<std::string> states_visited;
@@ -76,9 +78,10 @@ struct TrialOutcome {
 
 // The paper's success criteria (§V-B) on the final state, plus the force rule. Returns the
 // failure reason, empty on success.
-[[nodiscard]] std::string judge_trial(const TrialOutcome& outcome, const TrialOptions& options);
+[[nodiscard]] std::string judge_trial(const SctTrialOutcome& outcome,
+                                      const SctTrialOptions& options);
 
-struct TrialResult {
+struct SctTrialResult {
   int index = 0;
   Eigen::Vector3d p_WT_start = Eigen::Vector3d::Zero();   // hand start
   Eigen::Vector3d p_WO_target = Eigen::Vector3d::Zero();  // the judged object at the start
@@ -96,11 +99,11 @@ struct TrialResult {
 
 // A row's numbers as `trials --json` prints them and a batch `sct_trial` run stores them
 // (its metrics): everything but success, time and failure, which each states its own way.
-[[nodiscard]] nlohmann::json trial_row_json(const TrialResult& row);
+[[nodiscard]] nlohmann::json trial_row_json(const SctTrialResult& row);
 
-struct TrialsReport {
+struct SctTrialsReport {
   TrialTask task = TrialTask::kPour;
-  std::vector<TrialResult> rows;
+  std::vector<SctTrialResult> rows;
   [[nodiscard]] int successes() const;
 };
 
@@ -110,9 +113,8 @@ using TrialTickObserver =
 
 // Runs the trials on `robot` in `scene` (which must have the task's objects). `progress`
 // (optional) is called after each trial with (done, total).
-[[nodiscard]] Expected<TrialsReport> run_trials(const Robot& robot, const Scene& scene,
-                                                const TrialOptions& options,
-                                                const std::function<void(int, int)>& progress = {},
-                                                const TrialTickObserver& observer = {});
+[[nodiscard]] Expected<SctTrialsReport> run_trials(
+    const Robot& robot, const Scene& scene, const SctTrialOptions& options,
+    const std::function<void(int, int)>& progress = {}, const TrialTickObserver& observer = {});
 
-}  // namespace scs
+}  // namespace scs::study

@@ -11,7 +11,7 @@
 #include "support/cli_process.h"
 #include "support/test_paths.h"
 
-namespace scs {
+namespace scs::study {
 namespace {
 
 using ::testing::HasSubstr;
@@ -122,4 +122,4 @@ TEST(CliStudyData, AMissingFileOrOneThatIsNoStudyIsBadInput) {
 }
 
 }  // namespace
-}  // namespace scs
+}  // namespace scs::study

@@ -12,7 +12,7 @@
 #include "core/study/dof_scripted_user.h"
 #include "core/study/dof_study.h"
 
-namespace scs {
+namespace scs::study {
 namespace {
 
 using adof::DofCommand;
@@ -183,4 +183,4 @@ TEST(DofStudyCounters, SumAddsCountsAndTimesPerMode) {
 }
 
 }  // namespace
-}  // namespace scs
+}  // namespace scs::study

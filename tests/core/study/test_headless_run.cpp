@@ -10,7 +10,7 @@
 #include "core/sct/sct_yaml.h"
 #include "core/study/headless_run.h"
 
-namespace scs {
+namespace scs::study {
 namespace {
 
 struct PandaOnTheTable {
@@ -70,4 +70,4 @@ TEST(HeadlessRun, ATemplateRunWithoutInputStaysInItsFirstState) {
 }
 
 }  // namespace
-}  // namespace scs
+}  // namespace scs::study

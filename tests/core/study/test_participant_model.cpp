@@ -16,7 +16,7 @@
 #include "core/study/protocol.h"
 #include "support/test_paths.h"
 
-namespace scs {
+namespace scs::study {
 
 // Readable failures: the model's numbers, not its bytes.
 void PrintTo(const ParticipantModel& m, std::ostream* os) {
@@ -289,4 +289,4 @@ TEST(ParticipantModel, TheAutonomyButtonIsPressedAfterTheModelsDelay) {
 }
 
 }  // namespace
-}  // namespace scs
+}  // namespace scs::study

@@ -9,7 +9,7 @@
 #include "core/study/sct_trials.h"
 #include "support/scenes.h"
 
-namespace scs {
+namespace scs::study {
 namespace {
 
 Eigen::Isometry3d at(double x, double y, double z) {
@@ -20,8 +20,8 @@ Eigen::Isometry3d at(double x, double y, double z) {
 
 // A pick-and-place that went through every state and ended with the bottle put back,
 // upright, released, after being lifted 4 cm.
-TrialOutcome placed_bottle() {
-  TrialOutcome o;
+SctTrialOutcome placed_bottle() {
+  SctTrialOutcome o;
   o.task = TrialTask::kPickAndPlace;
   o.goal_reached = true;
   o.states_visited = {"approach", "close", "lift", "carry", "release", "away", "done"};
@@ -33,43 +33,43 @@ TrialOutcome placed_bottle() {
 }
 
 TEST(TrialJudge, APickAndPlaceIsJudgedFromWhereTheBottleEndsUp) {
-  const TrialOptions options;
+  const SctTrialOptions options;
   EXPECT_EQ(judge_trial(placed_bottle(), options), "");
 
-  TrialOutcome never_moved = placed_bottle();  // goal reached, but the bottle never rose
+  SctTrialOutcome never_moved = placed_bottle();  // goal reached, but the bottle never rose
   never_moved.max_lift_m = 0.001;
   never_moved.X_WO_final = never_moved.X_WO_start;
   EXPECT_EQ(judge_trial(never_moved, options), "bottle never lifted");
 
   // Where it stands is the automaton's choice: 5 cm away, standing, is a success.
-  TrialOutcome elsewhere = placed_bottle();
+  SctTrialOutcome elsewhere = placed_bottle();
   elsewhere.X_WO_final = at(0.57, 0.20, 0.0);
   EXPECT_EQ(judge_trial(elsewhere, options), "");
 
-  TrialOutcome tipped = placed_bottle();
+  SctTrialOutcome tipped = placed_bottle();
   tipped.X_WO_final.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
   EXPECT_EQ(judge_trial(tipped, options), "bottle not upright");
 
-  TrialOutcome held = placed_bottle();
+  SctTrialOutcome held = placed_bottle();
   held.grasped_object = "bottle";
   EXPECT_EQ(judge_trial(held, options), "bottle not released");
 
-  TrialOutcome in_the_air = placed_bottle();
+  SctTrialOutcome in_the_air = placed_bottle();
   in_the_air.X_WO_final = at(0.52, 0.20, 0.03);
   EXPECT_EQ(judge_trial(in_the_air, options), "bottle not on the table");
 
-  TrialOutcome pressed = placed_bottle();
+  SctTrialOutcome pressed = placed_bottle();
   pressed.max_contact_force_N = 45.2;
   EXPECT_EQ(judge_trial(pressed, options), "contact force 45.2 N over 40.0 N");
 
-  TrialOutcome unfinished = placed_bottle();
+  SctTrialOutcome unfinished = placed_bottle();
   unfinished.goal_reached = false;
   EXPECT_EQ(judge_trial(unfinished, options), "goal not reached");
 }
 
 TEST(TrialJudge, PourAndDrawerAreJudgedFromTheirObjectsAtTheEnd) {
-  const TrialOptions options;
-  TrialOutcome pour;
+  const SctTrialOptions options;
+  SctTrialOutcome pour;
   pour.task = TrialTask::kPour;
   pour.goal_reached = true;
   pour.states_visited = {"approach", "close",      "lift",    "lifted", "translate",
@@ -77,14 +77,14 @@ TEST(TrialJudge, PourAndDrawerAreJudgedFromTheirObjectsAtTheEnd) {
   pour.grasped_object = "bottle";
   pour.X_WO_start = pour.X_WO_final = at(0.5, -0.22, 0.0);
   EXPECT_EQ(judge_trial(pour, options), "");
-  TrialOutcome pushed = pour;
+  SctTrialOutcome pushed = pour;
   pushed.X_WO_final = at(0.5, -0.24, 0.0);
   EXPECT_EQ(judge_trial(pushed, options), "mug pushed");
-  TrialOutcome dry = pour;
+  SctTrialOutcome dry = pour;
   dry.states_visited = {"approach", "close", "lift", "lifted", "translate", "tilt", "done"};
   EXPECT_EQ(judge_trial(dry, options), "never poured");
 
-  TrialOutcome drawer;
+  SctTrialOutcome drawer;
   drawer.task = TrialTask::kDrawer;
   drawer.goal_reached = true;
   drawer.X_WO_start = at(0.61, 0.0, 0.3);
@@ -102,7 +102,7 @@ TEST(TrialJudge, PourAndDrawerAreJudgedFromTheirObjectsAtTheEnd) {
 TEST(TrialSafety, ThePourTrialThatPressedTheWristIntoTheShelfStaysWithinTheLimits) {
   const Expected<Robot> robot = load_robot(*RobotRegistry::builtin().find("panda"));
   ASSERT_TRUE(robot.ok()) << robot.error().str();
-  TrialOptions options;
+  SctTrialOptions options;
   options.task = TrialTask::kPour;
   options.seed = 1;
   options.first_trial = 3;
@@ -123,11 +123,11 @@ TEST(TrialSafety, ThePourTrialThatPressedTheWristIntoTheShelfStaysWithinTheLimit
     }
     q_last = r.q_target;
   };
-  const Expected<TrialsReport> report =
+  const Expected<SctTrialsReport> report =
       run_trials(*robot, test::table_scene(), options, {}, observe);
   ASSERT_TRUE(report.ok()) << report.error().str();
   ASSERT_EQ(report->rows.size(), 1u);
-  const TrialResult& row = report->rows[0];
+  const SctTrialResult& row = report->rows[0];
   // The start of the old report: the same draw, next to the shelf.
   EXPECT_NEAR(row.p_WT_start.x(), 0.565, 5e-4);
   EXPECT_NEAR(row.p_WT_start.y(), 0.334, 5e-4);
@@ -138,4 +138,4 @@ TEST(TrialSafety, ThePourTrialThatPressedTheWristIntoTheShelfStaysWithinTheLimit
 }
 
 }  // namespace
-}  // namespace scs
+}  // namespace scs::study
