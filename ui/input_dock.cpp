@@ -1,6 +1,5 @@
 #include "ui/input_dock.h"
 
-#include <QApplication>
 #include <QComboBox>
 #include <QDir>
 #include <QFileInfo>
@@ -9,7 +8,6 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
-#include <QKeyEvent>
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
@@ -18,13 +16,10 @@
 #include <QSettings>
 #include <QSignalBlocker>
 #include <QStandardPaths>
-#include <QTableWidget>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <utility>
-
-#include "ui/key_names.h"
 
 namespace scs::ui {
 
@@ -36,18 +31,6 @@ const QString kShippedPrefix = QStringLiteral("shipped:");
 const QString kLastBindingsDirKey = QStringLiteral("paths/last_bindings_dir");
 
 QString qstr(const std::string& s) { return QString::fromStdString(s); }
-
-QString kind_label(DeviceKind kind) {
-  switch (kind) {
-    case DeviceKind::kGamepad:
-      return InputDock::tr("Gamepad");
-    case DeviceKind::kJoystick:
-      return InputDock::tr("Joystick");
-    case DeviceKind::kKeyboard:
-      return InputDock::tr("Keyboard");
-  }
-  return {};
-}
 
 QString kind_name(DeviceKind kind) { return QString::fromLatin1(device_kind_name(kind)); }
 
@@ -99,7 +82,13 @@ InputDock::InputDock(std::shared_ptr<InputPipeline> pipeline, Hooks hooks, QWidg
   column->addWidget(build_devices_box());
   column->addWidget(build_command_box());
   column->addWidget(build_bindings_box());
-  column->addWidget(build_editor_box(), 1);
+  editor_ =
+      new BindingEditor({[this](DeviceKind kind) { return bindings(kind); },
+                         [this](DeviceKind kind, Bindings b) { commit_edit(kind, std::move(b)); },
+                         [this] { save_bindings_as(); },
+                         [this](LogLevel level, const QString& text) { log(level, text); }});
+  connect(editor_, &BindingEditor::control_remapped, this, &InputDock::control_remapped);
+  column->addWidget(editor_, 1);
   auto* scroll = new QScrollArea;
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
@@ -109,13 +98,11 @@ InputDock::InputDock(std::shared_ptr<InputPipeline> pipeline, Hooks hooks, QWidg
   outer->addWidget(scroll);
 
   rebuild_binding_combos();
-  rebuild_table();
+  editor_->refresh();
   update_status(last_status_);
 }
 
-InputDock::~InputDock() {
-  if (capture_.active()) qApp->removeEventFilter(this);
-}
+InputDock::~InputDock() = default;
 
 // --- building --------------------------------------------------------------------------------
 
@@ -195,7 +182,7 @@ QWidget* InputDock::build_bindings_box() {
     file->setForegroundRole(QPalette::PlaceholderText);  // secondary text, tooltip still shown
     file->setWordWrap(true);
     files_[k] = file;
-    grid->addWidget(new QLabel(kind_label(kind)), row, 0);
+    grid->addWidget(new QLabel(device_kind_label(kind)), row, 0);
     grid->addWidget(combo, row, 1);
     grid->addWidget(file, row + 1, 1);
     row += 2;
@@ -207,70 +194,6 @@ QWidget* InputDock::build_bindings_box() {
          "bindings of the device kind the file names"));
   connect(load, &QPushButton::clicked, this, &InputDock::open_bindings_file);
   grid->addWidget(load, row, 0, 1, 2);
-  return box;
-}
-
-QWidget* InputDock::build_editor_box() {
-  auto* box = new QGroupBox(tr("Binding Editor"));
-  auto* layout = new QVBoxLayout(box);
-  auto* top = new QHBoxLayout;
-  top->addWidget(new QLabel(tr("Edit:")));
-  edit_kind_combo_ = new QComboBox;
-  edit_kind_combo_->setObjectName(QStringLiteral("input.edit_kind"));
-  connect(edit_kind_combo_, &QComboBox::currentIndexChanged, this, [this](int index) {
-    if (index < 0) return;
-    if (auto kind =
-            device_kind_from_name(edit_kind_combo_->itemData(index).toString().toStdString())) {
-      set_edited_kind(*kind);
-    }
-  });
-  top->addWidget(edit_kind_combo_, 1);
-  layout->addLayout(top);
-
-  table_ = new QTableWidget(0, 2);
-  table_->setObjectName(QStringLiteral("input.binding_table"));
-  table_->setHorizontalHeaderLabels({tr("Channel"), tr("Control")});
-  table_->horizontalHeader()->setStretchLastSection(true);
-  table_->verticalHeader()->setVisible(false);
-  table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
-  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
-  table_->setSelectionMode(QAbstractItemView::SingleSelection);
-  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->setMinimumHeight(180);
-  table_->setToolTip(
-      tr("Double-click a channel (or select it and press Remap), then press the "
-         "button or key, or move the axis, it should follow"));
-  connect(table_, &QTableWidget::cellDoubleClicked, this, [this] { start_capture(); });
-  layout->addWidget(table_, 1);
-
-  auto* buttons = new QHBoxLayout;
-  remap_ = new QPushButton(tr("Remap"));
-  remap_->setObjectName(QStringLiteral("input.remap"));
-  connect(remap_, &QPushButton::clicked, this, [this] {
-    if (capture_.active()) {
-      cancel_capture();
-    } else {
-      start_capture();
-    }
-  });
-  clear_ = new QPushButton(tr("Clear"));
-  clear_->setObjectName(QStringLiteral("input.clear"));
-  clear_->setToolTip(tr("Unbind the selected channel"));
-  connect(clear_, &QPushButton::clicked, this, &InputDock::clear_selected);
-  save_ = new QPushButton(tr("Save As…"));
-  save_->setObjectName(QStringLiteral("input.save_bindings"));
-  save_->setToolTip(tr("Write the edited bindings to a YAML file"));
-  connect(save_, &QPushButton::clicked, this, [this] { save_bindings_as(); });
-  buttons->addWidget(remap_);
-  buttons->addWidget(clear_);
-  buttons->addStretch(1);
-  buttons->addWidget(save_);
-  layout->addLayout(buttons);
-
-  capture_label_ = new QLabel;
-  capture_label_->setObjectName(QStringLiteral("input.capture"));
-  capture_label_->setWordWrap(true);
-  layout->addWidget(capture_label_);
   return box;
 }
 
@@ -293,40 +216,37 @@ bool InputDock::edited(DeviceKind kind) const { return slot(kind).edited; }
 
 void InputDock::set_bindings(Bindings b, const std::string& file) {
   const DeviceKind kind = b.device;
-  if (capture_.active() && capture_.kind() == kind)
-    end_capture(tr("Remap cancelled: the bindings changed"));
+  editor_->cancel_capture_of(kind, tr("Remap cancelled: the bindings changed"));
   Slot& s = slot(kind);
   s.bindings = std::move(b);
   s.file = file;
   s.edited = false;
-  if (!bindings(edited_kind_)) edited_kind_ = kind;
-  apply();
+  apply(kind);
 }
 
 void InputDock::remove_bindings(DeviceKind kind) {
-  if (capture_.active() && capture_.kind() == kind)
-    end_capture(tr("Remap cancelled: the bindings changed"));
+  editor_->cancel_capture_of(kind, tr("Remap cancelled: the bindings changed"));
   slot(kind) = Slot{};
-  if (!bindings(edited_kind_)) {
-    for (const DeviceKind k : kKinds) {
-      if (bindings(k)) {
-        edited_kind_ = k;
-        break;
-      }
-    }
-  }
   apply();
 }
 
-void InputDock::apply() {
+void InputDock::apply(std::optional<DeviceKind> fallback) {
   std::vector<Bindings> all;
   for (const DeviceKind kind : kKinds) {
     if (const Bindings* b = bindings(kind)) all.push_back(*b);
   }
   pipeline_->set_bindings(std::move(all));
   rebuild_binding_combos();
-  rebuild_table();
+  editor_->refresh(fallback);
   Q_EMIT bindings_changed();
+}
+
+void InputDock::commit_edit(DeviceKind kind, Bindings b) {
+  Slot& s = slot(kind);
+  b.source.clear();  // edited: from no file any more (Bindings::source)
+  s.bindings = std::move(b);
+  s.edited = true;
+  apply();
 }
 
 bool InputDock::select_shipped(const std::string& name) {
@@ -342,7 +262,7 @@ bool InputDock::select_shipped(const std::string& name) {
   const std::string source = b->source;
   const DeviceKind kind = b->device;
   log(LogLevel::kInfo,
-      tr("%1 bindings: %2 (%3)").arg(kind_label(kind), qstr(b->name), qstr(source)));
+      tr("%1 bindings: %2 (%3)").arg(device_kind_label(kind), qstr(b->name), qstr(source)));
   set_bindings(std::move(b).value(), source);
   return true;
 }
@@ -396,10 +316,10 @@ QString InputDock::default_save_dir() {
 }
 
 bool InputDock::save_bindings_as() {
-  const Bindings* b = bindings(edited_kind_);
+  const Bindings* b = bindings(edited_kind());
   if (b == nullptr) {
     report(tr("Could not save bindings"),
-           tr("There are no %1 bindings to save.").arg(kind_name(edited_kind_)));
+           tr("There are no %1 bindings to save.").arg(kind_name(edited_kind())));
     return false;
   }
   if (!hooks_.save_file) return false;
@@ -407,7 +327,7 @@ bool InputDock::save_bindings_as() {
   if (!QDir().mkpath(dir)) {
     log(LogLevel::kWarning, tr("Could not create %1").arg(dir));
   }
-  const Slot& s = slot(edited_kind_);
+  const Slot& s = slot(edited_kind());
   const QString stem =
       s.file.empty() ? file_stem(b->name) : QFileInfo(qstr(s.file)).completeBaseName();
   QString path = hooks_.save_file(tr("Save Bindings As"),
@@ -415,7 +335,7 @@ bool InputDock::save_bindings_as() {
                                   tr("Bindings (*.yaml *.yml);;All files (*)"));
   if (path.isEmpty()) return false;
   if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".yaml");
-  return save_bindings_to(edited_kind_, path);
+  return save_bindings_to(edited_kind(), path);
 }
 
 bool InputDock::save_bindings_to(DeviceKind kind, const QString& path) {
@@ -475,18 +395,6 @@ void InputDock::rebuild_binding_combos() {
       file->setToolTip(qstr(s.file));
     }
   }
-
-  const QSignalBlocker blocker(edit_kind_combo_);
-  edit_kind_combo_->clear();
-  for (const DeviceKind kind : kKinds) {
-    const Bindings* b = bindings(kind);
-    if (b == nullptr) continue;
-    edit_kind_combo_->addItem(tr("%1: %2").arg(kind_label(kind), qstr(b->name)), kind_name(kind));
-    if (kind == edited_kind_) edit_kind_combo_->setCurrentIndex(edit_kind_combo_->count() - 1);
-  }
-  const bool any = edit_kind_combo_->count() > 0;
-  edit_kind_combo_->setEnabled(any);
-  save_->setEnabled(any);
 }
 
 void InputDock::on_combo_activated(DeviceKind kind, int index) {
@@ -495,7 +403,7 @@ void InputDock::on_combo_activated(DeviceKind kind, int index) {
   const QString choice = combo->itemData(index).toString();
   if (choice == kNone) {
     if (bindings(kind) != nullptr) {
-      log(LogLevel::kInfo, tr("%1: no bindings").arg(kind_label(kind)));
+      log(LogLevel::kInfo, tr("%1: no bindings").arg(device_kind_label(kind)));
       remove_bindings(kind);
     }
   } else if (choice.startsWith(kShippedPrefix)) {
@@ -503,181 +411,16 @@ void InputDock::on_combo_activated(DeviceKind kind, int index) {
   }
 }
 
-// --- editor ----------------------------------------------------------------------------------
-
-void InputDock::set_edited_kind(DeviceKind kind) {
-  if (kind == edited_kind_) return;
-  if (capture_.active()) end_capture(tr("Remap cancelled"));
-  edited_kind_ = kind;
-  rebuild_binding_combos();
-  rebuild_table();
-}
-
-void InputDock::rebuild_table() {
-  const int keep = selected_row();
-  const std::string keep_label = keep >= 0 ? rows_[static_cast<std::size_t>(keep)].label : "";
-  const Bindings* b = bindings(edited_kind_);
-  rows_ = b != nullptr ? binding_rows(*b) : std::vector<BindingRow>{};
-  const QSignalBlocker blocker(table_);
-  table_->setRowCount(static_cast<int>(rows_.size()));
-  int select = -1;
-  for (std::size_t i = 0; i < rows_.size(); ++i) {
-    const BindingRow& row = rows_[i];
-    const std::string control = row_control(*b, row);
-    auto* label = new QTableWidgetItem(qstr(row.label));
-    auto* value = new QTableWidgetItem(control.empty() ? QStringLiteral("—") : qstr(control));
-    table_->setItem(static_cast<int>(i), 0, label);
-    table_->setItem(static_cast<int>(i), 1, value);
-    if (row.label == keep_label) select = static_cast<int>(i);
-  }
-  if (select >= 0) table_->selectRow(select);
-  const bool any = !rows_.empty();
-  remap_->setEnabled(any);
-  clear_->setEnabled(any);
-}
-
-int InputDock::selected_row() const {
-  if (table_ == nullptr) return -1;
-  const QList<QTableWidgetItem*> items = table_->selectedItems();
-  if (items.isEmpty()) return -1;
-  const int row = items.first()->row();
-  return row >= 0 && row < static_cast<int>(rows_.size()) ? row : -1;
-}
-
-bool InputDock::select_row(const std::string& label) {
-  for (std::size_t i = 0; i < rows_.size(); ++i) {
-    if (rows_[i].label == label) {
-      table_->selectRow(static_cast<int>(i));
-      return true;
-    }
-  }
-  return false;
-}
-
-void InputDock::start_capture() {
-  if (capture_.active()) return;
-  const int row = selected_row();
-  if (row < 0 || bindings(edited_kind_) == nullptr) {
-    capture_label_->setText(tr("Select a channel to remap first."));
-    return;
-  }
-  capture_.start(edited_kind_, last_status_.frame);
-  capture_row_ = row;
-  // Until the capture ends, key presses anywhere in the application are the user's
-  // answer (or Esc), not shortcuts and not teleoperation.
-  qApp->installEventFilter(this);
-  remap_->setText(tr("Cancel Remap"));
-  const QString what =
-      edited_kind_ == DeviceKind::kKeyboard
-          ? tr("Press a key")
-          : tr("Press a button or move an axis of the %1").arg(kind_name(edited_kind_));
-  capture_label_->setText(
-      tr("%1 for '%2'… Esc cancels.").arg(what, qstr(rows_[static_cast<std::size_t>(row)].label)));
-}
-
-void InputDock::cancel_capture() {
-  if (capture_.active()) end_capture(tr("Remap cancelled."));
-}
-
-void InputDock::end_capture(const QString& message) {
-  capture_.cancel();
-  capture_row_ = -1;
-  qApp->removeEventFilter(this);
-  remap_->setText(tr("Remap"));
-  capture_label_->setText(message);
-}
-
-void InputDock::finish_capture(const CapturedControl& control) {
-  const int row_index = capture_row_;
-  const DeviceKind kind = capture_.kind();
-  Slot& s = slot(kind);
-  if (row_index < 0 || row_index >= static_cast<int>(rows_.size()) || !s.bindings) {
-    end_capture(tr("Remap cancelled."));
-    return;
-  }
-  const BindingRow row = rows_[static_cast<std::size_t>(row_index)];
-  Bindings b = *s.bindings;
-  const std::string error = assign_control(b, row, control);
-  if (!error.empty()) {
-    end_capture(tr("Not bound: %1.").arg(qstr(error)));
-    log(LogLevel::kWarning, tr("Remap of '%1' failed: %2").arg(qstr(row.label), qstr(error)));
-    return;
-  }
-  const bool axis_row =
-      row.kind == BindingRow::Kind::kAxisPositive || row.kind == BindingRow::Kind::kAxisNegative;
-  std::string assigned = control.control;
-  if (control.analog && !axis_row) assigned += control.direction > 0 ? "+" : "-";
-  const std::vector<std::string> others = rows_using(b, assigned, row);
-  b.source.clear();  // edited: from no file any more (Bindings::source)
-  s.bindings = std::move(b);
-  s.edited = true;
-  QString message = tr("'%1' is now %2.").arg(qstr(row.label), qstr(row_control(*s.bindings, row)));
-  if (!others.empty()) {
-    QStringList labels;
-    for (const std::string& o : others) labels << qstr(o);
-    message += QLatin1Char(' ') +
-               tr("%1 is also bound to %2.").arg(qstr(assigned), labels.join(QStringLiteral(", ")));
-  }
-  end_capture(message);
-  log(LogLevel::kInfo,
-      tr("%1 bindings '%2': %3").arg(kind_name(kind), qstr(s.bindings->name), message));
-  apply();
-  select_row(row.label);
-  Q_EMIT control_remapped(qstr(row.label), qstr(assigned));
-}
-
-void InputDock::clear_selected() {
-  const int row_index = selected_row();
-  Slot& s = slot(edited_kind_);
-  if (row_index < 0 || !s.bindings) return;
-  if (capture_.active()) end_capture(QString());
-  const BindingRow row = rows_[static_cast<std::size_t>(row_index)];
-  if (row_control(*s.bindings, row).empty()) return;
-  clear_control(*s.bindings, row);
-  s.bindings->source.clear();
-  s.edited = true;
-  capture_label_->setText(tr("'%1' unbound.").arg(qstr(row.label)));
-  apply();
-  select_row(row.label);
-}
-
 void InputDock::hideEvent(QHideEvent* event) {
-  cancel_capture();
+  editor_->cancel_capture();
   QWidget::hideEvent(event);
-}
-
-bool InputDock::eventFilter(QObject* watched, QEvent* event) {
-  if (!capture_.active()) return QWidget::eventFilter(watched, event);
-  switch (event->type()) {
-    case QEvent::ShortcutOverride:
-      // No shortcut fires while capturing: the key is the answer.
-      event->accept();
-      return true;
-    case QEvent::KeyPress: {
-      const auto* key = static_cast<QKeyEvent*>(event);
-      if (key->isAutoRepeat()) return true;
-      if (key->key() == Qt::Key_Escape) {
-        cancel_capture();
-        return true;
-      }
-      if (capture_.kind() == DeviceKind::kKeyboard) {
-        const std::string name = sdl_key_name(*key);
-        if (!name.empty()) finish_capture({kKeyboardDeviceId, "Keyboard", name, false, 1});
-      }
-      return true;  // swallowed either way: no key drives the robot during a capture
-    }
-    default:
-      return false;
-  }
 }
 
 // --- live state ------------------------------------------------------------------------------
 
 void InputDock::update_status(const InputStatus& status) {
   last_status_ = status;
-  if (capture_.active()) {
-    if (std::optional<CapturedControl> c = capture_.update(status.frame)) finish_capture(*c);
-  }
+  editor_->update_frame(status.frame);
   update_devices(status.frame);
   update_live(status.frame);
   update_command(status.command);
@@ -808,7 +551,7 @@ QString InputDock::bindings_summary() const {
     const Slot& s = slot(kind);
     if (!s.bindings) continue;
     QString line = tr("%1: %2 — %3")
-                       .arg(kind_label(kind), qstr(s.bindings->name),
+                       .arg(device_kind_label(kind), qstr(s.bindings->name),
                             s.file.empty() ? tr("built in") : qstr(s.file));
     if (s.edited) line += tr(" (edited, not saved)");
     lines << line;

@@ -18,15 +18,13 @@
 
 #include "core/input/bindings.h"
 #include "core/input/input_pipeline.h"
-#include "ui/binding_edit.h"
+#include "ui/binding_editor.h"
 #include "ui/log_view.h"
 
 class QComboBox;
 class QGridLayout;
 class QLabel;
 class QProgressBar;
-class QPushButton;
-class QTableWidget;
 class QTreeWidget;
 
 namespace scs::ui {
@@ -76,22 +74,19 @@ class InputDock : public QWidget {
   // $XDG_CONFIG_HOME/scstudio/bindings (~/.config/scstudio/bindings).
   [[nodiscard]] static QString default_save_dir();
 
-  // --- editor ------------------------------------------------------------------------------
-  [[nodiscard]] DeviceKind edited_kind() const { return edited_kind_; }
-  void set_edited_kind(DeviceKind kind);
-  [[nodiscard]] const std::vector<BindingRow>& rows() const { return rows_; }
-  // Selects the row with this label ("pause", "x1 +"); false if there is none.
-  bool select_row(const std::string& label);
-  // Capture mode for the selected row: the next control of a device of the edited kind
-  // that goes down (or an axis moved past half way) is bound to it; Esc cancels.
-  void start_capture();
-  void cancel_capture();
-  [[nodiscard]] bool capturing() const { return capture_.active(); }
-  // Unbinds the selected row.
-  void clear_selected();
+  // --- editor (ui/binding_editor.h) --------------------------------------------------------
+  [[nodiscard]] BindingEditor& editor() const { return *editor_; }
+  [[nodiscard]] DeviceKind edited_kind() const { return editor_->edited_kind(); }
+  void set_edited_kind(DeviceKind kind) { editor_->set_edited_kind(kind); }
+  [[nodiscard]] const std::vector<BindingRow>& rows() const { return editor_->rows(); }
+  bool select_row(const std::string& label) { return editor_->select_row(label); }
+  void start_capture() { editor_->start_capture(); }
+  void cancel_capture() { editor_->cancel_capture(); }
+  [[nodiscard]] bool capturing() const { return editor_->capturing(); }
+  void clear_selected() { editor_->clear_selected(); }
 
   // --- live state --------------------------------------------------------------------------
-  // The window's input timer hands in each new status (also feeds the capture).
+  // The window's input timer hands in each new status (also feeds the editor's capture).
   void update_status(const InputStatus& status);
   // Status bar text: the bound devices ("Keyboard (Default keyboard) · no gamepad") and a
   // longer tooltip with the bindings' files.
@@ -105,7 +100,6 @@ class InputDock : public QWidget {
   void control_remapped(const QString& row, const QString& control);
 
  protected:
-  bool eventFilter(QObject* watched, QEvent* event) override;
   // A capture nobody can see (dock closed) would swallow keys: it ends.
   void hideEvent(QHideEvent* event) override;
 
@@ -123,32 +117,26 @@ class InputDock : public QWidget {
   QWidget* build_devices_box();
   QWidget* build_command_box();
   QWidget* build_bindings_box();
-  QWidget* build_editor_box();
   Slot& slot(DeviceKind kind) { return slots_[static_cast<std::size_t>(kind)]; }
   const Slot& slot(DeviceKind kind) const { return slots_[static_cast<std::size_t>(kind)]; }
-  void apply();
+  // The bindings to the pipeline, the choosers and the editor again; `fallback` is the
+  // kind the editor edits if its own has no bindings any more.
+  void apply(std::optional<DeviceKind> fallback = std::nullopt);
+  // The editor's remapped or cleared copy of a kind's bindings: kept as edited, applied.
+  void commit_edit(DeviceKind kind, Bindings b);
   void rebuild_binding_combos();
-  void rebuild_table();
   void on_combo_activated(DeviceKind kind, int index);
-  void finish_capture(const CapturedControl& control);
-  void end_capture(const QString& message);
   void update_devices(const InputFrame& frame);
   void update_live(const InputFrame& frame);
   void update_command(const InputCommand& command);
   void log(LogLevel level, const QString& text) const;
   void report(const QString& title, const QString& text) const;
-  [[nodiscard]] int selected_row() const;
 
   std::shared_ptr<InputPipeline> pipeline_;
   Hooks hooks_;
   std::array<Slot, 3> slots_;
   std::vector<Shipped> shipped_;
   InputStatus last_status_;
-
-  DeviceKind edited_kind_ = DeviceKind::kKeyboard;
-  std::vector<BindingRow> rows_;
-  ControlCapture capture_;
-  int capture_row_ = -1;
 
   // Devices and their live state.
   QTreeWidget* devices_ = nullptr;
@@ -170,13 +158,7 @@ class InputDock : public QWidget {
   // Bindings.
   std::array<QComboBox*, 3> combos_{};
   std::array<QLabel*, 3> files_{};
-  // Editor.
-  QComboBox* edit_kind_combo_ = nullptr;
-  QTableWidget* table_ = nullptr;
-  QPushButton* remap_ = nullptr;
-  QPushButton* clear_ = nullptr;
-  QPushButton* save_ = nullptr;
-  QLabel* capture_label_ = nullptr;
+  BindingEditor* editor_ = nullptr;
 };
 
 }  // namespace scs::ui
