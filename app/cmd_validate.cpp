@@ -1,10 +1,8 @@
 // `scstudio validate`: checks Shared Control Template files and study protocols the way
 // their loaders read them, printing every error of every file.
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -33,23 +31,6 @@ constexpr const char* kUsage =
     "  --json  machine-readable output on stdout:\n"
     "          [{\"file\", \"kind\", \"ok\", \"errors\": [{\"line\", \"column\", \"message\",\n"
     "          \"key\"}]}] (kind: template or protocol)\n";
-
-// Fewest transitions from the initial state to the goal (the loader checked there is a way).
-int transitions_to_goal(const sct::Template& t) {
-  std::map<std::string, int> depth{{t.initial, 0}};
-  std::deque<std::string> todo{t.initial};
-  while (!todo.empty()) {
-    const std::string s = todo.front();
-    todo.pop_front();
-    if (s == t.goal) return depth[s];
-    const int i = t.state_index(s);
-    if (i < 0) continue;
-    for (const sct::Transition& tr : t.states[static_cast<std::size_t>(i)].transitions) {
-      if (depth.emplace(tr.to, depth[s] + 1).second) todo.push_back(tr.to);
-    }
-  }
-  return -1;
-}
 
 std::string plural(std::size_t n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
@@ -161,13 +142,13 @@ int cmd_validate(const std::vector<std::string>& argv) {
         entry["name"] = t->name;
         entry["states"] = t->states.size();
         entry["goal"] = t->goal;
-        entry["transitions_to_goal"] = transitions_to_goal(*t);
+        entry["transitions_to_goal"] = t->transitions_to_goal();
       }
       report.push_back(std::move(entry));
       continue;
     }
     if (ok) {
-      const int k = transitions_to_goal(*t);
+      const int k = t->transitions_to_goal();
       std::cout << arg << ": ok (" << plural(t->states.size(), "state") << ", goal " << t->goal
                 << " reachable in " << plural(static_cast<std::size_t>(k), "transition") << ")\n";
     } else {

@@ -1,5 +1,8 @@
 #include "core/sct/sct_template.h"
 
+#include <deque>
+#include <map>
+
 namespace scs::sct {
 namespace {
 
@@ -85,6 +88,22 @@ bool Template::operator==(const Template& o) const {
 int Template::state_index(const std::string& state_name) const {
   for (std::size_t i = 0; i < states.size(); ++i) {
     if (states[i].name == state_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Template::transitions_to_goal() const {
+  std::map<std::string, int> depth{{initial, 0}};
+  std::deque<std::string> todo{initial};
+  while (!todo.empty()) {
+    const std::string s = todo.front();
+    todo.pop_front();
+    if (s == goal) return depth[s];
+    const int i = state_index(s);
+    if (i < 0) continue;
+    for (const Transition& tr : states[static_cast<std::size_t>(i)].transitions) {
+      if (depth.emplace(tr.to, depth[s] + 1).second) todo.push_back(tr.to);
+    }
   }
   return -1;
 }

@@ -251,6 +251,9 @@ struct Template {
 
   [[nodiscard]] int state_index(const std::string& name) const;  // -1 if none
   [[nodiscard]] const FrameDef* frame(const std::string& name) const;
+  // Fewest transitions from `initial` to `goal` (breadth first); -1 if there is no way
+  // (the loader refuses such a template, so only a hand-built one gives -1).
+  [[nodiscard]] int transitions_to_goal() const;
 };
 
 }  // namespace scs::sct

@@ -59,6 +59,33 @@ TEST(SctTemplates, TheFourTemplatesOfThePaperAreShipped) {
               ::testing::IsSupersetOf({"grasp", "pour", "pick-and-place", "drawer-open"}));
 }
 
+// `scstudio validate` prints it as "goal G reachable in K transitions".
+TEST(SctTemplates, TransitionsToGoalCountsTheShortestWayThroughTheStates) {
+  // approach -> align -> grasp, with a shortcut approach -> grasp and a way back.
+  Template t;
+  t.initial = "approach";
+  t.goal = "grasp";
+  t.states.resize(3);
+  t.states[0].name = "approach";
+  t.states[1].name = "align";
+  t.states[2].name = "grasp";
+  t.states[0].transitions.resize(1);
+  t.states[0].transitions[0].to = "align";
+  t.states[1].transitions.resize(2);
+  t.states[1].transitions[0].to = "approach";
+  t.states[1].transitions[1].to = "grasp";
+  EXPECT_EQ(t.transitions_to_goal(), 2);
+  t.states[0].transitions.resize(2);
+  t.states[0].transitions[1].to = "grasp";
+  EXPECT_EQ(t.transitions_to_goal(), 1);
+  // A goal no transition leads to (the loader refuses it; a hand-built one gives -1).
+  t.states[0].transitions.resize(1);
+  t.states[1].transitions.resize(1);
+  EXPECT_EQ(t.transitions_to_goal(), -1);
+  t.goal = t.initial;
+  EXPECT_EQ(t.transitions_to_goal(), 0);
+}
+
 // The table scene's objects by name and at their poses, as an engine's world sees them.
 struct TableWorld {
   std::vector<std::string> objects;
