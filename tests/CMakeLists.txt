@@ -8,11 +8,6 @@ include(GoogleTest)
 # properties, so each test gets at most one variable.
 set_source_files_properties(support/test_paths.cpp PROPERTIES COMPILE_DEFINITIONS
   "SCS_SOURCE_ASSETS_DIR=\"${SCS_SOURCE_ASSETS_DIR}\";SCS_EXTERNAL_DATA_DIR=\"${SCS_EXTERNAL_DATA_DIR}\"")
-# With the tests' precompiled headers in front, GCC 12 reports its false -Warray-bounds
-# (the std::string family of cmake/ProjectOptions.cmake) on a string concatenation in these
-# two helpers at -O2; they do without them.
-set_source_files_properties(support/test_paths.cpp support/offscreen_frames.cpp PROPERTIES
-                            SKIP_PRECOMPILE_HEADERS ON)
 
 file(GLOB SCS_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*/*.cpp)
 add_executable(scstudio_core_tests ${SCS_CORE_TEST_SOURCES} support/test_paths.cpp)
@@ -20,9 +15,6 @@ target_include_directories(scstudio_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(scstudio_core_tests PRIVATE scstudio_core scs_options GTest::gtest_main
                                                   GTest::gmock SDL2::SDL2 SQLite::SQLite3
                                                   nlohmann_json::nlohmann_json)
-# GoogleTest, GoogleMock and Eigen are in nearly every test file: parsed once per binary.
-set(SCS_TEST_PCH <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <string> <vector> <memory>)
-target_precompile_headers(scstudio_core_tests PRIVATE ${SCS_TEST_PCH})
 gtest_discover_tests(scstudio_core_tests PROPERTIES LABELS core
                      DISCOVERY_TIMEOUT 60)
 
@@ -44,7 +36,6 @@ if(SCS_INTEGRATION_TEST_SOURCES)
                                                            SQLite::SQLite3 PNG::PNG
                                                            tinyxml2::tinyxml2)
   add_dependencies(scstudio_integration_tests scstudio)
-  target_precompile_headers(scstudio_integration_tests PRIVATE ${SCS_TEST_PCH})
   gtest_discover_tests(scstudio_integration_tests PROPERTIES LABELS integration
                        DISCOVERY_TIMEOUT 60)
 endif()
@@ -70,7 +61,6 @@ if(SCS_BUILD_GUI)
     # The resume test kills a real `scstudio study run` child process.
     target_compile_definitions(scstudio_ui_tests PRIVATE SCSTUDIO_BINARY="$<TARGET_FILE:scstudio>")
     add_dependencies(scstudio_ui_tests scstudio)
-    target_precompile_headers(scstudio_ui_tests PRIVATE ${SCS_TEST_PCH} <QApplication> <QTest>)
     gtest_discover_tests(scstudio_ui_tests PROPERTIES LABELS ui
                          ENVIRONMENT "QT_QPA_PLATFORM=offscreen" DISCOVERY_TIMEOUT 60
                          DISCOVERY_MODE PRE_TEST)
@@ -99,7 +89,6 @@ if(SCS_BUILD_GUI)
                                                   GTest::gtest GTest::gmock
                                                   nlohmann_json::nlohmann_json)
   add_dependencies(scstudio_gl_tests scstudio)
-  target_precompile_headers(scstudio_gl_tests PRIVATE ${SCS_TEST_PCH})
   find_program(SCS_XVFB_RUN xvfb-run)
   if(SCS_XVFB_RUN)
     add_test(NAME gl.render

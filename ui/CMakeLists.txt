@@ -11,10 +11,6 @@ target_link_libraries(scstudio_ui
   PUBLIC scstudio_core scstudio_render Qt6::Widgets Qt6::Gui Qt6::OpenGLWidgets Qt6::Charts
          Qt6::Svg
   PRIVATE scs_options)
-# The Qt Widgets headers most ui/ files include, parsed once (clean build time, issue 21).
-target_precompile_headers(scstudio_ui PRIVATE <QWidget> <QString> <QLabel> <QVBoxLayout>
-                          <QHBoxLayout> <QPushButton> <QTimer> <QAction> <Eigen/Dense> <string>
-                          <vector> <memory>)
 
 # The participant's screen and questionnaires in other languages: lrelease turns each .ts
 # into a .qm at build time, embedded under :/i18n (ui/translations.h installs one). Only the
