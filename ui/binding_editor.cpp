@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "ui/key_names.h"
+#include "ui/scroll_safe_combo_box.h"
 
 namespace scs::ui {
 
@@ -44,7 +45,7 @@ BindingEditor::BindingEditor(Host host, QWidget* parent)
   auto* layout = new QVBoxLayout(this);
   auto* top = new QHBoxLayout;
   top->addWidget(new QLabel(tr("Edit:")));
-  kind_combo_ = new QComboBox;
+  kind_combo_ = new ScrollSafeComboBox;
   kind_combo_->setObjectName(QStringLiteral("input.edit_kind"));
   connect(kind_combo_, &QComboBox::currentIndexChanged, this, [this](int index) {
     if (index < 0) return;

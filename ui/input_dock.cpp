@@ -21,6 +21,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "ui/scroll_safe_combo_box.h"
+
 namespace scs::ui {
 
 namespace {
@@ -170,7 +172,7 @@ QWidget* InputDock::build_bindings_box() {
   int row = 0;
   for (const DeviceKind kind : kKinds) {
     const auto k = static_cast<std::size_t>(kind);
-    auto* combo = new QComboBox;
+    auto* combo = new ScrollSafeComboBox;
     combo->setObjectName(QStringLiteral("input.bindings.") + kind_name(kind));
     combo->setToolTip(tr("Bindings for the %1").arg(kind_name(kind)));
     combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);

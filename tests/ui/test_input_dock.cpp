@@ -1,6 +1,7 @@
 // The Input dock: devices, live state, the active bindings (shipped, from a file, edited),
 // remapping by pressing the control, saving; and the window's device-lost banner.
 #include <QAction>
+#include <QApplication>
 #include <QComboBox>
 #include <QDir>
 #include <QFileInfo>
@@ -10,6 +11,7 @@
 #include <QTableWidget>
 #include <QTest>
 #include <QTreeWidget>
+#include <QWheelEvent>
 #include <filesystem>
 #include <mutex>
 #include <string>
@@ -206,6 +208,33 @@ TEST_F(InputDockTest, ChoosingShippedBindingsMakesThemActive) {
   EXPECT_EQ(dock_->bindings(DeviceKind::kGamepad), nullptr);
   EXPECT_EQ(window_->input_pipeline()->bindings().size(), 1u);
   EXPECT_TRUE(errors_.empty());
+}
+
+// Scrolling the dock with the wheel over a bindings chooser used to switch the keyboard to
+// the next shipped layout (a plain QComboBox takes every wheel event passing over it).
+TEST_F(InputDockTest, TheWheelScrollsPastTheBindingsChoosersWithoutChangingThem) {
+  window_->show();
+  auto* combo = child<QComboBox>("input.bindings.keyboard");
+  ASSERT_NE(combo, nullptr);
+  const std::string before = dock_->bindings(DeviceKind::kKeyboard)->name;
+  const auto wheel = [&](int steps) {
+    for (int i = 0; i < steps; ++i) {
+      const QPointF at(combo->width() / 2.0, combo->height() / 2.0);
+      QWheelEvent down(at, combo->mapToGlobal(at), QPoint(), QPoint(0, -120), Qt::NoButton,
+                       Qt::NoModifier, Qt::NoScrollPhase, false);
+      QApplication::sendEvent(combo, &down);
+    }
+  };
+  wheel(3);
+  EXPECT_EQ(dock_->bindings(DeviceKind::kKeyboard)->name, before);
+
+  // Once the user has clicked into it, the wheel chooses as in any combo box.
+  window_->activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(window_));
+  combo->setFocus(Qt::MouseFocusReason);
+  ASSERT_TRUE(combo->hasFocus());
+  wheel(1);
+  EXPECT_NE(dock_->bindings(DeviceKind::kKeyboard)->name, before);
 }
 
 TEST_F(InputDockTest, AMalformedFileIsReportedWithFileAndLineAndChangesNothing) {
