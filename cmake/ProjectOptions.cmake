@@ -23,6 +23,12 @@ if(_scs_san)
   list(JOIN _scs_san "," _scs_san_list)
   add_compile_options(-fsanitize=${_scs_san_list} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_scs_san_list})
+  # GCC's instrumentation makes -Wmaybe-uninitialized report libstdc++'s own std::regex
+  # and std::function internals (seen at -O1 in test_cli_every_subcommand.cpp); GCC's
+  # manual warns that sanitizers cause false positives of it. A warning there, not an error.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(scs_options INTERFACE -Wno-error=maybe-uninitialized)
+  endif()
 endif()
 
 # Where the shipped assets live when running from the build tree.
