@@ -20,11 +20,7 @@ namespace scs::ui {
 
 namespace {
 
-constexpr std::array<DeviceKind, 3> kKinds = {DeviceKind::kGamepad, DeviceKind::kJoystick,
-                                              DeviceKind::kKeyboard};
-
 QString qstr(const std::string& s) { return QString::fromStdString(s); }
-QString kind_name(DeviceKind kind) { return QString::fromLatin1(device_kind_name(kind)); }
 
 }  // namespace
 
@@ -39,6 +35,8 @@ QString device_kind_label(DeviceKind kind) {
   }
   return {};
 }
+
+QString device_kind_qname(DeviceKind kind) { return QString::fromLatin1(device_kind_name(kind)); }
 
 BindingEditor::BindingEditor(Host host, QWidget* parent)
     : QGroupBox(tr("Binding Editor"), parent), host_(std::move(host)) {
@@ -120,7 +118,7 @@ void BindingEditor::refresh(std::optional<DeviceKind> fallback) {
     if (fallback && host_.bindings(*fallback) != nullptr) {
       edited_kind_ = *fallback;
     } else {
-      for (const DeviceKind k : kKinds) {
+      for (const DeviceKind k : kDeviceKinds) {
         if (host_.bindings(k) != nullptr) {
           edited_kind_ = k;
           break;
@@ -135,10 +133,11 @@ void BindingEditor::refresh(std::optional<DeviceKind> fallback) {
 void BindingEditor::rebuild_kind_combo() {
   const QSignalBlocker blocker(kind_combo_);
   kind_combo_->clear();
-  for (const DeviceKind kind : kKinds) {
+  for (const DeviceKind kind : kDeviceKinds) {
     const Bindings* b = host_.bindings(kind);
     if (b == nullptr) continue;
-    kind_combo_->addItem(tr("%1: %2").arg(device_kind_label(kind), qstr(b->name)), kind_name(kind));
+    kind_combo_->addItem(tr("%1: %2").arg(device_kind_label(kind), qstr(b->name)),
+                         device_kind_qname(kind));
     if (kind == edited_kind_) kind_combo_->setCurrentIndex(kind_combo_->count() - 1);
   }
   const bool any = kind_combo_->count() > 0;
@@ -205,7 +204,7 @@ void BindingEditor::start_capture() {
   const QString what =
       edited_kind_ == DeviceKind::kKeyboard
           ? tr("Press a key")
-          : tr("Press a button or move an axis of the %1").arg(kind_name(edited_kind_));
+          : tr("Press a button or move an axis of the %1").arg(device_kind_qname(edited_kind_));
   capture_label_->setText(
       tr("%1 for '%2'… Esc cancels.").arg(what, qstr(rows_[static_cast<std::size_t>(row)].label)));
 }
@@ -256,7 +255,8 @@ void BindingEditor::finish_capture(const CapturedControl& control) {
   }
   const QString name = qstr(b.name);
   end_capture(message);
-  host_.log(LogLevel::kInfo, tr("%1 bindings '%2': %3").arg(kind_name(kind), name, message));
+  host_.log(LogLevel::kInfo,
+            tr("%1 bindings '%2': %3").arg(device_kind_qname(kind), name, message));
   host_.commit(kind, std::move(b));
   select_row(row.label);
   Q_EMIT control_remapped(qstr(row.label), qstr(assigned));

@@ -9,6 +9,7 @@
 // teleoperation (an application-wide event filter).
 #include <QGroupBox>
 #include <QString>
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -26,8 +27,14 @@ class QTableWidget;
 
 namespace scs::ui {
 
+// The device kinds the Input dock binds, in the order it shows them.
+inline constexpr std::array<DeviceKind, 3> kDeviceKinds = {
+    DeviceKind::kGamepad, DeviceKind::kJoystick, DeviceKind::kKeyboard};
+
 // "Gamepad", "Joystick", "Keyboard" (translated), as the Input dock labels device kinds.
 [[nodiscard]] QString device_kind_label(DeviceKind kind);
+// "gamepad", "joystick", "keyboard": the untranslated name (object names, file kinds, logs).
+[[nodiscard]] QString device_kind_qname(DeviceKind kind);
 
 class BindingEditor : public QGroupBox {
   Q_OBJECT

@@ -34,8 +34,6 @@ const QString kLastBindingsDirKey = QStringLiteral("paths/last_bindings_dir");
 
 QString qstr(const std::string& s) { return QString::fromStdString(s); }
 
-QString kind_name(DeviceKind kind) { return QString::fromLatin1(device_kind_name(kind)); }
-
 QString vector_text(const Eigen::VectorXd& v) {
   if (v.size() == 0) return QStringLiteral("—");
   QStringList parts;
@@ -173,14 +171,14 @@ QWidget* InputDock::build_bindings_box() {
   for (const DeviceKind kind : kKinds) {
     const auto k = static_cast<std::size_t>(kind);
     auto* combo = new ScrollSafeComboBox;
-    combo->setObjectName(QStringLiteral("input.bindings.") + kind_name(kind));
-    combo->setToolTip(tr("Bindings for the %1").arg(kind_name(kind)));
+    combo->setObjectName(QStringLiteral("input.bindings.") + device_kind_qname(kind));
+    combo->setToolTip(tr("Bindings for the %1").arg(device_kind_qname(kind)));
     combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
     connect(combo, &QComboBox::currentIndexChanged, this,
             [this, kind](int index) { on_combo_activated(kind, index); });
     combos_[k] = combo;
     auto* file = new QLabel;
-    file->setObjectName(QStringLiteral("input.bindings_file.") + kind_name(kind));
+    file->setObjectName(QStringLiteral("input.bindings_file.") + device_kind_qname(kind));
     file->setForegroundRole(QPalette::PlaceholderText);  // secondary text, tooltip still shown
     file->setWordWrap(true);
     files_[k] = file;
@@ -277,7 +275,7 @@ bool InputDock::load_bindings_file(const QString& path) {
     QStringList active;
     for (const DeviceKind kind : kKinds) {
       if (const Bindings* current = bindings(kind)) {
-        active << tr("%1 (%2)").arg(qstr(current->name), kind_name(kind));
+        active << tr("%1 (%2)").arg(qstr(current->name), device_kind_qname(kind));
       }
     }
     QString text = diagnostic;
@@ -291,7 +289,7 @@ bool InputDock::load_bindings_file(const QString& path) {
   }
   const DeviceKind kind = b->device;
   log(LogLevel::kInfo,
-      tr("Loaded %1 bindings '%2' from %3").arg(kind_name(kind), qstr(b->name), path));
+      tr("Loaded %1 bindings '%2' from %3").arg(device_kind_qname(kind), qstr(b->name), path));
   set_bindings(std::move(b).value(), path.toStdString());
   set_edited_kind(kind);
   return true;
@@ -321,7 +319,7 @@ bool InputDock::save_bindings_as() {
   const Bindings* b = bindings(edited_kind());
   if (b == nullptr) {
     report(tr("Could not save bindings"),
-           tr("There are no %1 bindings to save.").arg(kind_name(edited_kind())));
+           tr("There are no %1 bindings to save.").arg(device_kind_qname(edited_kind())));
     return false;
   }
   if (!hooks_.save_file) return false;
@@ -356,8 +354,8 @@ bool InputDock::save_bindings_to(DeviceKind kind, const QString& path) {
   s.file = path.toStdString();
   s.bindings->source = s.file;
   s.edited = false;
-  log(LogLevel::kInfo,
-      tr("Saved %1 bindings '%2' to %3").arg(kind_name(kind), qstr(s.bindings->name), path));
+  log(LogLevel::kInfo, tr("Saved %1 bindings '%2' to %3")
+                           .arg(device_kind_qname(kind), qstr(s.bindings->name), path));
   apply();
   return true;
 }
@@ -443,7 +441,7 @@ void InputDock::update_devices(const InputFrame& frame) {
   QTreeWidgetItem* select = nullptr;
   for (const DeviceState& d : frame.devices) {
     auto* item = new QTreeWidgetItem(devices_,
-                                     {qstr(d.name), kind_name(d.kind),
+                                     {qstr(d.name), device_kind_qname(d.kind),
                                       d.id == kKeyboardDeviceId ? tr("—") : QString::number(d.id)});
     item->setData(0, Qt::UserRole, d.id);
     item->setToolTip(0, tr("%1, id %2").arg(qstr(d.name)).arg(d.id));
@@ -541,7 +539,7 @@ QString InputDock::device_summary(const InputStatus& status) const {
     if (const DeviceState* d = status.frame.first(kind)) {
       parts << tr("%1 (%2)").arg(qstr(d->name), qstr(b->name));
     } else {
-      parts << tr("no %1").arg(kind_name(kind));
+      parts << tr("no %1").arg(device_kind_qname(kind));
     }
   }
   return parts.isEmpty() ? tr("no bindings") : parts.join(QStringLiteral(" · "));

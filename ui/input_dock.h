@@ -44,8 +44,7 @@ class InputDock : public QWidget {
   };
 
   static constexpr int kRefreshIntervalMs = 33;  // ~30 Hz, from the window's input timer
-  static constexpr std::array<DeviceKind, 3> kKinds = {DeviceKind::kGamepad, DeviceKind::kJoystick,
-                                                       DeviceKind::kKeyboard};
+  static constexpr auto kKinds = kDeviceKinds;
 
   InputDock(std::shared_ptr<InputPipeline> pipeline, Hooks hooks, QWidget* parent = nullptr);
   ~InputDock() override;
