@@ -19,6 +19,8 @@
 
 #include "core/study/trial_replay.h"
 #include "render/hud_overlay.h"
+#include "support/db_rows.h"
+#include "support/live_study_fixture.h"
 #include "support/test_paths.h"
 #include "support/ui_fixture.h"
 #include "ui/live_study.h"
@@ -54,55 +56,8 @@ conditions:
     instructions: Put the can into the basket.
 )";
 
-std::vector<std::string> rows(const std::string& db, const std::string& sql) {
-  sqlite3* raw = nullptr;
-  std::vector<std::string> out;
-  if (sqlite3_open_v2(db.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(raw);
-    return out;
-  }
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(raw, sql.c_str(), -1, &s, nullptr) == SQLITE_OK) {
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::string row;
-      for (int i = 0; i < sqlite3_column_count(s); ++i) {
-        const unsigned char* t = sqlite3_column_text(s, i);
-        row += (i > 0 ? "|" : "") +
-               std::string(t != nullptr ? reinterpret_cast<const char*>(t) : "NULL");
-      }
-      out.push_back(row);
-    }
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(raw);
-  return out;
-}
-
-class LiveStudyTasks : public UiTest {
+class LiveStudyTasks : public LiveStudyUiTest {
  protected:
-  bool pump(const std::function<bool()>& done, double timeout_s = 60.0) {
-    const auto end = std::chrono::steady_clock::now() +
-                     std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      QApplication::processEvents(QEventLoop::AllEvents, 5);
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    return true;
-  }
-  // Wall time passes for the running trial in 50 ms wakes until it has ended.
-  bool drive_until_trial_ends(ui::MainWindow& w, ui::StudyDock& dock, double max_s) {
-    int ended = 0;
-    const QMetaObject::Connection c = QObject::connect(dock.live(), &ui::LiveStudy::trial_ended,
-                                                       [&ended](const QString&) { ++ended; });
-    for (int i = 0; i < static_cast<int>(max_s / 0.05) && ended == 0; ++i) {
-      if (!clock_of(w).advance_and_wait(50'000'000)) break;
-      QApplication::processEvents(QEventLoop::AllEvents, 5);
-    }
-    const bool done = ended > 0 || pump([&] { return ended > 0; }, 5.0);
-    QObject::disconnect(c);
-    return done;
-  }
   void tap(QWidget* view, Qt::Key key, ui::MainWindow& w) {
     QTest::keyPress(view, key);
     run_wall_ms(w, 60);
@@ -161,15 +116,15 @@ TEST_F(LiveStudyTasks, ReachAndShelfTrialsRunLiveJudgedLoggedAndReplayable) {
   ASSERT_TRUE(pump([&] { return !dock.live()->running(); }));
 
   // Each trial is in the database, judged by its task's judge, with its task's metrics.
-  EXPECT_THAT(rows(db,
-                   "SELECT condition_id, status, success, ROUND(duration_s, 3) FROM trials "
-                   "ORDER BY trial_id"),
+  EXPECT_THAT(db_rows(db,
+                      "SELECT condition_id, status, success, ROUND(duration_s, 3) FROM trials "
+                      "ORDER BY trial_id"),
               ElementsAre("reach|completed|0|3.0", "shelf|completed|0|3.0"));
-  const auto failures = rows(db, "SELECT detail FROM events WHERE kind = 'failure'");
+  const auto failures = db_rows(db, "SELECT detail FROM events WHERE kind = 'failure'");
   ASSERT_EQ(failures.size(), 2u);
   EXPECT_THAT(failures[0], HasSubstr("time limit of the run reached at '"));
   EXPECT_EQ(failures[1], "timeout at 'retrieving shelf_can'");
-  const auto metrics = rows(db, "SELECT metrics_json FROM trials ORDER BY trial_id");
+  const auto metrics = db_rows(db, "SELECT metrics_json FROM trials ORDER BY trial_id");
   ASSERT_EQ(metrics.size(), 2u);
   const nlohmann::json reach = nlohmann::json::parse(metrics[0]);
   EXPECT_EQ(reach.at("steps").get<int>(), 3) << metrics[0];
@@ -183,7 +138,8 @@ TEST_F(LiveStudyTasks, ReachAndShelfTrialsRunLiveJudgedLoggedAndReplayable) {
   EXPECT_EQ(shelf.at("mode_switches").get<int>(), 1) << metrics[1];
   EXPECT_EQ(shelf.at("objects_placed").get<int>(), 0);
   EXPECT_TRUE(shelf.contains("peak_contact_force_N"));
-  EXPECT_THAT(rows(db, "SELECT COUNT(*) FROM events WHERE kind = 'mode_switch'"), ElementsAre("1"));
+  EXPECT_THAT(db_rows(db, "SELECT COUNT(*) FROM events WHERE kind = 'mode_switch'"),
+              ElementsAre("1"));
 
   // The recordings hold the person's input, and replay it to the logged end, bit for bit.
   for (int n = 1; n <= 2; ++n) {
@@ -348,7 +304,7 @@ TEST_F(LiveStudyTasks, ATemplateTrialRecordsThePersonsInputAndReplaysBitForBit) 
 
   // The recording is the person's input in the template format: the stick, the gripper
   // buttons, the autonomy presses.
-  const auto recording = rows(db, "SELECT input_recording FROM trials");
+  const auto recording = db_rows(db, "SELECT input_recording FROM trials");
   ASSERT_EQ(recording.size(), 1u);
   EXPECT_THAT(recording[0], HasSubstr(R"("command":"template")"));
   EXPECT_THAT(recording[0], HasSubstr(R"("buttons":["gripper_close","gripper_open"])"));
@@ -356,7 +312,8 @@ TEST_F(LiveStudyTasks, ATemplateTrialRecordsThePersonsInputAndReplaysBitForBit) 
   EXPECT_THAT(recording[0], HasSubstr(R"("event":"autonomy_off")"));
   EXPECT_THAT(recording[0], HasSubstr(R"("buttons":"10")"));
   EXPECT_THAT(recording[0], HasSubstr(R"("buttons":"01")"));
-  EXPECT_THAT(rows(db, "SELECT COUNT(*) FROM events WHERE kind = 'autonomy_on'"), ElementsAre("1"));
+  EXPECT_THAT(db_rows(db, "SELECT COUNT(*) FROM events WHERE kind = 'autonomy_on'"),
+              ElementsAre("1"));
 
   const Expected<study::ReplayResult> r = study::replay_trial(db, "P01", 1);
   ASSERT_TRUE(r) << r.error().str();

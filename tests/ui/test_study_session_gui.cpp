@@ -31,6 +31,8 @@
 #include <thread>
 
 #include "core/study/study_export.h"
+#include "support/db_rows.h"
+#include "support/live_study_fixture.h"
 #include "support/test_paths.h"
 #include "support/ui_fixture.h"
 #include "ui/live_study.h"
@@ -68,60 +70,8 @@ conditions:
     questionnaires: [nasa_tlx]
 )";
 
-std::vector<std::string> rows(const std::string& db, const std::string& sql) {
-  sqlite3* raw = nullptr;
-  std::vector<std::string> out;
-  if (sqlite3_open_v2(db.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(raw);
-    return out;
-  }
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(raw, sql.c_str(), -1, &s, nullptr) == SQLITE_OK) {
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::string row;
-      for (int i = 0; i < sqlite3_column_count(s); ++i) {
-        const unsigned char* t = sqlite3_column_text(s, i);
-        row += (i > 0 ? "|" : "") +
-               std::string(t != nullptr ? reinterpret_cast<const char*>(t) : "NULL");
-      }
-      out.push_back(row);
-    }
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(raw);
-  return out;
-}
-
-class StudySessionGui : public UiTest {
+class StudySessionGui : public LiveStudyUiTest {
  protected:
-  // Processes events (the engine's queued calls) until `done`, at most `timeout_s`.
-  bool pump(const std::function<bool()>& done, double timeout_s = 60.0) {
-    const auto end = std::chrono::steady_clock::now() +
-                     std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      QApplication::processEvents(QEventLoop::AllEvents, 5);
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    return true;
-  }
-  // Wall time passes for the running trial in 50 ms wakes until it has ended (the next
-  // trial of the condition may follow at once).
-  bool drive_until_trial_ends(ui::MainWindow& w, ui::StudyDock& dock, double max_s) {
-    int ended = 0;
-    const QMetaObject::Connection c = QObject::connect(dock.live(), &ui::LiveStudy::trial_ended,
-                                                       [&ended](const QString&) { ++ended; });
-    for (int i = 0; i < static_cast<int>(max_s / 0.05) && ended == 0; ++i) {
-      if (!clock_of(w).advance_and_wait(50'000'000)) break;
-      QApplication::processEvents(QEventLoop::AllEvents, 5);
-    }
-    const bool done = ended > 0 || pump([&] { return ended > 0; }, 5.0);
-    QObject::disconnect(c);
-    return done;
-  }
-  QPushButton* button(ui::MainWindow& w, const char* name) {
-    return w.findChild<QPushButton*>(QString::fromLatin1(name));
-  }
 };
 
 // Answers the form by clicking, as a participant does: every answer control it shows,
@@ -188,32 +138,33 @@ TEST_F(StudySessionGui, ATwoConditionProtocolRunsThroughTheGuiIntoTheDatabaseAnd
               HasSubstr("time limit in grasp/"));
 
   // What was done is in the database.
-  EXPECT_THAT(rows(db, "SELECT participant_id, group_name FROM participants"),
+  EXPECT_THAT(db_rows(db, "SELECT participant_id, group_name FROM participants"),
               ElementsAre("P01|A"));
-  EXPECT_THAT(rows(db, "SELECT status FROM sessions"), ElementsAre("completed"));
-  const auto trials = rows(db,
-                           "SELECT condition_id, status, success, duration_s < 60, "
-                           "samples_logged > 0 FROM trials ORDER BY trial_id");
+  EXPECT_THAT(db_rows(db, "SELECT status FROM sessions"), ElementsAre("completed"));
+  const auto trials = db_rows(db,
+                              "SELECT condition_id, status, success, duration_s < 60, "
+                              "samples_logged > 0 FROM trials ORDER BY trial_id");
   EXPECT_THAT(trials, ElementsAre("automaton|completed|1|1|1", "by_hand|completed|0|1|1"));
-  EXPECT_THAT(rows(db, "SELECT ROUND(duration_s, 3) FROM trials WHERE condition_id = 'by_hand'"),
+  EXPECT_THAT(db_rows(db, "SELECT ROUND(duration_s, 3) FROM trials WHERE condition_id = 'by_hand'"),
               ElementsAre("2.0"));
-  EXPECT_THAT(rows(db, "SELECT detail FROM events WHERE kind = 'failure'"),
+  EXPECT_THAT(db_rows(db, "SELECT detail FROM events WHERE kind = 'failure'"),
               ElementsAre(testing::StartsWith("time limit in grasp/")));
-  EXPECT_THAT(rows(db, "SELECT COUNT(*) FROM events WHERE kind = 'autonomy_on'"), ElementsAre("1"));
+  EXPECT_THAT(db_rows(db, "SELECT COUNT(*) FROM events WHERE kind = 'autonomy_on'"),
+              ElementsAre("1"));
   for (std::size_t k = 0; k < 2; ++k) {
     const std::string where = k == 0 ? "automaton" : "by_hand";
     std::vector<std::string> expected;
     for (const auto& [item, value] : given[k]) expected.push_back(item + "|" + value);
     std::sort(expected.begin(), expected.end());
-    EXPECT_EQ(rows(db, "SELECT item, value FROM questionnaire_items WHERE condition_id = '" +
-                           where + "' ORDER BY item"),
+    EXPECT_EQ(db_rows(db, "SELECT item, value FROM questionnaire_items WHERE condition_id = '" +
+                              where + "' ORDER BY item"),
               expected);
   }
-  EXPECT_THAT(rows(db,
-                   "SELECT condition_id, questionnaire, scale FROM questionnaire_scores ORDER "
-                   "BY rowid"),
+  EXPECT_THAT(db_rows(db,
+                      "SELECT condition_id, questionnaire, scale FROM questionnaire_scores ORDER "
+                      "BY rowid"),
               testing::Contains(HasSubstr("automaton|nasa_tlx|")));
-  EXPECT_THAT(rows(db, "SELECT COUNT(DISTINCT condition_id) FROM questionnaire_scores"),
+  EXPECT_THAT(db_rows(db, "SELECT COUNT(DISTINCT condition_id) FROM questionnaire_scores"),
               ElementsAre("2"));
 
   // The export says the same.
@@ -288,11 +239,11 @@ TEST_F(StudySessionGui, AfterAKilledSessionTheResumeQuestionNamesItsTrialAndResu
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
   while (running.empty() && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    const auto done = rows(db, "SELECT COUNT(*) FROM trials WHERE status = 'completed'");
-    const auto r = rows(db,
-                        "SELECT condition_position, trial_index FROM trials t WHERE status = "
-                        "'running' AND (SELECT COUNT(*) FROM samples s WHERE s.trial_id = "
-                        "t.trial_id) > 0");
+    const auto done = db_rows(db, "SELECT COUNT(*) FROM trials WHERE status = 'completed'");
+    const auto r = db_rows(db,
+                           "SELECT condition_position, trial_index FROM trials t WHERE status = "
+                           "'running' AND (SELECT COUNT(*) FROM samples s WHERE s.trial_id = "
+                           "t.trial_id) > 0");
     if (!done.empty() && std::stoi(done[0]) >= 2 && !r.empty()) {
       ASSERT_EQ(kill(pid, SIGKILL), 0);
       running = r[0];
@@ -342,13 +293,13 @@ TEST_F(StudySessionGui, AfterAKilledSessionTheResumeQuestionNamesItsTrialAndResu
   const std::string attempts =
       "SELECT attempt, status FROM trials WHERE condition_position = " + condition +
       " AND trial_index = " + trial + " ORDER BY trial_id";
-  EXPECT_TRUE(
-      pump([&] { return rows(db, attempts).size() == 2 && rows(db, attempts)[1] != "2|running"; },
-           10.0));
-  EXPECT_THAT(rows(db, attempts), ElementsAre("1|interrupted", "2|completed"));
-  EXPECT_THAT(rows(db,
-                   "SELECT COUNT(*) FROM trials WHERE status = 'completed' AND trial_id < "
-                   "(SELECT MIN(trial_id) FROM trials WHERE status = 'interrupted')"),
+  EXPECT_TRUE(pump(
+      [&] { return db_rows(db, attempts).size() == 2 && db_rows(db, attempts)[1] != "2|running"; },
+      10.0));
+  EXPECT_THAT(db_rows(db, attempts), ElementsAre("1|interrupted", "2|completed"));
+  EXPECT_THAT(db_rows(db,
+                      "SELECT COUNT(*) FROM trials WHERE status = 'completed' AND trial_id < "
+                      "(SELECT MIN(trial_id) FROM trials WHERE status = 'interrupted')"),
               ElementsAre("2"))
       << "the completed trials stay as they were";
 }

@@ -19,6 +19,8 @@
 #include <functional>
 #include <thread>
 
+#include "support/db_rows.h"
+#include "support/live_study_fixture.h"
 #include "support/test_paths.h"
 #include "support/ui_fixture.h"
 #include "ui/live_study.h"
@@ -47,45 +49,8 @@ conditions:
     instructions: Drive towards the bottle.
 )";
 
-std::vector<std::string> rows(const std::string& db, const std::string& sql) {
-  sqlite3* raw = nullptr;
-  std::vector<std::string> out;
-  if (sqlite3_open_v2(db.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(raw);
-    return out;
-  }
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(raw, sql.c_str(), -1, &s, nullptr) == SQLITE_OK) {
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::string row;
-      for (int i = 0; i < sqlite3_column_count(s); ++i) {
-        const unsigned char* t = sqlite3_column_text(s, i);
-        row += (i > 0 ? "|" : "") +
-               std::string(t != nullptr ? reinterpret_cast<const char*>(t) : "NULL");
-      }
-      out.push_back(row);
-    }
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(raw);
-  return out;
-}
-
-class StudySessionLab : public UiTest {
+class StudySessionLab : public LiveStudyUiTest {
  protected:
-  bool pump(const std::function<bool()>& done, double timeout_s = 60.0) {
-    const auto end = std::chrono::steady_clock::now() +
-                     std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      QApplication::processEvents(QEventLoop::AllEvents, 5);
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    return true;
-  }
-  QPushButton* button(ui::MainWindow& w, const char* name) {
-    return w.findChild<QPushButton*>(QString::fromLatin1(name));
-  }
   // A new study for P01, the session started and its first trial running.
   void start_first_trial(ui::MainWindow& w, const std::string& dir) {
     write_file(dir + "/lab.yaml", kLab);
@@ -131,8 +96,9 @@ TEST_F(StudySessionLab, QuittingMidSessionAsksLeavesItInterruptedAndTheNextStart
   EXPECT_EQ(asked.size(), 2u);
   EXPECT_EQ(dock.live(), nullptr);
   EXPECT_FALSE(dock.participant_window().isVisible()) << "the participant's window closes too";
-  EXPECT_THAT(rows(db, "SELECT status, ended_utc FROM sessions"), ElementsAre("interrupted|NULL"));
-  EXPECT_THAT(rows(db, "SELECT trial_index, attempt, status FROM trials ORDER BY trial_id"),
+  EXPECT_THAT(db_rows(db, "SELECT status, ended_utc FROM sessions"),
+              ElementsAre("interrupted|NULL"));
+  EXPECT_THAT(db_rows(db, "SELECT trial_index, attempt, status FROM trials ORDER BY trial_id"),
               ElementsAre("1|1|interrupted"));
 
   // The next start: the resume question for it, and resuming runs the cut trial again.
@@ -152,9 +118,9 @@ TEST_F(StudySessionLab, QuittingMidSessionAsksLeavesItInterruptedAndTheNextStart
   QTest::mouseClick(button(next, "study.start"), Qt::LeftButton);
   ASSERT_TRUE(pump([&] { return p.page() == QLatin1String("trial"); }));
   EXPECT_EQ(again.live()->progress().trial, 1);
-  EXPECT_THAT(rows(db, "SELECT trial_index, attempt, status FROM trials ORDER BY trial_id"),
+  EXPECT_THAT(db_rows(db, "SELECT trial_index, attempt, status FROM trials ORDER BY trial_id"),
               ElementsAre("1|1|interrupted", "1|2|running"));
-  EXPECT_THAT(rows(db, "SELECT status FROM sessions"), ElementsAre("running"));
+  EXPECT_THAT(db_rows(db, "SELECT status FROM sessions"), ElementsAre("running"));
 }
 
 TEST_F(StudySessionLab, DuringATrialTheExperimentersWindowDoesNotChangeTheTask) {

@@ -17,6 +17,7 @@
 #include "core/study/live_trial.h"
 #include "core/study/session_engine.h"
 #include "core/study/study_log.h"
+#include "support/db_rows.h"
 #include "support/test_paths.h"
 
 namespace scs::study {
@@ -24,6 +25,7 @@ namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using test::db_rows;
 
 struct CountingSink final : TrialSink {
   std::vector<double> t_s;
@@ -258,27 +260,6 @@ class FakePerson final : public TrialDriver {
   std::string who() const override { return "person"; }
 };
 
-std::vector<std::string> rows(const std::string& db, const std::string& sql) {
-  sqlite3* raw = nullptr;
-  std::vector<std::string> out;
-  if (sqlite3_open_v2(db.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) return out;
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(raw, sql.c_str(), -1, &s, nullptr) == SQLITE_OK) {
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::string row;
-      for (int i = 0; i < sqlite3_column_count(s); ++i) {
-        const unsigned char* t = sqlite3_column_text(s, i);
-        row += (i > 0 ? "|" : "") +
-               std::string(t != nullptr ? reinterpret_cast<const char*>(t) : "NULL");
-      }
-      out.push_back(row);
-    }
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(raw);
-  return out;
-}
-
 TEST(LiveSession, TheDriversTrialsAndAnswersGoIntoTheLogInThePlannedOrder) {
   const std::string db = test::make_temp_dir("live-session") + "/study.db";
   const Expected<Protocol> p = load_protocol_string(R"(id: live
@@ -315,22 +296,22 @@ conditions:
               ElementsAre("instructions a 1", "trial a 1", "trial a 2", "answers a nasa_tlx",
                           "instructions b 1", "trial b 1", "trial b 2", "answers b nasa_tlx"));
   log->reset();
-  EXPECT_THAT(rows(db,
-                   "SELECT condition_id, trial_index, status, success, duration_s FROM "
-                   "trials ORDER BY trial_id"),
+  EXPECT_THAT(db_rows(db,
+                      "SELECT condition_id, trial_index, status, success, duration_s FROM "
+                      "trials ORDER BY trial_id"),
               ElementsAre("a|1|completed|1|2.0", "a|2|completed|1|2.0", "b|1|completed|1|2.0",
                           "b|2|completed|1|2.0"));
-  EXPECT_THAT(rows(db,
-                   "SELECT COUNT(*) FROM events WHERE kind = 'participant' AND detail LIKE "
-                   "'person seed %'"),
+  EXPECT_THAT(db_rows(db,
+                      "SELECT COUNT(*) FROM events WHERE kind = 'participant' AND detail LIKE "
+                      "'person seed %'"),
               ElementsAre("4"));
-  EXPECT_THAT(rows(db, "SELECT COUNT(*) FROM events WHERE kind = 'synthetic_user'"),
+  EXPECT_THAT(db_rows(db, "SELECT COUNT(*) FROM events WHERE kind = 'synthetic_user'"),
               ElementsAre("0"));
   EXPECT_THAT(
-      rows(db, "SELECT condition_id, COUNT(*) FROM questionnaire_items GROUP BY condition_id"),
+      db_rows(db, "SELECT condition_id, COUNT(*) FROM questionnaire_items GROUP BY condition_id"),
       ElementsAre("a|6", "b|6"));
-  EXPECT_THAT(rows(db, "SELECT COUNT(*) FROM questionnaire_scores"), ElementsAre("2"));
-  EXPECT_THAT(rows(db, "SELECT participant_id, group_name FROM participants"),
+  EXPECT_THAT(db_rows(db, "SELECT COUNT(*) FROM questionnaire_scores"), ElementsAre("2"));
+  EXPECT_THAT(db_rows(db, "SELECT participant_id, group_name FROM participants"),
               ElementsAre("P07|left-handed"));
 }
 
