@@ -41,6 +41,12 @@ case "$mode" in
     cd "$here/build-asan"
     export SCS_TEST_TIMEOUT_SCALE=${SCS_TEST_TIMEOUT_SCALE:-4}
     export LSAN_OPTIONS="suppressions=$here/tools/lsan.supp:print_suppressions=0"
+    # Libraries stay loaded until exit so LeakSanitizer sees what they hold (see the file);
+    # preloaded ahead of the ASan runtime, so ASan's link-order check is off.
+    cc -shared -fPIC -O2 -o "$here/build-asan/keep_libraries_loaded.so" \
+      "$here/tools/keep_libraries_loaded.c"
+    export LD_PRELOAD="$here/build-asan/keep_libraries_loaded.so${LD_PRELOAD:+:$LD_PRELOAD}"
+    export ASAN_OPTIONS="verify_asan_link_order=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
     exec ctest --output-on-failure -j "$jobs" "$@"
     ;;

@@ -160,7 +160,7 @@ TEST(TemplateSourceAutomaton, TheGhostArrowPointsFromTheHandTowardsTheNeckThenTu
   EXPECT_EQ(s.automaton.target, "close") << "approach -> close";
   EXPECT_TRUE(s.automaton.engine_x.isZero(0.0)) << "the ghost never feeds the engine";
   ASSERT_EQ(s.arrows.size(), 1u);
-  const OverlayShape& ghost = s.arrows.front();
+  const OverlayShape ghost = s.arrows.front();  // a copy: s is assigned again below
   EXPECT_EQ(ghost.kind, OverlayShape::Kind::kArrow);
   EXPECT_EQ(ghost.rgba, rgba(TemplateCommandSource::kGhostRgba));
   EXPECT_DOUBLE_EQ(ghost.size.z(), TemplateCommandSource::kArrowLengthM);
