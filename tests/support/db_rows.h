@@ -1,5 +1,6 @@
 #pragma once
-// Reads a study or batch database as an analyst would: a second, read-only connection.
+// Reads a study or batch database as an analyst would (a second, read-only connection),
+// or changes it behind the writer's back (a test faking what a crash leaves).
 #include <sqlite3.h>
 
 #include <string>
@@ -7,12 +8,13 @@
 
 namespace scs::test {
 
-// Every row of `sql` on the database at `path`, columns joined by '|' (NULL as "NULL");
-// empty when the database cannot be opened or the query fails.
-inline std::vector<std::string> db_rows(const std::string& path, const std::string& sql) {
+// Every row of `sql` on the database at `path` opened with `flags`, columns joined by '|'
+// (NULL as "NULL"); empty when the database cannot be opened or the query fails.
+inline std::vector<std::string> db_query(const std::string& path, const std::string& sql,
+                                         int flags) {
   sqlite3* raw = nullptr;
   std::vector<std::string> out;
-  if (sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+  if (sqlite3_open_v2(path.c_str(), &raw, flags, nullptr) != SQLITE_OK) {
     sqlite3_close(raw);
     return out;
   }
@@ -31,6 +33,15 @@ inline std::vector<std::string> db_rows(const std::string& path, const std::stri
   sqlite3_finalize(s);
   sqlite3_close(raw);
   return out;
+}
+
+inline std::vector<std::string> db_rows(const std::string& path, const std::string& sql) {
+  return db_query(path, sql, SQLITE_OPEN_READONLY);
+}
+
+// Runs a statement that writes (DELETE, UPDATE) and returns its rows, if any.
+inline std::vector<std::string> db_exec(const std::string& path, const std::string& sql) {
+  return db_query(path, sql, SQLITE_OPEN_READWRITE);
 }
 
 }  // namespace scs::test

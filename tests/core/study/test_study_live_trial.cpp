@@ -23,9 +23,9 @@
 namespace scs::study {
 namespace {
 
+using test::db_rows;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using test::db_rows;
 
 struct CountingSink final : TrialSink {
   std::vector<double> t_s;

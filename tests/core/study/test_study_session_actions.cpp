@@ -16,11 +16,14 @@
 #include "core/study/session_control.h"
 #include "core/study/session_engine.h"
 #include "core/study/study_log.h"
+#include "support/db_rows.h"
 #include "support/test_paths.h"
 
 namespace scs::study {
 namespace {
 
+using test::db_exec;
+using test::db_rows;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
@@ -54,31 +57,6 @@ adaptive:
 end:
   nasa_tlx: {mental_demand: 30, physical_demand: 15, temporal_demand: 25, performance: 20, effort: 35, frustration: 20}
 )";
-
-// Every row of a query on the database, columns joined by '|'.
-std::vector<std::string> rows(const std::string& db, const std::string& sql) {
-  sqlite3* raw = nullptr;
-  std::vector<std::string> out;
-  if (sqlite3_open_v2(db.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
-    sqlite3_close(raw);
-    return out;
-  }
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(raw, sql.c_str(), -1, &s, nullptr) == SQLITE_OK) {
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::string row;
-      for (int i = 0; i < sqlite3_column_count(s); ++i) {
-        const unsigned char* t = sqlite3_column_text(s, i);
-        row += (i > 0 ? "|" : "") +
-               std::string(t != nullptr ? reinterpret_cast<const char*>(t) : "NULL");
-      }
-      out.push_back(row);
-    }
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(raw);
-  return out;
-}
 
 struct Logged {
   std::string db;
@@ -121,19 +99,19 @@ const char* kTrials =
 TEST(SessionActions, AbortEndsTheTrialThereAsAbortedAndTheSessionGoesOn) {
   const Logged r = run("actions:\n  - {condition: 1, trial: 1, t_s: 2.5, action: abort}\n");
   ASSERT_TRUE(r.report) << r.report.error().str();
-  EXPECT_THAT(rows(r.db, kTrials), ElementsAre("1|1|1|aborted", "1|2|1|completed",
-                                               "2|1|1|completed", "2|2|1|completed"));
+  EXPECT_THAT(db_rows(r.db, kTrials), ElementsAre("1|1|1|aborted", "1|2|1|completed",
+                                                  "2|1|1|completed", "2|2|1|completed"));
   // It ended at the tick it was asked for (1 ms ticks), unjudged; the event says why.
   const auto aborted =
-      rows(r.db,
-           "SELECT duration_s < 2.51, duration_s >= 2.5, success FROM trials WHERE "
-           "status = 'aborted'");
+      db_rows(r.db,
+              "SELECT duration_s < 2.51, duration_s >= 2.5, success FROM trials WHERE "
+              "status = 'aborted'");
   EXPECT_THAT(aborted, ElementsAre("1|1|NULL"));
-  EXPECT_THAT(rows(r.db,
-                   "SELECT e.t_s >= 2.5 AND e.t_s < 2.51 FROM events e JOIN trials t "
-                   "USING (trial_id) WHERE kind = 'abort' AND t.status = 'aborted'"),
+  EXPECT_THAT(db_rows(r.db,
+                      "SELECT e.t_s >= 2.5 AND e.t_s < 2.51 FROM events e JOIN trials t "
+                      "USING (trial_id) WHERE kind = 'abort' AND t.status = 'aborted'"),
               ElementsAre("1"));
-  EXPECT_THAT(rows(r.db, "SELECT status FROM sessions"), ElementsAre("completed"));
+  EXPECT_THAT(db_rows(r.db, "SELECT status FROM sessions"), ElementsAre("completed"));
 }
 
 TEST(SessionActions, RepeatRunsTheTrialAgainAndKeepsTheFirstAttempt) {
@@ -142,32 +120,32 @@ TEST(SessionActions, RepeatRunsTheTrialAgainAndKeepsTheFirstAttempt) {
           "  - {condition: 1, trial: 2, t_s: 1.0, action: repeat}\n"
           "  - {condition: 2, trial: 1, t_s: end, action: repeat}\n");
   ASSERT_TRUE(r.report) << r.report.error().str();
-  EXPECT_THAT(rows(r.db, kTrials),
+  EXPECT_THAT(db_rows(r.db, kTrials),
               ElementsAre("1|1|1|completed", "1|2|1|aborted", "1|2|2|completed", "2|1|1|completed",
                           "2|1|2|completed", "2|2|1|completed"));
-  EXPECT_THAT(rows(r.db,
-                   "SELECT t.condition_position, t.trial_index, t.attempt FROM events "
-                   "JOIN trials t USING (trial_id) WHERE kind = 'repeat' ORDER BY event_id"),
+  EXPECT_THAT(db_rows(r.db,
+                      "SELECT t.condition_position, t.trial_index, t.attempt FROM events "
+                      "JOIN trials t USING (trial_id) WHERE kind = 'repeat' ORDER BY event_id"),
               ElementsAre("1|2|1", "2|1|1"));
   // The same trial seed: the repeat after a completed attempt ends where the first did.
-  EXPECT_THAT(rows(r.db,
-                   "SELECT COUNT(DISTINCT final_state_json) FROM trials WHERE "
-                   "condition_position = 2 AND trial_index = 1"),
+  EXPECT_THAT(db_rows(r.db,
+                      "SELECT COUNT(DISTINCT final_state_json) FROM trials WHERE "
+                      "condition_position = 2 AND trial_index = 1"),
               ElementsAre("1"));
 }
 
 TEST(SessionActions, SkipMarksTheRestOfTheConditionSkippedAndStillGivesItsQuestionnaire) {
   const Logged r = run("actions:\n  - {condition: 1, trial: 1, t_s: 1.5, action: skip}\n");
   ASSERT_TRUE(r.report) << r.report.error().str();
-  EXPECT_THAT(rows(r.db, kTrials),
+  EXPECT_THAT(db_rows(r.db, kTrials),
               ElementsAre("1|1|1|aborted", "1|2|1|skipped", "2|1|1|completed", "2|2|1|completed"));
-  EXPECT_THAT(rows(r.db,
-                   "SELECT COUNT(*) FROM samples JOIN trials USING (trial_id) WHERE "
-                   "status = 'skipped'"),
+  EXPECT_THAT(db_rows(r.db,
+                      "SELECT COUNT(*) FROM samples JOIN trials USING (trial_id) WHERE "
+                      "status = 'skipped'"),
               ElementsAre("0"));
-  EXPECT_THAT(rows(r.db, "SELECT condition_id, score FROM questionnaire_scores ORDER BY rowid"),
+  EXPECT_THAT(db_rows(r.db, "SELECT condition_id, score FROM questionnaire_scores ORDER BY rowid"),
               ElementsAre("direct|32.5", "adaptive|15.0", "end|24.1666666666667"));
-  EXPECT_THAT(rows(r.db, "SELECT COUNT(*) FROM events WHERE kind = 'skip_condition'"),
+  EXPECT_THAT(db_rows(r.db, "SELECT COUNT(*) FROM events WHERE kind = 'skip_condition'"),
               ElementsAre("1"));
 }
 
@@ -175,9 +153,10 @@ TEST(SessionActions, APauseStopsSimulatedTimeAndIsLoggedAsPauseAndResume) {
   const Logged paused =
       run("actions:\n  - {condition: 1, trial: 1, t_s: 1.0, action: pause, duration_s: 0.3}\n");
   ASSERT_TRUE(paused.report) << paused.report.error().str();
-  const auto events = rows(paused.db,
-                           "SELECT kind, t_s, detail FROM events WHERE kind IN ('pause', 'resume') "
-                           "ORDER BY event_id");
+  const auto events =
+      db_rows(paused.db,
+              "SELECT kind, t_s, detail FROM events WHERE kind IN ('pause', 'resume') "
+              "ORDER BY event_id");
   ASSERT_EQ(events.size(), 2u);
   EXPECT_THAT(events[0], HasSubstr("pause|1.0"));
   EXPECT_THAT(events[0], HasSubstr("|for 0.300 s"));
@@ -185,18 +164,18 @@ TEST(SessionActions, APauseStopsSimulatedTimeAndIsLoggedAsPauseAndResume) {
   EXPECT_THAT(events[1], HasSubstr("|after 0.3"));
   // Simulated time stood still: the samples go on at the simulation's rate across the
   // pause, and the trial ends exactly as an unpaused one does.
-  EXPECT_THAT(rows(paused.db,
-                   "SELECT MAX(dt) < 0.0105 FROM (SELECT t_s - LAG(t_s) OVER "
-                   "(ORDER BY step) AS dt FROM samples WHERE trial_id = 1)"),
+  EXPECT_THAT(db_rows(paused.db,
+                      "SELECT MAX(dt) < 0.0105 FROM (SELECT t_s - LAG(t_s) OVER "
+                      "(ORDER BY step) AS dt FROM samples WHERE trial_id = 1)"),
               ElementsAre("1"));
   const Logged plain = run("", nullptr, "plain");
   ASSERT_TRUE(plain.report);
   const std::string final_states = "SELECT final_state_json FROM trials ORDER BY trial_id";
-  EXPECT_EQ(rows(paused.db, final_states), rows(plain.db, final_states));
+  EXPECT_EQ(db_rows(paused.db, final_states), db_rows(plain.db, final_states));
   // ... and the wall clock ran on: the resume's wall time is 0.3 s after the pause's.
-  EXPECT_THAT(rows(paused.db,
-                   "SELECT (julianday(MAX(wall_utc)) - julianday(MIN(wall_utc))) * "
-                   "86400 >= 0.29 FROM events WHERE kind IN ('pause', 'resume')"),
+  EXPECT_THAT(db_rows(paused.db,
+                      "SELECT (julianday(MAX(wall_utc)) - julianday(MIN(wall_utc))) * "
+                      "86400 >= 0.29 FROM events WHERE kind IN ('pause', 'resume')"),
               ElementsAre("1"));
 }
 
@@ -206,15 +185,15 @@ TEST(SessionActions, ANoteGoesIntoTheNotesWithItsTrialAndAnEventMarksItsTime) {
           "  - {condition: 2, trial: 1, t_s: 0.5, action: note, text: participant sneezed}\n"
           "  - {condition: 2, trial: 2, t_s: end, action: note, text: asked for a break}\n");
   ASSERT_TRUE(r.report) << r.report.error().str();
-  EXPECT_THAT(rows(r.db,
-                   "SELECT t.condition_position, t.trial_index, n.text FROM notes n JOIN "
-                   "trials t USING (trial_id) ORDER BY note_id"),
+  EXPECT_THAT(db_rows(r.db,
+                      "SELECT t.condition_position, t.trial_index, n.text FROM notes n JOIN "
+                      "trials t USING (trial_id) ORDER BY note_id"),
               ElementsAre("2|1|participant sneezed", "2|2|asked for a break"));
   // The event has the trial time, not the text (export --no-notes leaves the text out).
-  EXPECT_THAT(rows(r.db,
-                   "SELECT t.trial_index, e.t_s >= 0.5 AND e.t_s < 0.51, e.detail FROM "
-                   "events e JOIN trials t USING (trial_id) WHERE kind = 'note' ORDER BY "
-                   "event_id"),
+  EXPECT_THAT(db_rows(r.db,
+                      "SELECT t.trial_index, e.t_s >= 0.5 AND e.t_s < 0.51, e.detail FROM "
+                      "events e JOIN trials t USING (trial_id) WHERE kind = 'note' ORDER BY "
+                      "event_id"),
               ElementsAre("1|1|", "2|0|"));
 }
 
@@ -223,7 +202,7 @@ TEST(SessionActions, AnActionWhoseTrialEndsBeforeItsTimeIsReportedNotTaken) {
   ASSERT_TRUE(r.report) << r.report.error().str();
   ASSERT_EQ(r.report->actions_not_taken.size(), 1u);
   EXPECT_EQ(r.report->actions_not_taken[0].line, 2);
-  EXPECT_THAT(rows(r.db, "SELECT COUNT(*) FROM trials WHERE status = 'completed'"),
+  EXPECT_THAT(db_rows(r.db, "SELECT COUNT(*) FROM trials WHERE status = 'completed'"),
               ElementsAre("4"));
 }
 
@@ -249,14 +228,14 @@ TEST(SessionActions, AControlFromAnotherThreadPausesAndAbortsTheRunningTrial) {
   });
   gui.join();
   ASSERT_TRUE(r.report) << r.report.error().str();
-  const auto statuses = rows(r.db, "SELECT status FROM trials ORDER BY trial_id");
+  const auto statuses = db_rows(r.db, "SELECT status FROM trials ORDER BY trial_id");
   EXPECT_EQ(std::count(statuses.begin(), statuses.end(), "aborted"), 1);
   EXPECT_EQ(std::count(statuses.begin(), statuses.end(), "completed"), 3);
   // Paused, resumed, then aborted, all at the one tick where it stood still.
   const auto events =
-      rows(r.db,
-           "SELECT kind, t_s FROM events WHERE kind IN ('pause', 'resume', 'abort') "
-           "ORDER BY event_id");
+      db_rows(r.db,
+              "SELECT kind, t_s FROM events WHERE kind IN ('pause', 'resume', 'abort') "
+              "ORDER BY event_id");
   ASSERT_EQ(events.size(), 3u);
   const auto time = [](const std::string& row) { return row.substr(row.find('|') + 1); };
   EXPECT_EQ(events[0].substr(0, 6), "pause|");
@@ -273,13 +252,13 @@ TEST(SessionActions, ResumeAfterACrashBeforeAQuestionnaireStillGivesIt) {
   const Logged first = run("");
   ASSERT_TRUE(first.report) << first.report.error().str();
   // The state such a crash leaves: what the engine writes after the last trial's end.
-  rows(first.db, "DELETE FROM questionnaire_items WHERE condition_id IN ('adaptive', 'end')");
-  rows(first.db, "DELETE FROM questionnaire_scores WHERE condition_id IN ('adaptive', 'end')");
-  rows(first.db,
-       "DELETE FROM events WHERE kind = 'questionnaires' AND detail IN ('adaptive', "
-       "'end')");
-  rows(first.db, "UPDATE sessions SET status = 'interrupted', ended_utc = NULL");
-  ASSERT_THAT(rows(first.db, "SELECT COUNT(*) FROM questionnaire_scores"), ElementsAre("1"));
+  db_exec(first.db, "DELETE FROM questionnaire_items WHERE condition_id IN ('adaptive', 'end')");
+  db_exec(first.db, "DELETE FROM questionnaire_scores WHERE condition_id IN ('adaptive', 'end')");
+  db_exec(first.db,
+          "DELETE FROM events WHERE kind = 'questionnaires' AND detail IN ('adaptive', "
+          "'end')");
+  db_exec(first.db, "UPDATE sessions SET status = 'interrupted', ended_utc = NULL");
+  ASSERT_THAT(db_rows(first.db, "SELECT COUNT(*) FROM questionnaire_scores"), ElementsAre("1"));
 
   const Expected<Protocol> protocol = load_protocol_string(kQuick, "quick.yaml");
   ASSERT_TRUE(protocol);
@@ -295,12 +274,12 @@ TEST(SessionActions, ResumeAfterACrashBeforeAQuestionnaireStillGivesIt) {
   for (const SessionTrial& t : resumed->trials) EXPECT_FALSE(t.this_run);
   EXPECT_EQ(resumed->scores, 2);
   log.value().reset();
-  EXPECT_THAT(rows(first.db,
-                   "SELECT condition_id, score FROM questionnaire_scores ORDER BY "
-                   "rowid"),
+  EXPECT_THAT(db_rows(first.db,
+                      "SELECT condition_id, score FROM questionnaire_scores ORDER BY "
+                      "rowid"),
               ElementsAre("direct|32.5", "adaptive|15.0", "end|24.1666666666667"));
-  EXPECT_THAT(rows(first.db, "SELECT COUNT(*) FROM trials"), ElementsAre("4"));
-  EXPECT_THAT(rows(first.db, "SELECT status FROM sessions"), ElementsAre("completed"));
+  EXPECT_THAT(db_rows(first.db, "SELECT COUNT(*) FROM trials"), ElementsAre("4"));
+  EXPECT_THAT(db_rows(first.db, "SELECT status FROM sessions"), ElementsAre("completed"));
 }
 
 TEST(SessionActions, ACompletedParticipantIsRefusedANewSession) {
@@ -322,7 +301,7 @@ TEST(SessionActions, ACompletedParticipantIsRefusedANewSession) {
                   "session needs a new participant ID");
   }
   log.value().reset();
-  EXPECT_THAT(rows(first.db, "SELECT COUNT(*) FROM sessions"), ElementsAre("1"));
+  EXPECT_THAT(db_rows(first.db, "SELECT COUNT(*) FROM sessions"), ElementsAre("1"));
 }
 
 TEST(ExperimenterScript, MistakesNameTheFileLineColumnAndKey) {
