@@ -168,7 +168,7 @@ QWidget* InputDock::build_bindings_box() {
   auto* grid = new QGridLayout(box);
   grid->setColumnStretch(1, 1);
   int row = 0;
-  for (const DeviceKind kind : kKinds) {
+  for (const DeviceKind kind : kDeviceKinds) {
     const auto k = static_cast<std::size_t>(kind);
     auto* combo = new ScrollSafeComboBox;
     combo->setObjectName(QStringLiteral("input.bindings.") + device_kind_qname(kind));
@@ -232,7 +232,7 @@ void InputDock::remove_bindings(DeviceKind kind) {
 
 void InputDock::apply(std::optional<DeviceKind> fallback) {
   std::vector<Bindings> all;
-  for (const DeviceKind kind : kKinds) {
+  for (const DeviceKind kind : kDeviceKinds) {
     if (const Bindings* b = bindings(kind)) all.push_back(*b);
   }
   pipeline_->set_bindings(std::move(all));
@@ -273,7 +273,7 @@ bool InputDock::load_bindings_file(const QString& path) {
     const QString diagnostic = qstr(b.error().str());
     log(LogLevel::kError, tr("Could not load bindings: %1").arg(diagnostic));
     QStringList active;
-    for (const DeviceKind kind : kKinds) {
+    for (const DeviceKind kind : kDeviceKinds) {
       if (const Bindings* current = bindings(kind)) {
         active << tr("%1 (%2)").arg(qstr(current->name), device_kind_qname(kind));
       }
@@ -361,7 +361,7 @@ bool InputDock::save_bindings_to(DeviceKind kind, const QString& path) {
 }
 
 void InputDock::rebuild_binding_combos() {
-  for (const DeviceKind kind : kKinds) {
+  for (const DeviceKind kind : kDeviceKinds) {
     const auto k = static_cast<std::size_t>(kind);
     QComboBox* combo = combos_[k];
     const QSignalBlocker blocker(combo);
@@ -517,7 +517,7 @@ void InputDock::update_command(const InputCommand& command) {
   }
   command_held_->setText(held.isEmpty() ? tr("none") : held.join(QStringLiteral(", ")));
   QStringList deadmen;
-  for (const DeviceKind kind : kKinds) {
+  for (const DeviceKind kind : kDeviceKinds) {
     const Bindings* b = bindings(kind);
     if (b != nullptr && b->deadman) deadmen << qstr(b->deadman->control);
   }
@@ -533,7 +533,7 @@ void InputDock::update_command(const InputCommand& command) {
 
 QString InputDock::device_summary(const InputStatus& status) const {
   QStringList parts;
-  for (const DeviceKind kind : kKinds) {
+  for (const DeviceKind kind : kDeviceKinds) {
     const Bindings* b = bindings(kind);
     if (b == nullptr) continue;
     if (const DeviceState* d = status.frame.first(kind)) {
@@ -547,7 +547,7 @@ QString InputDock::device_summary(const InputStatus& status) const {
 
 QString InputDock::bindings_summary() const {
   QStringList lines;
-  for (const DeviceKind kind : kKinds) {
+  for (const DeviceKind kind : kDeviceKinds) {
     const Slot& s = slot(kind);
     if (!s.bindings) continue;
     QString line = tr("%1: %2 — %3")

@@ -44,7 +44,6 @@ class InputDock : public QWidget {
   };
 
   static constexpr int kRefreshIntervalMs = 33;  // ~30 Hz, from the window's input timer
-  static constexpr auto kKinds = kDeviceKinds;
 
   InputDock(std::shared_ptr<InputPipeline> pipeline, Hooks hooks, QWidget* parent = nullptr);
   ~InputDock() override;
