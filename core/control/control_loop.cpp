@@ -162,6 +162,7 @@ Expected<std::unique_ptr<ControlLoop>> ControlLoop::create(const RobotModel& mod
   Expected<std::unique_ptr<Simulation>> sim = Simulation::create(m, robot, scene, options.sim);
   if (!sim.ok()) return sim.error();
   loop->sim_ = std::move(sim.value());
+  if (loop->wbik_) loop->sim_->set_body_clearance_distance(options.body_avoid_influence_m);
   if (!spec.gripper.joints.empty()) loop->sim_->set_gripper_command(GripperCommand::kOpen);
 
   loop->q_cmd_ = loop->q_home_;
@@ -370,8 +371,11 @@ Eigen::VectorXd ControlLoop::joint_step(bool moving, BaseVelocity* u_B) const {
     wb.limit_band = options_.limit_band;
     wb.max_step_rad = ik_options.max_step_rad;
     wb.dt_s = dt;
+    wb.avoid_influence_m = options_.body_avoid_influence_m;
+    wb.avoid_safety_m = options_.body_avoid_safety_m;
+    wb.avoid_speed_m_s = options_.body_avoid_speed_m_s;
     WholeBodyStep step;
-    wbik_->step(X_WT_ik, q_cmd_, q_home_, wb, &step);
+    wbik_->step(X_WT_ik, q_cmd_, q_home_, wb, &step, sim_->body_clearance());
     dq = std::move(step.dq);
     *u_B = step.u_B;
   } else {

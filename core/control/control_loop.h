@@ -102,6 +102,12 @@ struct ControlLoopOptions {
   // limit_band (a fraction of the joint's range) from it. 0 = off.
   double limit_avoidance_rad_s = 1.0;
   double limit_band = 0.25;
+  // The whole-body IK's collision avoidance of the bodies outside the hand (a velocity
+  // damper, core/control/whole_body_ik.h): measured within the influence distance, no
+  // nearer than the safety distance, approaching at most at the speed. Influence 0 = off.
+  double body_avoid_influence_m = 0.12;
+  double body_avoid_safety_m = 0.03;
+  double body_avoid_speed_m_s = 0.2;
 };
 
 class ControlLoop {

@@ -7,9 +7,6 @@
 namespace scs {
 namespace {
 
-constexpr int kMaxVars = 20;
-using VarJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxVars>;
-using VarVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 // As core/robot/ik.cpp: far targets are approached in bounded steps (Buss & Kim) and the
@@ -84,6 +81,19 @@ Expected<WholeBodyIk> WholeBodyIk::create(const IkSolver& ik, const Kinematics& 
     const int base_link = m.joints[static_cast<std::size_t>(yaw_joint)].child_link;
     Eigen::VectorXd q0 = Eigen::VectorXd::Zero(m.dof);
     w.f0_W_ = kin.link_pose(q0, base_link).linear().col(0);
+  }
+  // Which chain columns move each link: those above the nearest chain joint above it.
+  w.moving_cols_.assign(m.links.size(), 0);
+  for (std::size_t l = 0; l < m.links.size(); ++l) {
+    for (int j = m.links[l].parent_joint; j >= 0;) {
+      const Joint& joint = m.joints[static_cast<std::size_t>(j)];
+      const auto it = std::find(w.chain_q_.begin(), w.chain_q_.end(), joint.q_index);
+      if (joint.q_index >= 0 && it != w.chain_q_.end()) {
+        w.moving_cols_[l] = static_cast<int>(it - w.chain_q_.begin()) + 1;
+        break;
+      }
+      j = m.links[static_cast<std::size_t>(joint.parent_link)].parent_joint;
+    }
   }
   w.build_mode(true, spec, &w.whole_);
   w.build_mode(false, spec, &w.arm_only_);
@@ -189,9 +199,72 @@ void WholeBodyIk::keep_coupled_ranges(const Mode& mode, const Eigen::VectorXd& q
   }
 }
 
+void WholeBodyIk::variable_jacobian(const Mode& mode, const Matrix6Xd& J_chain,
+                                    const Eigen::Vector3d& f_W, VarJacobian* J) const {
+  for (std::size_t v = 0; v < mode.vars.size(); ++v) {
+    const Variable& var = mode.vars[v];
+    const auto col = static_cast<Eigen::Index>(v);
+    if (var.chain_col >= 0) {
+      J->col(col) = J_chain.col(var.chain_col);
+    } else {  // the differential base's s: the prismatic axes combined along the heading
+      J->col(col) = J_chain.col(col_x_).head<3>().dot(f_W) * J_chain.col(col_x_) +
+                    J_chain.col(col_y_).head<3>().dot(f_W) * J_chain.col(col_y_);
+    }
+  }
+  for (const Fold& f : mode.folds) J->col(f.variable) += f.gain * J_chain.col(f.chain_col);
+}
+
+void WholeBodyIk::avoid_scene(const Mode& mode, const Eigen::Vector3d& f_W,
+                              const Eigen::Vector3d& p_WT, const VarVector& winv,
+                              std::span<const BodyNear> near, const WholeBodyIkOptions& options,
+                              VarVector& dz) const {
+  const double d_i = options.avoid_influence_m;
+  if (d_i <= 0.0 || near.empty()) return;
+  const double d_s = std::min(options.avoid_safety_m, 0.9 * d_i);
+  const Eigen::Index m = dz.size();
+  const auto n = static_cast<Eigen::Index>(chain_q_.size());
+  std::array<VarVector, kMaxAvoid> a;
+  std::array<double, kMaxAvoid> b{}, aWa{};
+  int rows = 0;
+  VarJacobian J(6, m);
+  for (const BodyNear& p : near) {
+    if (!(p.distance_m < d_i) || rows == kMaxAvoid || p.link < 0 ||
+        p.link >= static_cast<int>(moving_cols_.size())) {
+      continue;
+    }
+    const int k = moving_cols_[static_cast<std::size_t>(p.link)];
+    if (k == 0) continue;
+    J_point_.setZero(6, n);
+    const Eigen::Vector3d r_TQ = p.p_W - p_WT;
+    for (Eigen::Index c = 0; c < k; ++c) {
+      J_point_.col(c).head<3>() = J_chain_.col(c).head<3>() + J_chain_.col(c).tail<3>().cross(r_TQ);
+      J_point_.col(c).tail<3>() = J_chain_.col(c).tail<3>();
+    }
+    variable_jacobian(mode, J_point_, f_W, &J);
+    VarVector& ar = a[static_cast<std::size_t>(rows)];
+    ar = J.topRows<3>().transpose() * p.n_W;
+    const double w = ar.cwiseProduct(winv).dot(ar);
+    if (w < 1e-12) continue;  // nothing this mode moves brings Q nearer or farther
+    b[static_cast<std::size_t>(rows)] =
+        -options.avoid_speed_m_s * options.dt_s * (p.distance_m - d_s) / (d_i - d_s);
+    aWa[static_cast<std::size_t>(rows)] = w;
+    ++rows;
+  }
+  for (int sweep = 0; sweep < 8; ++sweep) {
+    bool moved = false;
+    for (std::size_t r = 0; r < static_cast<std::size_t>(rows); ++r) {
+      const double ad = a[r].dot(dz);
+      if (ad >= b[r]) continue;
+      dz += ((b[r] - ad) / aWa[r]) * winv.cwiseProduct(a[r]);
+      moved = true;
+    }
+    if (!moved) break;
+  }
+}
+
 void WholeBodyIk::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd& q,
                        const Eigen::VectorXd& q_posture, const WholeBodyIkOptions& options,
-                       WholeBodyStep* out) const {
+                       WholeBodyStep* out, std::span<const BodyNear> near) const {
   const Mode& mode = options.whole_body ? whole_ : arm_only_;
   const auto n = static_cast<Eigen::Index>(chain_q_.size());
   const auto m = static_cast<Eigen::Index>(mode.vars.size());
@@ -217,17 +290,9 @@ void WholeBodyIk::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd
   const Eigen::Vector3d a_y =
       base_ ? Eigen::Vector3d(J_chain.col(col_y_).head<3>()) : Eigen::Vector3d::UnitY();
   VarJacobian J(6, m);
+  variable_jacobian(mode, J_chain, f_W, &J);
   VarVector winv(m);
-  for (Eigen::Index v = 0; v < m; ++v) {
-    const Variable& var = mode.vars[static_cast<std::size_t>(v)];
-    winv[v] = var.inv_weight;
-    if (var.chain_col >= 0) {
-      J.col(v) = J_chain.col(var.chain_col);
-    } else {
-      J.col(v) = a_x.dot(f_W) * J_chain.col(col_x_) + a_y.dot(f_W) * J_chain.col(col_y_);
-    }
-  }
-  for (const Fold& f : mode.folds) J.col(f.variable) += f.gain * J_chain.col(f.chain_col);
+  for (Eigen::Index v = 0; v < m; ++v) winv[v] = mode.vars[static_cast<std::size_t>(v)].inv_weight;
 
   // Weighted damped pseudo-inverse over the 6 x 6 task-space matrix.
   const double lambda = 0.5 * e.squaredNorm() + kDampingBias;
@@ -287,6 +352,7 @@ void WholeBodyIk::step(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd
     scale = std::max(scale, ang / (base_->max_angular_speed_radps * options.dt_s));
   }
   if (scale > 1.0) dz /= scale;
+  avoid_scene(mode, f_W, X_WT.translation(), winv, near, options, dz);
 
   // Back to q: joints inside their limits, coupled joints after their terms, the base's
   // motion (x, y along the heading for the differential drive) and its velocity command.

@@ -17,10 +17,23 @@
 // the null-space tasks: a pull towards the posture and a push away from joint limits inside
 // a band near each limit (Liegeois-style gradient of a limit barrier). Arm-only mode keeps
 // the base and torso still and solves over the arm's columns alone.
+//
+// Collision avoidance of the body (base, torso, arm links outside the hand) against the
+// scene: each point Q of a body nearer than d_i to an object (distance d, unit normal n
+// from the object towards the body) bounds the step as a velocity damper (Faverjon &
+// Tournassoud 1987; Kanoun, Lamiraux & Wieber 2011, eq. 10):
+//   n^T J_Q dz >= -xi dt (d - d_s) / (d_i - d_s)
+// so Q approaches at most at xi, slows to a stop at the safety distance d_s and backs away
+// inside it. The constraints come first: the step is projected onto them in the W metric
+// (dz += W^-1 a (b - a^T dz) / (a^T W^-1 a) for each a^T dz < b, a few sweeps), and the
+// TCP makes up what it lost on the next ticks (best effort when the target lies behind an
+// obstacle). J_Q needs no extra kinematics: with the tip's columns [v_c; w_c] at p_T,
+// Q moves with v_c + w_c x (p_Q - p_T) for the chain columns above its link.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,6 +42,7 @@
 #include "core/robot/joint_coupling.h"
 #include "core/robot/robot_model.h"
 #include "core/robot/robot_registry.h"
+#include "core/sim/body_near.h"
 #include "core/sim/mobile_base.h"
 
 namespace scs {
@@ -41,6 +55,10 @@ struct WholeBodyIkOptions {
   double limit_band = 0.25;           // fraction of a joint's range, from each limit
   double max_step_rad = 0.3;          // per step and joint (bounds the step at singularities)
   double dt_s = 0.001;                // the base's speed limits per step
+  // The velocity damper (above); avoid_influence_m = 0 turns it off.
+  double avoid_influence_m = 0.0;  // d_i
+  double avoid_safety_m = 0.03;    // d_s
+  double avoid_speed_m_s = 0.2;    // xi
 };
 
 struct WholeBodyStep {
@@ -55,10 +73,11 @@ class WholeBodyIk {
   [[nodiscard]] static Expected<WholeBodyIk> create(const IkSolver& ik, const Kinematics& kin,
                                                     const RobotSpec& spec);
 
-  // One step towards X_WT_goal from q (model.dof); no allocation after the first call.
+  // One step towards X_WT_goal from q (model.dof), keeping the bodies in `near` away from
+  // the scene; no allocation after the first call.
   void step(const Eigen::Isometry3d& X_WT_goal, const Eigen::VectorXd& q,
-            const Eigen::VectorXd& q_posture, const WholeBodyIkOptions& options,
-            WholeBodyStep* out) const;
+            const Eigen::VectorXd& q_posture, const WholeBodyIkOptions& options, WholeBodyStep* out,
+            std::span<const BodyNear> near = {}) const;
 
   [[nodiscard]] bool has_base() const { return base_.has_value(); }
   [[nodiscard]] const std::optional<MobileBaseSpec>& base() const { return base_; }
@@ -66,6 +85,10 @@ class WholeBodyIk {
   [[nodiscard]] std::vector<int> moved_q_indices(bool whole_body) const;
 
  private:
+  static constexpr int kMaxVars = 20;
+  static constexpr int kMaxAvoid = 24;  // velocity-damper rows per step (the nearest kept)
+  using VarJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxVars>;
+  using VarVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
   enum class Role { kBaseX, kBaseY, kBaseYaw, kTorso, kArm, kCoupled };
   struct Variable {
     int chain_col = -1;  // -1: the differential base's forward motion s
@@ -97,6 +120,14 @@ class WholeBodyIk {
   [[nodiscard]] double coupled_value(const CoupledRange& r, const Eigen::VectorXd& q) const;
   // Shortens the terms' steps (all by one factor) so each coupled joint stays in its range.
   void keep_coupled_ranges(const Mode& mode, const Eigen::VectorXd& q, Eigen::VectorXd& dq) const;
+  // The variables' Jacobian of a chain Jacobian (6 x chain columns): the base's forward
+  // motion along the heading f_W, coupled columns folded onto their terms.
+  void variable_jacobian(const Mode& mode, const Matrix6Xd& J_chain, const Eigen::Vector3d& f_W,
+                         VarJacobian* J) const;
+  // Projects dz onto the velocity dampers of `near` (the header's comment).
+  void avoid_scene(const Mode& mode, const Eigen::Vector3d& f_W, const Eigen::Vector3d& p_WT,
+                   const VarVector& winv, std::span<const BodyNear> near,
+                   const WholeBodyIkOptions& options, VarVector& dz) const;
 
   const IkSolver* ik_ = nullptr;
   std::vector<int> chain_q_;
@@ -108,7 +139,9 @@ class WholeBodyIk {
   Eigen::VectorXd lower_, upper_;                    // per q index
   Mode whole_, arm_only_;
   int dof_ = 0;
-  mutable Matrix6Xd J_chain_;  // scratch of step()
+  std::vector<int> moving_cols_;  // per model link: chain columns [0, k) move it
+  mutable Matrix6Xd J_chain_;     // scratch of step()
+  mutable Matrix6Xd J_point_;     // scratch of avoid_scene()
 };
 
 }  // namespace scs

@@ -203,6 +203,12 @@ const Vector6d& Simulation::flange_wrench() const { return impl_->wrench; }
 const Eigen::Vector3d& Simulation::contact_force_W() const { return impl_->contact_force_W; }
 double Simulation::grip_force_N() const { return impl_->grip_force_N; }
 const Simulation::Clearance& Simulation::hand_clearance() const { return impl_->clearance; }
+const std::vector<BodyNear>& Simulation::body_clearance() const { return impl_->body_near; }
+void Simulation::set_body_clearance_distance(double distance_m) {
+  impl_->body_clearance_distance_m = std::isfinite(distance_m) ? std::max(0.0, distance_m) : 0.0;
+  impl_->measure_body_clearance();
+}
+double Simulation::body_contact_force_N() const { return impl_->body_contact_force_N; }
 
 const Scene& Simulation::scene() const { return impl_->scene; }
 int Simulation::object_count() const { return static_cast<int>(impl_->objects.size()); }

@@ -15,6 +15,7 @@
 #include "core/common/diagnostic.h"
 #include "core/robot/robot_model.h"
 #include "core/robot/robot_registry.h"
+#include "core/sim/body_near.h"
 #include "core/sim/mobile_base.h"
 #include "core/sim/scene.h"
 
@@ -196,6 +197,15 @@ class Simulation {
     int count = 0;  // nearest first
   };
   [[nodiscard]] const Clearance& hand_clearance() const;
+  // The surroundings near the robot's bodies outside the hand (base, torso, arm, head): per
+  // body and scene object nearer than set_body_clearance_distance(), the nearest points
+  // (GJK on the collision shapes, margins included), after each step. The held object is
+  // the hand's, not in it. What the whole-body IK keeps the body away from the scene with.
+  [[nodiscard]] const std::vector<BodyNear>& body_clearance() const;
+  void set_body_clearance_distance(double distance_m);  // 0 (the default): not measured
+  // What the scene pushes on the robot's bodies outside the hand: the largest force on one
+  // body in the last step (N). The safety rule's 40 N holds for these bodies too.
+  [[nodiscard]] double body_contact_force_N() const;
   // The grip: the sum of the normal forces between the hand and the object it holds (N).
   // 0 while nothing is held; fingers closing on an object not yet held push on the
   // surroundings, so that is in contact_force_W().

@@ -41,6 +41,7 @@ void Simulation::Impl::scan_contacts() {
   const Eigen::Vector3d p_WF = X_WF.translation();
   Eigen::Vector3d f_W = Eigen::Vector3d::Zero(), tau_W = Eigen::Vector3d::Zero();
   contact_force_W.setZero();
+  body_force_W.assign(bodies.size(), Eigen::Vector3d::Zero());
   grip_force_N = 0.0;
   clearance.count = 0;
   const double inv_dt = 1.0 / options.dt_s;
@@ -58,6 +59,7 @@ void Simulation::Impl::scan_contacts() {
     const bool b_hand = rb != nullptr && rb->in_hand;
     const int contacts = manifold->getNumContacts();
     if (base_body >= 0) note_base_touch(*manifold, ra, rb, a_robot, b_robot);
+    add_body_force(*manifold, ra, rb);
 
     // The hand and what it holds are one body for the surroundings. Checked before the
     // robot-only filter below: a held bottle touching the cabinet is an object-object
@@ -148,6 +150,10 @@ void Simulation::Impl::scan_contacts() {
     tau_W += (to_eigen(pivot_W) - p_WF).cross(f) + t;
   }
   add_exact_clearance();
+  body_contact_force_N = 0.0;
+  for (const Eigen::Vector3d& f : body_force_W)
+    body_contact_force_N = std::max(body_contact_force_N, f.norm());
+  measure_body_clearance();
   const Eigen::Matrix3d R_FW = X_WF.linear().transpose();
   wrench.head<3>() = R_FW * f_W;
   wrench.tail<3>() = R_FW * tau_W;
@@ -189,6 +195,59 @@ void Simulation::Impl::add_exact_clearance() {
     if (body.in_hand && body.collider != nullptr) gap_to_objects(*body.collider, body.finger);
   }
   if (grasped >= 0) gap_to_objects(*objects[static_cast<std::size_t>(grasped)].body, false);
+}
+
+void Simulation::Impl::add_body_force(const btPersistentManifold& manifold, const RobotBody* ra,
+                                      const RobotBody* rb) {
+  // One robot body outside the hand against a scene object other than the held one.
+  const auto scene_side = [&](const btCollisionObject* o) {
+    return o->getUserIndex() == kObjectBody && o->getUserIndex2() != grasped;
+  };
+  const RobotBody* body = nullptr;
+  double sign = 1.0;  // the impulse below acts on body 0
+  if (ra != nullptr && !ra->in_hand && scene_side(manifold.getBody1())) {
+    body = ra;
+  } else if (rb != nullptr && !rb->in_hand && scene_side(manifold.getBody0())) {
+    body = rb;
+    sign = -1.0;
+  }
+  if (body == nullptr) return;
+  Eigen::Vector3d& f_W = body_force_W[static_cast<std::size_t>(body - bodies.data())];
+  for (int c = 0; c < manifold.getNumContacts(); ++c) {
+    const btManifoldPoint& pt = manifold.getContactPoint(c);
+    const btVector3 impulse_on_a = pt.m_normalWorldOnB * pt.m_appliedImpulse +
+                                   pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                                   pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+    f_W += sign / options.dt_s * to_eigen(impulse_on_a);
+  }
+}
+
+void Simulation::Impl::measure_body_clearance() {
+  body_near.clear();
+  const double reach_m = body_clearance_distance_m;
+  if (reach_m <= 0.0) return;
+  for (const RobotBody& body : bodies) {
+    if (body.in_hand || body.collider == nullptr) continue;
+    btVector3 alo, ahi;
+    body.collider->getCollisionShape()->getAabb(body.collider->getWorldTransform(), alo, ahi);
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      if (static_cast<int>(o) == grasped) continue;
+      const btCollisionObject& other = *objects[o].body;
+      btVector3 blo, bhi;
+      other.getCollisionShape()->getAabb(other.getWorldTransform(), blo, bhi);
+      bool apart = false;
+      for (int k = 0; k < 3 && !apart; ++k)
+        apart = std::max(blo[k] - ahi[k], alo[k] - bhi[k]) >= reach_m;
+      if (apart) continue;
+      Gap gap;
+      closest(*body.collider->getCollisionShape(), body.collider->getWorldTransform(),
+              *other.getCollisionShape(), other.getWorldTransform(), &gap);
+      if (gap.distance_m < reach_m) {
+        body_near.push_back(
+            {body.first_link, static_cast<int>(o), gap.distance_m, gap.n_W, gap.p_W});
+      }
+    }
+  }
 }
 
 void Simulation::Impl::closest(const btCollisionShape& a, const btTransform& X_WA,

@@ -22,6 +22,7 @@
 #include <new>
 #include <sstream>
 
+#include "core/sim/body_near.h"
 #include "core/sim/coupled_joints.h"
 #include "core/sim/mesh_hull.h"
 #include "core/sim/ray_caster.h"
@@ -297,6 +298,11 @@ struct Simulation::Impl {
   Eigen::Vector3d contact_force_W = Eigen::Vector3d::Zero();
   double grip_force_N = 0.0;
   Simulation::Clearance clearance;
+  // The bodies outside the hand near the scene (Simulation::body_clearance); 0: not measured.
+  double body_clearance_distance_m = 0.0;
+  std::vector<BodyNear> body_near;
+  double body_contact_force_N = 0.0;
+  std::vector<Eigen::Vector3d> body_force_W;  // per body, scratch of scan_contacts
   std::vector<SimEvent> events, pending_events;
   bool stepping = false;
   Snapshot snapshot;
@@ -422,6 +428,11 @@ struct Simulation::Impl {
   // Whether body velocity u_B would move a point where the base touches the scene into it.
   [[nodiscard]] bool base_pushes_into_scene(const BaseVelocity& u_B) const;
 
+  // What a manifold between a body outside the hand and the scene pushes on that body
+  // (into body_force_W).
+  void add_body_force(const btPersistentManifold& manifold, const RobotBody* ra,
+                      const RobotBody* rb);
+
   // Contact bookkeeping after a step: finger touches (grasp) and the hand wrench.
   void scan_contacts();
 
@@ -432,6 +443,11 @@ struct Simulation::Impl {
   // only pick the pairs to measure. Touching or penetrating pairs are left to the
   // manifolds' points, which carry the contact's own normal.
   void add_exact_clearance();
+
+  // The nearest points between each body outside the hand and each scene object (but the
+  // held one) nearer than body_clearance_distance_m: GJK as add_exact_clearance, with the
+  // bounding boxes (grown by the distance) picking the pairs.
+  void measure_body_clearance();
 
   // The nearest points of two shapes (compounds taken apart into their convex children):
   // the distance (m), the normal from B towards A and the point on A.

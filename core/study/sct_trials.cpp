@@ -305,7 +305,8 @@ struct TrialRun {
           if (e.kind == SimEvent::Kind::kStateRestored)
             row.failure = "physics blew up: " + e.message;
         }
-        contact.add(loop.sim().contact_force_W().norm());
+        contact.add(
+            std::max(loop.sim().contact_force_W().norm(), loop.sim().body_contact_force_N()));
         grip.add(loop.sim().grip_force_N());
         outcome.max_lift_m =
             std::max(outcome.max_lift_m, loop.sim().object_pose(judged).translation().z() -

@@ -59,7 +59,8 @@ struct SctTrialOptions {
   // Whole-body control on robots with a mobile base or torso (false: `--arm-only`).
   bool whole_body = true;
   // Every task's safety criterion ("robot forces not exceeding a safety threshold", the
-  // studio's 40 N rule): the peak contact force on the hand and the held object.
+  // studio's 40 N rule): the peak contact force on the hand and the held object, and on
+  // any other robot body (Simulation::body_contact_force_N: a torso or base in the table).
   double max_contact_force_N = 40.0;
 };
 
@@ -91,7 +92,8 @@ struct SctTrialResult {
   double time_s = 0.0;      // simulated time to the goal (or to the failure)
   std::string failure;      // empty on success
   std::string final_state;  // template/state at the end
-  // Peaks over 10 ms windows: the surroundings on hand and held object, and the grip.
+  // Peaks over 10 ms windows: the surroundings on hand and held object (or on another
+  // robot body, whichever is larger), and the grip.
   double max_contact_force_N = 0.0;
   double max_grip_force_N = 0.0;
   int start_draws = 0;  // hand starts drawn until one was clear of the objects

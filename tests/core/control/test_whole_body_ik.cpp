@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <span>
 
 #include "core/control/control_loop.h"
 #include "core/robot/kinematics.h"
@@ -211,6 +212,71 @@ TEST(WholeBodyIk, ZeroCommandMovesNeitherBaseNorArm) {
       worst = std::max(worst, (r.q - q0).cwiseAbs().maxCoeff());
     }
     EXPECT_LT(worst, 2e-3) << "rad: the arm holds (servo settling only)";
+  }
+}
+
+// The velocity damper against a wall 0.2 m ahead of the base's front, the hand's target
+// 1 m beyond it: the IK alone (q += dq each tick, no physics). The front's distance d to the
+// wall: with the damper it slows inside d_i to xi (d - d_s) / (d_i - d_s) and stops at d_s;
+// without, it drives through the wall.
+struct WallRun {
+  double min_distance_m = 1e9;
+  double max_approach_m_s = 0.0;  // inside the influence distance, beyond the damper's bound
+  double base_travel_m = 0.0;
+};
+WallRun drive_at_wall(Kind kind, bool avoid) {
+  const test::MobileArm robot(kind);
+  auto loop = robot.loop();
+  const WholeBodyIk& wbik = *loop->whole_body_ik();
+  const Kinematics& kin = loop->kinematics();
+  const int base_link = robot.model.link_index("base_link");
+  const Eigen::Vector3d p_BF(0.3, 0.0, 0.15);  // the middle of the base box's front face
+  Eigen::VectorXd q = loop->joint_command();
+  const double x_wall = (kin.link_pose(q, base_link) * p_BF).x() + 0.2;
+  Eigen::Isometry3d goal = loop->tcp_pose();
+  goal.translation().x() = x_wall + 1.0;
+  WholeBodyIkOptions options;
+  options.avoid_influence_m = avoid ? 0.12 : 0.0;
+  options.avoid_safety_m = 0.03;
+  options.avoid_speed_m_s = 0.2;
+  WholeBodyStep step;
+  WallRun run;
+  const double x0 = q[robot.q_index("base_x")];
+  double d_prev = x_wall - (kin.link_pose(q, base_link) * p_BF).x();
+  for (int k = 0; k < 6000; ++k) {
+    const Eigen::Vector3d p_WF = kin.link_pose(q, base_link) * p_BF;
+    const BodyNear near{base_link, 0, x_wall - p_WF.x(), -Eigen::Vector3d::UnitX(), p_WF};
+    wbik.step(goal, q, loop->home(), options, &step, std::span<const BodyNear>(&near, 1));
+    q += step.dq;
+    const double d = x_wall - (kin.link_pose(q, base_link) * p_BF).x();
+    run.min_distance_m = std::min(run.min_distance_m, d);
+    // Inside the influence distance the damper's bound: xi (d - d_s) / (d_i - d_s).
+    if (d_prev < 0.12) {
+      const double bound = 0.2 * (d_prev - 0.03) / (0.12 - 0.03);
+      run.max_approach_m_s = std::max(run.max_approach_m_s, (d_prev - d) / options.dt_s - bound);
+    }
+    d_prev = d;
+  }
+  run.base_travel_m = q[robot.q_index("base_x")] - x0;
+  return run;
+}
+
+TEST(WholeBodyIk, TheBodyApproachesAnObstacleSlowlyAndStopsAtTheSafetyDistance) {
+  for (const Kind kind : {Kind::holonomic, Kind::differential}) {
+    SCOPED_TRACE(kind == Kind::holonomic ? "holonomic" : "differential");
+    const WallRun with = drive_at_wall(kind, true);
+    const WallRun without = drive_at_wall(kind, false);
+    std::printf(
+        "%s: with the damper the base front stops %.4f m from the wall (approach beyond "
+        "the bound %.2e m/s, base travel %.3f m); without, %.4f m (%.3f m/s beyond it)\n",
+        kind == Kind::holonomic ? "holonomic" : "differential", with.min_distance_m,
+        with.max_approach_m_s, with.base_travel_m, without.min_distance_m,
+        without.max_approach_m_s);
+    EXPECT_GT(with.min_distance_m, 0.03 - 1e-4) << "m: no nearer than the safety distance";
+    EXPECT_LT(with.min_distance_m, 0.035) << "m: but it went as near as the damper allows";
+    EXPECT_LT(with.max_approach_m_s, 1e-6) << "m/s: it slowed down as the damper says";
+    EXPECT_LT(without.min_distance_m, 0.0) << "m: without it the base drives into the wall";
+    EXPECT_GT(without.max_approach_m_s, 0.1) << "m/s: at its own speed";
   }
 }
 

@@ -332,5 +332,50 @@ TEST(DlrRobots, EdansWheelchairStopsAtTheTableTopItTouches) {
   EXPECT_EQ(restored, 0) << "the physics stayed sane";
 }
 
+// Justin at the table (the table scene: his torso 5 cm behind the edge), the hand pushed
+// forward and down for 8 s: whole-body reaching bends the torso over the table and drives
+// the base on. The footprint rays and the bumper see only the base; without the IK's
+// collision avoidance the torso met the table's edge and the shelf with kilonewtons and
+// the physics had to be restored. With it the bodies outside the hand keep clear.
+struct TorsoRun {
+  double peak_N = 0.0;
+  double nearest_m = 1e9;
+  int restored = 0;
+};
+TorsoRun reach_over_the_table(double avoid_influence_m) {
+  ControlLoopOptions options;
+  options.body_avoid_influence_m = avoid_influence_m;
+  const auto made = shipped_loop("justin", options, test::assets_dir() + "/scenes/table.yaml");
+  TorsoRun run;
+  if (!made) return run;
+  ControlLoop& loop = *made;
+  loop.sim().set_body_clearance_distance(0.12);  // measured either way
+  Command c;
+  c.twist_W.head<3>() = Eigen::Vector3d(0.1, 0.0, -0.08);
+  for (int i = 0; i < 8000; ++i) {
+    loop.tick(c);
+    run.peak_N = std::max(run.peak_N, loop.sim().body_contact_force_N());
+    for (const BodyNear& b : loop.sim().body_clearance())
+      run.nearest_m = std::min(run.nearest_m, b.distance_m);
+    for (const SimEvent& e : loop.sim().events())
+      run.restored += e.kind == SimEvent::Kind::kStateRestored;
+  }
+  return run;
+}
+
+TEST(DlrRobots, JustinsTorsoKeepsClearOfTheTableWhileTheHandReachesForwardAndDown) {
+  const TorsoRun with = reach_over_the_table(0.12);
+  const TorsoRun without = reach_over_the_table(0.0);
+  std::printf(
+      "avoidance on: peak %.1f N on the body, nearest %.4f m, %d restores; "
+      "off: %.1f N, %.4f m, %d restores\n",
+      with.peak_N, with.nearest_m, with.restored, without.peak_N, without.nearest_m,
+      without.restored);
+  EXPECT_LT(with.peak_N, 40.0) << "N on the body outside the hand";
+  EXPECT_GT(with.nearest_m, 0.0) << "m: no body touched the scene";
+  EXPECT_EQ(with.restored, 0) << "the physics stayed sane";
+  EXPECT_GT(without.peak_N, 40.0) << "N: the same reach without the avoidance hits the table";
+}
+
 }  // namespace
 }  // namespace scs
