@@ -24,7 +24,7 @@ constexpr const char* kUsage =
     "box, the task's object (the mug for pour, the bottle for grasp-release) at a random\n"
     "place near its scene position. Prints one line per trial and the success rate. A trial\n"
     "fails when the task's criterion does not hold at its end, or when the surroundings\n"
-    "pushed on the hand or the held object with more than 40 N.\n"
+    "pushed on the hand, the held object or another robot body with more than 40 N.\n"
     "  --task T           pour (grasp the bottle, pour over the mug), grasp-release\n"
     "                     (pick-and-place, bottle at random), drawer, pick-and-place,\n"
     "                     far-drawer (the kitchen's drawer, out of the arm's reach from\n"

@@ -16,7 +16,9 @@
 namespace scs {
 namespace {
 
-enum class Mode { kTick, kRawStep, kTickMoving };
+// kTickMovingBare: kTickMoving without the body's clearance to the scene (measured for the
+// whole-body IK's collision avoidance), to show what that costs.
+enum class Mode { kTick, kRawStep, kTickMoving, kTickMovingBare };
 
 // The mobile robots stand on a floor (the shipped scenes put the base on the table top).
 constexpr const char* kFloorScene =
@@ -26,13 +28,14 @@ constexpr const char* kFloorScene =
     "objects:\n"
     "  - {name: floor, shape: box, size: [6, 6, 0.1], mass: 0, pose: {xyz: [0, 0, -0.05]}}\n";
 
-std::unique_ptr<ControlLoop> settled(const std::string& robot, const std::string& scene_name) {
+std::unique_ptr<ControlLoop> settled(const std::string& robot, const std::string& scene_name,
+                                     const ControlLoopOptions& options) {
   const RobotSpec* spec = RobotRegistry::builtin().find(robot);
   if (spec == nullptr) throw std::runtime_error(robot + " not found in " + assets_dir());
   Expected<Scene> scene = scene_name == "floor" ? load_scene_string(kFloorScene, "floor")
                                                 : load_scene_by_name(scene_name);
   if (!scene.ok()) throw std::runtime_error(scene.error().str());
-  Expected<std::unique_ptr<ControlLoop>> loop = ControlLoop::create(*spec, scene.value());
+  Expected<std::unique_ptr<ControlLoop>> loop = ControlLoop::create(*spec, scene.value(), options);
   if (!loop.ok()) throw std::runtime_error(loop.error().str());
   // 3 s: everything resting has fallen asleep (Bullet's deactivation time is 2 s).
   const Command zero;
@@ -42,7 +45,9 @@ std::unique_ptr<ControlLoop> settled(const std::string& robot, const std::string
 
 void run_ticks(benchmark::State& state, const std::string& robot, const std::string& scene,
                Mode mode) {
-  auto loop = settled(robot, scene);
+  ControlLoopOptions options;
+  if (mode == Mode::kTickMovingBare) options.body_avoid_influence_m = 0.0;
+  auto loop = settled(robot, scene, options);
   const Command zero;
   Command moving;
   std::int64_t i = 0;
@@ -54,7 +59,8 @@ void run_ticks(benchmark::State& state, const std::string& robot, const std::str
       case Mode::kRawStep:
         loop->sim().step();
         break;
-      case Mode::kTickMoving: {
+      case Mode::kTickMoving:
+      case Mode::kTickMovingBare: {
         // A slow circle in the horizontal plane, as a user steering the arm would do.
         const double t = 0.001 * static_cast<double>(i++);
         moving.twist_W[0] = 0.1 * std::cos(t);
@@ -84,6 +90,8 @@ BENCHMARK_CAPTURE(BM_PhysicsStepPandaTable, tick_moving, Mode::kTickMoving)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PhysicsStepJustinFloor, tick, Mode::kTick)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PhysicsStepJustinFloor, tick_moving, Mode::kTickMoving)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStepJustinFloor, tick_moving_bare, Mode::kTickMovingBare)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
