@@ -52,12 +52,19 @@ class SpecParser : private YamlReader {
     }
     if (const YAML::Node g = root["gripper"]) {
       expect_map(g, "gripper");
-      check_keys(g, "gripper", {"joints", "open", "closed", "finger_links"});
+      check_keys(g, "gripper",
+                 {"joints", "open", "closed", "finger_links", "servo_bandwidth_rad_s"});
       spec.gripper.joints = strings(require(g, "joints", "gripper"), "gripper.joints");
       spec.gripper.open_position = number(require(g, "open", "gripper"), "gripper.open");
       spec.gripper.closed_position = number(require(g, "closed", "gripper"), "gripper.closed");
       spec.gripper.finger_links =
           strings(require(g, "finger_links", "gripper"), "gripper.finger_links");
+      if (const YAML::Node w = g["servo_bandwidth_rad_s"]) {
+        spec.gripper.servo_bandwidth_rad_s = number(w, "gripper.servo_bandwidth_rad_s");
+        if (!(spec.gripper.servo_bandwidth_rad_s > 0.0)) {
+          fail(w, "must be a positive bandwidth", "gripper.servo_bandwidth_rad_s");
+        }
+      }
     }
     if (const YAML::Node bp = root["base_pose"]) spec.X_WB = pose(bp, "base_pose");
     parse_whole_body_keys(*this, root, spec);

@@ -18,6 +18,9 @@ struct GripperSpec {
   double open_position = 0.0;       // per joint, rad or m
   double closed_position = 0.0;
   std::vector<std::string> finger_links;  // links whose contacts count as a grasp
+  // The finger servos' bandwidth; 0: the simulation's (SimOptions::gripper_bandwidth_rad_s).
+  // The DLR hands' 50 g phalanges need less than the default (docs/whole-body.md).
+  double servo_bandwidth_rad_s = 0.0;
 };
 
 struct RobotSpec {

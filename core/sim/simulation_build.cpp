@@ -449,6 +449,9 @@ void Simulation::Impl::set_up_servos() {
       }
     }
   }
+  const double gripper_w = robot.gripper.servo_bandwidth_rad_s > 0.0
+                               ? robot.gripper.servo_bandwidth_rad_s
+                               : options.gripper_bandwidth_rad_s;
   for (std::size_t i = 0; i < n_q; ++i) {
     const Joint& joint = model.joints[static_cast<std::size_t>(q_joint[i])];
     if (joint.type != JointType::kContinuous && std::isfinite(joint.lower) &&
@@ -460,7 +463,7 @@ void Simulation::Impl::set_up_servos() {
     if (joint.effort_limit > 0.0) effort[i] = joint.effort_limit;
     if (is_gripper_q[i]) {
       effort[i] = std::min(effort[i], options.gripper_force_N);
-      bandwidth[i] = options.gripper_bandwidth_rad_s;
+      bandwidth[i] = gripper_w;
     }
   }
   // A mimic joint of a gripper joint is part of the gripper (its force, its bandwidth).
@@ -471,7 +474,7 @@ void Simulation::Impl::set_up_servos() {
     const auto k = static_cast<std::size_t>(joint.q_index);
     if (is_gripper_q[static_cast<std::size_t>(master_q)] && !is_gripper_q[k]) {
       effort[k] = std::min(effort[k], options.gripper_force_N);
-      bandwidth[k] = options.gripper_bandwidth_rad_s;
+      bandwidth[k] = gripper_w;
     }
   }
   q_target = q;

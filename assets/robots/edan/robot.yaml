@@ -14,6 +14,10 @@ gripper:
   joints: [edan_thumb_joint1]
   open: -0.5
   closed: 0.9
+  # The phalanges weigh 50 g: at the simulation's default finger bandwidth (200 rad/s) a
+  # finger squeezing a held object ran away (over 100 rad/s, the physics restored);
+  # the arm's 80 rad/s holds it (docs/whole-body.md).
+  servo_bandwidth_rad_s: 80
   finger_links: [edan_thumb_link1, edan_thumb_link2, edan_thumb_link3, edan_finger1_link1, edan_finger1_link2, edan_finger1_link3, edan_finger2_link1, edan_finger2_link2, edan_finger2_link3, edan_finger3_link1, edan_finger3_link2, edan_finger3_link3, edan_finger4_link1, edan_finger4_link2, edan_finger4_link3]
 base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
 mobile_base:

@@ -14,6 +14,10 @@ gripper:
   joints: [justin_right_thumb_joint1]
   open: -0.5
   closed: 0.9
+  # The phalanges weigh 50 g: at the simulation's default finger bandwidth (200 rad/s) a
+  # finger squeezing a held object ran away (over 100 rad/s, the physics restored);
+  # the arm's 80 rad/s holds it (docs/whole-body.md).
+  servo_bandwidth_rad_s: 80
   finger_links: [justin_right_thumb_link1, justin_right_thumb_link2, justin_right_thumb_link3, justin_right_finger1_link1, justin_right_finger1_link2, justin_right_finger1_link3, justin_right_finger2_link1, justin_right_finger2_link2, justin_right_finger2_link3, justin_right_finger3_link1, justin_right_finger3_link2, justin_right_finger3_link3]
 base_pose: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
 active_arm: right

@@ -85,6 +85,21 @@ TEST(RobotRegistry, HomeMustHaveOneNumberPerArmJoint) {
   EXPECT_THAT(spec.error().str(), HasSubstr(":6:11: bad number 'zero' (home[1])"));
 }
 
+// The finger servos' bandwidth (the DLR hands' 80 rad/s): optional, positive.
+TEST(RobotRegistry, GripperServoBandwidthIsReadAndMustBePositive) {
+  const std::string gripper = "gripper: {joints: [j2], open: 0, closed: 1, finger_links: [l2]";
+  auto spec = write_and_load(spec_yaml(gripper + ", servo_bandwidth_rad_s: 80}\n"));
+  ASSERT_TRUE(spec.ok()) << spec.error().str();
+  EXPECT_EQ(spec->gripper.servo_bandwidth_rad_s, 80.0);
+  spec = write_and_load(spec_yaml(gripper + "}\n"));
+  ASSERT_TRUE(spec.ok()) << spec.error().str();
+  EXPECT_EQ(spec->gripper.servo_bandwidth_rad_s, 0.0) << "absent: the simulation's default";
+  spec = write_and_load(spec_yaml(gripper + ", servo_bandwidth_rad_s: -5}\n"));
+  ASSERT_FALSE(spec.ok());
+  EXPECT_THAT(spec.error().str(),
+              HasSubstr(":7:88: must be a positive bandwidth (gripper.servo_bandwidth_rad_s)"));
+}
+
 TEST(RobotRegistry, ArmJointsMustBeTheChainToTheFlange) {
   auto spec = write_and_load(spec_yaml());
   ASSERT_TRUE(spec.ok());
