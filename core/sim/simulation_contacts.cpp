@@ -6,6 +6,30 @@ namespace scs {
 
 using namespace sim_detail;
 
+namespace {
+
+// What the solver's last step pushed on a manifold's body 0 at one point: the normal and
+// both friction impulses (N s).
+btVector3 impulse_on_body0(const btManifoldPoint& pt) {
+  return pt.m_normalWorldOnB * pt.m_appliedImpulse +
+         pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+         pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+}
+
+// Whether the two objects' bounding boxes are less than `distance_m` apart on every axis
+// (a cheap test before GJK).
+bool boxes_within(const btCollisionObject& a, const btCollisionObject& b, double distance_m) {
+  btVector3 alo, ahi, blo, bhi;
+  a.getCollisionShape()->getAabb(a.getWorldTransform(), alo, ahi);
+  b.getCollisionShape()->getAabb(b.getWorldTransform(), blo, bhi);
+  for (int k = 0; k < 3; ++k) {
+    if (std::max(blo[k] - ahi[k], alo[k] - bhi[k]) >= distance_m) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 void Simulation::Impl::note_base_touch(const btPersistentManifold& manifold, const RobotBody* ra,
                                        const RobotBody* rb, bool a_robot, bool b_robot) {
   const RobotBody* base_b = &bodies[static_cast<std::size_t>(base_body)];
@@ -93,9 +117,7 @@ void Simulation::Impl::scan_contacts() {
       }
       for (int c = 0; c < contacts; ++c) {
         const btManifoldPoint& pt = manifold->getContactPoint(c);
-        const btVector3 impulse_on_a = pt.m_normalWorldOnB * pt.m_appliedImpulse +
-                                       pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
-                                       pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+        const btVector3 impulse_on_a = impulse_on_body0(pt);
         contact_force_W += sign * inv_dt * to_eigen(impulse_on_a);
       }
     }
@@ -122,9 +144,7 @@ void Simulation::Impl::scan_contacts() {
     if (a_hand == b_hand) continue;  // internal to the hand, or not touching it
     for (int c = 0; c < contacts; ++c) {
       const btManifoldPoint& pt = manifold->getContactPoint(c);
-      const btVector3 impulse_on_a = pt.m_normalWorldOnB * pt.m_appliedImpulse +
-                                     pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
-                                     pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+      const btVector3 impulse_on_a = impulse_on_body0(pt);
       Eigen::Vector3d f = to_eigen(impulse_on_a) * inv_dt;
       Eigen::Vector3d p = to_eigen(pt.getPositionWorldOnA());
       if (b_hand) {
@@ -169,20 +189,11 @@ void Simulation::Impl::scan_contacts() {
 }
 
 void Simulation::Impl::add_exact_clearance() {
-  const auto near_enough = [](const btCollisionObject& a, const btCollisionObject& b) {
-    btVector3 alo, ahi, blo, bhi;
-    a.getCollisionShape()->getAabb(a.getWorldTransform(), alo, ahi);
-    b.getCollisionShape()->getAabb(b.getWorldTransform(), blo, bhi);
-    for (int k = 0; k < 3; ++k) {
-      if (std::max(blo[k] - ahi[k], alo[k] - bhi[k]) >= gContactBreakingThreshold) return false;
-    }
-    return true;
-  };
   const auto gap_to_objects = [&](const btCollisionObject& hand, bool finger) {
     for (std::size_t o = 0; o < objects.size(); ++o) {
       if (static_cast<int>(o) == grasped) continue;
       const btCollisionObject& other = *objects[o].body;
-      if (!near_enough(hand, other)) continue;
+      if (!boxes_within(hand, other, gContactBreakingThreshold)) continue;
       Gap gap;
       closest(*hand.getCollisionShape(), hand.getWorldTransform(), *other.getCollisionShape(),
               other.getWorldTransform(), &gap);
@@ -215,9 +226,7 @@ void Simulation::Impl::add_body_force(const btPersistentManifold& manifold, cons
   Eigen::Vector3d& f_W = body_force_W[static_cast<std::size_t>(body - bodies.data())];
   for (int c = 0; c < manifold.getNumContacts(); ++c) {
     const btManifoldPoint& pt = manifold.getContactPoint(c);
-    const btVector3 impulse_on_a = pt.m_normalWorldOnB * pt.m_appliedImpulse +
-                                   pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
-                                   pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+    const btVector3 impulse_on_a = impulse_on_body0(pt);
     f_W += sign / options.dt_s * to_eigen(impulse_on_a);
   }
 }
@@ -228,17 +237,10 @@ void Simulation::Impl::measure_body_clearance() {
   if (reach_m <= 0.0) return;
   for (const RobotBody& body : bodies) {
     if (body.in_hand || body.collider == nullptr) continue;
-    btVector3 alo, ahi;
-    body.collider->getCollisionShape()->getAabb(body.collider->getWorldTransform(), alo, ahi);
     for (std::size_t o = 0; o < objects.size(); ++o) {
       if (static_cast<int>(o) == grasped) continue;
       const btCollisionObject& other = *objects[o].body;
-      btVector3 blo, bhi;
-      other.getCollisionShape()->getAabb(other.getWorldTransform(), blo, bhi);
-      bool apart = false;
-      for (int k = 0; k < 3 && !apart; ++k)
-        apart = std::max(blo[k] - ahi[k], alo[k] - bhi[k]) >= reach_m;
-      if (apart) continue;
+      if (!boxes_within(*body.collider, other, reach_m)) continue;
       Gap gap;
       closest(*body.collider->getCollisionShape(), body.collider->getWorldTransform(),
               *other.getCollisionShape(), other.getWorldTransform(), &gap);
